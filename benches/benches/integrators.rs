@@ -278,6 +278,34 @@ pub(crate) fn runners() -> Vec<(&'static str, Runner)> {
     ]
 }
 
+/// The steps that edl's adaptive run attempts at `tol` (accepted + rejected).
+pub(crate) fn attempted_steps(dop853: bool, tol: f64) -> u64 {
+    let (_, accepted, rejected, _) = if dop853 {
+        edl_run(Dop853::new(Options::new(tol, tol)))
+    } else {
+        edl_run(Dopri5::new(Options::new(tol, tol)))
+    };
+    accepted + rejected
+}
+
+/// The floor of an adaptive run: the same method and number of steps as edl's adaptive run at
+/// `tol`, every step of the size `h = T / steps` fixed in advance (`h_initial = h_max = h` and a
+/// tolerance that every step passes). The error estimate and the step-size controller still
+/// run, but the next step no longer waits for them: the new step size is then bounded by
+/// `h_max` through a predicted branch, whose value does not depend on the error. What remains is
+/// the chain of dependent right-hand sides (12 per step for DOP853, 6 for DOPRI5), which no
+/// controller can shorten; the difference to the adaptive run is the latency of the error norm
+/// and the controller between the last stage of a step and the first of the next.
+pub(crate) fn edl_fixed_steps(dop853: bool, steps: u64) -> Work {
+    let h = T_END / steps as f64;
+    let options = Options::new(1.0, 1.0).with_h_initial(h).with_h_max(h);
+    if dop853 {
+        edl_run(Dop853::new(options))
+    } else {
+        edl_run(Dopri5::new(options))
+    }
+}
+
 fn report_work() {
     println!("\nArenstorf orbit, one period: work and error of one run (same RHS, rtol = atol)");
     println!(
@@ -288,6 +316,17 @@ fn report_work() {
         for (name, run) in runners() {
             let (nf, na, nr, e) = run(tol);
             println!("{name:<32} {tol:>7.0e} {nf:>8} {na:>7} {nr:>7} {e:>10.2e}");
+        }
+    }
+    println!("\nfloor: the same number of steps, sizes fixed in advance (see edl_fixed_steps)");
+    for tol in [1e-7, 1e-10] {
+        for (dop853, name) in [(false, "edl Dopri5"), (true, "edl Dop853")] {
+            let steps = attempted_steps(dop853, tol);
+            let (nf, na, nr, _) = edl_fixed_steps(dop853, steps);
+            println!(
+                "{name} fixed steps of the {tol:.0e} run{:<7} {nf:>8} {na:>7} {nr:>7}",
+                ""
+            );
         }
     }
     let (t_hit, y_hit, stats) = entry_edl::<true>(true);
@@ -309,6 +348,15 @@ fn arenstorf(c: &mut Criterion) {
         g.warm_up_time(Duration::from_secs(1));
         for (name, run) in runners() {
             g.bench_function(name, |b| b.iter(|| run(black_box(tol))));
+        }
+        for (dop853, name) in [
+            (false, "floor: edl Dopri5, same steps, sizes fixed"),
+            (true, "floor: edl Dop853, same steps, sizes fixed"),
+        ] {
+            let steps = attempted_steps(dop853, tol);
+            g.bench_function(name, |b| {
+                b.iter(|| edl_fixed_steps(black_box(dop853), black_box(steps)))
+            });
         }
         g.finish();
     }

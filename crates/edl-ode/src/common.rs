@@ -285,6 +285,29 @@ pub(crate) fn bounded_by_h_max(dir: f64, h_max: f64) -> f64 {
     dir * h_max
 }
 
+/// The new step size `h · clamp(f, lo, hi)` (`0 < lo < hi`) from `hf = h · f`, the factor
+/// formed with `h` already in its scale (one multiplication less between the error norm and the
+/// next step). The factor is almost always inside its bounds: the test is a branch, predicted
+/// "inside", so that the step size does not wait for two selects (about 8 cycles) in every
+/// step; the clamping itself is a cold call, which also keeps the compiler from turning the
+/// test back into selects. Equal to `h · clamp_by_compare(hf / h, lo, hi)` for every `hf`
+/// (a NaN gives `h · lo`), for either sign of `h`.
+#[inline(always)]
+pub(crate) fn clamped_step(h: f64, hf: f64, lo: f64, hi: f64) -> f64 {
+    if (hf - h * lo) * (hf - h * hi) < 0.0 {
+        hf
+    } else {
+        clamped_step_outside(h, hf, lo, hi)
+    }
+}
+
+/// The rare case of [`clamped_step`].
+#[cold]
+#[inline(never)]
+fn clamped_step_outside(h: f64, hf: f64, lo: f64, hi: f64) -> f64 {
+    h * clamp_by_compare(hf / h, lo, hi)
+}
+
 /// `x` clamped to `[lo, hi]` by two comparisons, which compile to one `maxsd` and one `minsd`
 /// (`f64::max`/`f64::min` add a NaN fix-up to each). Equal to `hi.min(lo.max(x))` for every
 /// non-NaN `x`; a NaN gives `lo`.

@@ -34,13 +34,14 @@ use core::cell::{Cell, OnceCell};
 use nalgebra::SVector;
 
 use crate::common::{
-    adaptive_setup, check_step, clamp_by_compare, find_non_finite, first_derivative, initial_step,
+    adaptive_setup, check_step, clamped_step, find_non_finite, first_derivative, initial_step,
     max_by_compare, next_step_after_accept, reached_end, step_to_end, stop_on_event,
+    sum_of_squares,
 };
 use crate::dense::{DenseStep, Interpolant};
 use crate::event::{EventSet, EventTracker};
 use crate::options::{OdeSystem, Options, first_non_finite};
-use crate::power::dop853_power;
+use crate::power::dop853_powers;
 use crate::stats::{Solution, Stats};
 use crate::{OdeError, Solver, empty_solution};
 
@@ -341,12 +342,12 @@ impl<const N: usize> Solver<N> for Dop853<N> {
         // Step-size control, written for latency (see `common`): with β = 0 and expo1 = 1/8,
         // Hairer's h / max(1/fac2, min(1/fac1, err^(1/8) / safe)) is identically
         // h · clamp(safe · err^(−1/8), fac1, fac2) (after a rejection h · max(fac1, ...)), and
-        // err^(−1/8) = q^(−1/16) with q = (h · err5)² / (N · deno) (the same quantity as err²,
-        // without its square root). q^(−1/16) by a table-driven power (`power`, about 40
-        // cycles) instead of a square root, three more square roots and two divisions (about
-        // 120 cycles). Equal to Hairer's arithmetic to a few ulp; the counts of Hairer's runs are
-        // reproduced (tests/dop853.rs, Stats snapshots).
-        let power = dop853_power(1.0 / 16.0);
+        // err^(−1/8) = |h · err5|^(−1/8) · (N · deno)^(1/16), with err5 and deno the sums of
+        // squares of the two error estimates (Hairer's ERR and DENO), by two table-driven
+        // powers (`power`, about 30 cycles each, side by side) instead of a square root, a
+        // division and `powf` (about 120 cycles). Equal to Hairer's arithmetic to a few ulp; the
+        // counts of Hairer's runs are reproduced (tests/dop853.rs, Stats snapshots).
+        let (power_err, power_deno) = dop853_powers();
         let rhs = |t: f64, y: &SVector<f64, N>| system.rhs(t, y);
 
         let mut stats = Stats::default();
@@ -429,18 +430,20 @@ impl<const N: usize> Solver<N> for Dop853<N> {
                     + k11 * (h * A1211)),
             );
             stats.rhs_evaluations += 11;
-            let bsum =
-                k1 * B1 + k6 * B6 + k7 * B7 + k8 * B8 + k9 * B9 + k10 * B10 + k11 * B11 + k12 * B12;
-            let y1 = y + bsum * h;
+            // The 8th-order solution; its sum without the last stage is ready before k12, so
+            // that y1 and the 3rd-order estimate wait for one product and one sum only.
+            let bsum_early =
+                k1 * B1 + k6 * B6 + k7 * B7 + k8 * B8 + k9 * B9 + k10 * B10 + k11 * B11;
+            let y1 = (y + bsum_early * h) + k12 * (B12 * h);
 
-            // Error estimate, in Hairer's order of operations (the divisions by sk are on the
-            // critical path either way: sk needs y1, hence k12).
-            let mut err = 0.0;
-            let mut err2 = 0.0;
+            // Error estimates: Hairer's sums of the stages, divided by sk (which needs y1, hence
+            // k12: on the critical path), squared and summed pairwise.
+            let mut scaled5 = SVector::<f64, N>::zeros();
+            let mut scaled3 = SVector::<f64, N>::zeros();
             for i in 0..N {
                 let sk = tol.atol[i] + tol.rtol[i] * max_by_compare(y[i].abs(), y1[i].abs());
-                let e3 = bsum[i] - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i];
-                err2 += (e3 / sk) * (e3 / sk);
+                let e3 = (bsum_early[i] - BHH1 * k1[i] - BHH2 * k9[i]) + (B12 - BHH3) * k12[i];
+                scaled3[i] = e3 / sk;
                 let e5 = ER1 * k1[i]
                     + ER6 * k6[i]
                     + ER7 * k7[i]
@@ -449,29 +452,31 @@ impl<const N: usize> Solver<N> for Dop853<N> {
                     + ER10 * k10[i]
                     + ER11 * k11[i]
                     + ER12 * k12[i];
-                err += (e5 / sk) * (e5 / sk);
+                scaled5[i] = e5 / sk;
             }
+            let err = sum_of_squares(&scaled5);
+            let err2 = sum_of_squares(&scaled3);
             let mut deno = err + 0.01 * err2;
             if deno <= 0.0 {
                 deno = 1.0;
             }
-            // err² without the square root, for the step factor.
-            let herr = h * err;
-            let q = (herr * herr) / (N as f64 * deno);
+            let n_deno = N as f64 * deno;
+            // |h · err5|^(−1/8) · (N · deno)^(1/16) = err^(−1/8), without a division.
+            let herr = (h * err).abs();
+            let deno_pow = power_deno.scaled(n_deno, 1.0);
             // Hairer's err, for the accept test (a branch, off the critical path).
-            let err = h.abs() * err * (1.0 / (N as f64 * deno)).sqrt();
+            let err = herr * (1.0 / n_deno).sqrt();
             if !err.is_finite() {
                 let component = find_non_finite(&[
                     &y1, &k12, &k11, &k10, &k9, &k8, &k7, &k6, &k5, &k4, &k3, &k2,
                 ]);
                 return Err(OdeError::NonFinite { t, h, component });
             }
-            // err^(−1/8); the step factor is safe · err^(−1/8).
-            let s_pow = power.eval(q);
             let mut hnew;
 
             if err <= 1.0 {
-                hnew = h * clamp_by_compare(SAFE * s_pow, FAC1, FAC2);
+                // h · safe · err^(−1/8), clamped.
+                hnew = clamped_step(h, power_err.scaled(herr, SAFE * h) * deno_pow, FAC1, FAC2);
                 stats.accepted_steps += 1;
                 let kn = system.rhs(tph, &y1);
                 stats.rhs_evaluations += 1;
@@ -511,7 +516,7 @@ impl<const N: usize> Solver<N> for Dop853<N> {
                 hnew = next_step_after_accept(hnew, h, hmax, posneg, reject);
                 reject = false;
             } else {
-                let factor = SAFE * s_pow;
+                let factor = power_err.scaled(herr, SAFE) * deno_pow;
                 hnew = h * if factor > FAC1 { factor } else { FAC1 };
                 reject = true;
                 stats.rejected_steps += 1;

@@ -36,7 +36,7 @@ use core::cell::OnceCell;
 use nalgebra::SVector;
 
 use crate::common::{
-    adaptive_setup, check_step, clamp_by_compare, find_non_finite, finish_step, first_derivative,
+    adaptive_setup, check_step, clamped_step, find_non_finite, finish_step, first_derivative,
     initial_step, next_step_after_accept, reached_end, step_to_end, sum_of_squares,
 };
 use crate::dense::{DenseStep, Interpolant};
@@ -246,14 +246,13 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
             }
             // The accept test on err itself, as Hairer's (off the critical path: a branch).
             let err = (sum / N as f64).sqrt();
-            let s_pow = power.eval(sum);
 
             let mut hnew;
             if err <= 1.0 {
-                hnew = h * clamp_by_compare(c_accept * s_pow, FAC1, FAC2);
+                hnew = clamped_step(h, power.scaled(sum, c_accept * h), FAC1, FAC2);
                 // facold^β with facold = max(err, 1e-4), for the next step.
                 let err2 = sum / N as f64;
-                c_accept = c_reject * power_beta.eval(if err2 > 1.0e-8 { err2 } else { 1.0e-8 });
+                c_accept = power_beta.scaled(if err2 > 1.0e-8 { err2 } else { 1.0e-8 }, c_reject);
                 stats.accepted_steps += 1;
                 // Dense output coefficients: built on first use only.
                 let dense = Dopri5Dense {
@@ -291,7 +290,7 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
                 hnew = next_step_after_accept(hnew, h, hmax, posneg, reject);
                 reject = false;
             } else {
-                let factor = c_reject * s_pow;
+                let factor = power.scaled(sum, c_reject);
                 hnew = h * if factor > FAC1 { factor } else { FAC1 };
                 reject = true;
                 stats.rejected_steps += 1;

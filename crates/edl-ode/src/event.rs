@@ -264,16 +264,14 @@ impl EventTracker {
             } else {
                 b - fb * (b - a) / (fb - fa)
             };
-            // Keep the trial point strictly inside the bracket.
-            if !t.is_finite() || (t - a) * (t - b) >= 0.0 {
+            if !t.is_finite() {
                 t = 0.5 * (a + b);
             }
-            // Stay at least tol/2 from both ends: when the secant has converged onto one end,
-            // this steps across the root and collapses the bracket (Brent's minimal step).
+            // Stay at least tol/2 inside both ends (width > tol here): when the secant has
+            // converged onto one end (or rounding puts it on or past an end), this steps across
+            // the root and collapses the bracket (Brent's minimal step) instead of bisecting.
             let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-            if width > tol {
-                t = t.clamp(lo + 0.5 * tol, hi - 0.5 * tol);
-            }
+            t = t.clamp(lo + 0.5 * tol, hi - 0.5 * tol);
             if t == a || t == b {
                 break;
             }

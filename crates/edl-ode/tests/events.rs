@@ -266,3 +266,54 @@ fn backward_integration() {
     );
     assert_eq!(sol.t, 0.0);
 }
+
+/// x = cos t crossing zero (either direction), recorded at every crossing.
+struct EveryZeroOfX;
+impl EventSet<2> for EveryZeroOfX {
+    fn len(&self) -> usize {
+        1
+    }
+    fn value(&self, _i: usize, _t: f64, y: &SVector<f64, 2>) -> f64 {
+        y[0]
+    }
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Either
+    }
+    fn action(&self, _i: usize) -> EventAction {
+        EventAction::Record
+    }
+}
+
+/// The root finder converges superlinearly: once the secant has landed on the root, the next
+/// trial steps tol/2 across it and the bracket collapses. Six crossings of cos t over 20 s
+/// take 23 iterations (about 4 each, from steps of about 0.1 s to 1e-10 s); a root finder that
+/// falls back to bisection when the secant lands on a bracket end took 51.
+#[test]
+fn root_finder_needs_about_four_iterations_per_crossing() {
+    let sol = Dopri5::new(Options::new(1e-8, 1e-8))
+        .integrate(
+            &Harmonic,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            20.0,
+            &EveryZeroOfX,
+            |_| {},
+        )
+        .unwrap();
+    assert_eq!(sol.recorded.len(), 6);
+    for (k, hit) in sol.recorded.iter().enumerate() {
+        let exact = (k as f64 + 0.5) * PI;
+        // The crossing of the numerical solution: within the integration error of cos t.
+        assert!(
+            (hit.t - exact).abs() < 2e-8,
+            "crossing {k}: {} vs {exact}",
+            hit.t
+        );
+        assert!(hit.y[0].abs() < 1e-9, "crossing {k}: x = {}", hit.y[0]);
+    }
+    assert!(
+        sol.stats.root_iterations <= 6 * 4,
+        "{} iterations for 6 crossings",
+        sol.stats.root_iterations
+    );
+}
