@@ -3,7 +3,8 @@
 //! 1. The Arenstorf orbit (Hairer, Nørsett & Wanner, *Solving ODEs I*, section II.0) over one
 //!    period, rtol = atol = 1e-7 and 1e-10, Dormand–Prince 5(4) and 8(5,3) of every crate, the
 //!    same right-hand side (the same arithmetic, written once in `arenstorf_rhs`), each crate's
-//!    lightest output mode, each crate's own initial step strategy.
+//!    lightest output mode, each crate's own initial step strategy. Beside them, the floor of
+//!    each edl run: a bare chain of as many dependent RHS evaluations (`rhs_chain`).
 //! 2. A 4-state ballistic entry (planar point mass, Earth-centred Cartesian coordinates,
 //!    point-mass gravity, exponential atmosphere, drag) from 120 km at 7.5 km/s, stopped at 10 km
 //!    altitude by an event located on the dense output: the cost of event location.
@@ -278,32 +279,36 @@ pub(crate) fn runners() -> Vec<(&'static str, Runner)> {
     ]
 }
 
-/// The steps that edl's adaptive run attempts at `tol` (accepted + rejected).
-pub(crate) fn attempted_steps(dop853: bool, tol: f64) -> u64 {
-    let (_, accepted, rejected, _) = if dop853 {
-        edl_run(Dop853::new(Options::new(tol, tol)))
+/// The RHS evaluations of edl's adaptive run at `tol`.
+pub(crate) fn rhs_evaluations(dop853: bool, tol: f64) -> u64 {
+    if dop853 {
+        edl_run(Dop853::new(Options::new(tol, tol))).0
     } else {
-        edl_run(Dopri5::new(Options::new(tol, tol)))
-    };
-    accepted + rejected
+        edl_run(Dopri5::new(Options::new(tol, tol))).0
+    }
 }
 
-/// The floor of an adaptive run: the same method and number of steps as edl's adaptive run at
-/// `tol`, every step of the size `h = T / steps` fixed in advance (`h_initial = h_max = h` and a
-/// tolerance that every step passes). The error estimate and the step-size controller still
-/// run, but the next step no longer waits for them: the new step size is then bounded by
-/// `h_max` through a predicted branch, whose value does not depend on the error. What remains is
-/// the chain of dependent right-hand sides (12 per step for DOP853, 6 for DOPRI5), which no
-/// controller can shorten; the difference to the adaptive run is the latency of the error norm
-/// and the controller between the last stage of a step and the first of the next.
-pub(crate) fn edl_fixed_steps(dop853: bool, steps: u64) -> Work {
-    let h = T_END / steps as f64;
-    let options = Options::new(1.0, 1.0).with_h_initial(h).with_h_max(h);
-    if dop853 {
-        edl_run(Dop853::new(options))
-    } else {
-        edl_run(Dopri5::new(options))
+/// The floor of any explicit Runge–Kutta run that evaluates the right-hand side `n` times:
+/// `n` evaluations of the same RHS in a chain, each one's input formed from the previous one's
+/// output by one multiply-add, as in a Runge–Kutta stage (`y_i = s_i + k_{i−1} · h a_{i,i−1}`).
+/// The stages of a Runge–Kutta step form such a chain (every stage needs the previous one),
+/// and the first stage of a step waits for the error norm and the step-size controller of the
+/// previous one, which this chain leaves out. The difference between an integrator's time and
+/// this floor is what its stage sums, error estimate and controller add to the chain.
+pub(crate) fn rhs_chain(n: u64) -> [f64; 4] {
+    let base = Y0;
+    let c = 1e-6;
+    let mut k = [0.0; 4];
+    for _ in 0..n {
+        let y = [
+            base[0] + k[0] * c,
+            base[1] + k[1] * c,
+            base[2] + k[2] * c,
+            base[3] + k[3] * c,
+        ];
+        k = arenstorf_rhs(&y);
     }
+    k
 }
 
 fn report_work() {
@@ -316,17 +321,6 @@ fn report_work() {
         for (name, run) in runners() {
             let (nf, na, nr, e) = run(tol);
             println!("{name:<32} {tol:>7.0e} {nf:>8} {na:>7} {nr:>7} {e:>10.2e}");
-        }
-    }
-    println!("\nfloor: the same number of steps, sizes fixed in advance (see edl_fixed_steps)");
-    for tol in [1e-7, 1e-10] {
-        for (dop853, name) in [(false, "edl Dopri5"), (true, "edl Dop853")] {
-            let steps = attempted_steps(dop853, tol);
-            let (nf, na, nr, _) = edl_fixed_steps(dop853, steps);
-            println!(
-                "{name} fixed steps of the {tol:.0e} run{:<7} {nf:>8} {na:>7} {nr:>7}",
-                ""
-            );
         }
     }
     let (t_hit, y_hit, stats) = entry_edl::<true>(true);
@@ -350,13 +344,11 @@ fn arenstorf(c: &mut Criterion) {
             g.bench_function(name, |b| b.iter(|| run(black_box(tol))));
         }
         for (dop853, name) in [
-            (false, "floor: edl Dopri5, same steps, sizes fixed"),
-            (true, "floor: edl Dop853, same steps, sizes fixed"),
+            (false, "floor: RHS chain, as many as edl Dopri5"),
+            (true, "floor: RHS chain, as many as edl Dop853"),
         ] {
-            let steps = attempted_steps(dop853, tol);
-            g.bench_function(name, |b| {
-                b.iter(|| edl_fixed_steps(black_box(dop853), black_box(steps)))
-            });
+            let n = rhs_evaluations(dop853, tol);
+            g.bench_function(name, |b| b.iter(|| rhs_chain(black_box(n))));
         }
         g.finish();
     }

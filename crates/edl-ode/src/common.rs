@@ -144,7 +144,8 @@ pub(crate) fn initial_step<const N: usize, S: OdeSystem<N>>(
 
 /// The checks at the top of every step of the explicit Runge–Kutta methods (Hairer): at most
 /// `max_steps` steps, and a step `h` neither below `h_min` nor lost in the rounding of `t`
-/// (`0.1·|h| ≤ UROUND·|t|`).
+/// (`0.1·|h| ≤ UROUND·|t|`). The three tests are combined into one branch (never taken in a
+/// healthy run); which one failed is sorted out by [`step_error`].
 #[inline(always)]
 pub(crate) fn check_step<const N: usize>(
     opt: &Options<N>,
@@ -152,17 +153,27 @@ pub(crate) fn check_step<const N: usize>(
     t: f64,
     h: f64,
 ) -> Result<(), OdeError> {
+    let failed =
+        (nstep >= opt.max_steps) | (0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min);
+    if failed {
+        return Err(step_error(opt, nstep, t, h));
+    }
+    Ok(())
+}
+
+/// The error of a failed [`check_step`]: too many steps first, then the step size.
+#[cold]
+#[inline(never)]
+fn step_error<const N: usize>(opt: &Options<N>, nstep: usize, t: f64, h: f64) -> OdeError {
     if nstep >= opt.max_steps {
-        return Err(OdeError::TooManySteps {
+        OdeError::TooManySteps {
             t,
             h,
             max_steps: opt.max_steps,
-        });
+        }
+    } else {
+        OdeError::StepSizeUnderflow { t, h }
     }
-    if 0.1 * h.abs() <= t.abs() * UROUND || h.abs() < opt.h_min {
-        return Err(OdeError::StepSizeUnderflow { t, h });
-    }
-    Ok(())
 }
 
 /// The outcome of [`EventTracker::after_step`] for the step `[t, t + h]`: a non-finite event
