@@ -11,9 +11,15 @@
 //!   `err3 = Σ ((Σ b_j k_j − bhh1 k1 − bhh2 k9 − bhh3 k12)/sk)²`, combined as
 //!   `err = |h| · err5 / sqrt(N (err5 + 0.01 err3))`, `sk = atol + rtol · max(|y0|, |y1|)`;
 //! - step control as in DOPRI5 with `err^(1/8)`, β = 0, fac1 = 0.333, fac2 = 6, safe = 0.9
-//!   (`err^(−1/8)` is evaluated as `q^(−1/16)`, `q = err²` without its square root, by a
-//!   table-driven power, `power`, to a few ulp, and multiplied instead of divided: shorter
-//!   latency per step, see `common`);
+//!   (`err^(−1/8)` is evaluated as `|h · err5|^(−1/8) · (N · deno)^(1/16)`, `deno = err5 +
+//!   0.01 err3`, by two table-driven powers, `power`, to a few ulp, side by side, and
+//!   multiplied instead of divided; `h · safe` is folded into the first power's scale and the
+//!   clamp is a predicted branch: shorter latency per step, see `common`);
+//! - deliberate differences in the order of operations, all for the latency of a step: the
+//!   8th-order sum is formed without the last stage and `y1 = (y + h Σ_{j<12} b_j k_j) +
+//!   k12 · (b12 h)`, the 3rd-order estimate adds `(b12 − bhh3) k12` last, and the squares of
+//!   both estimates are summed pairwise. They change the solution and the error norm by a few
+//!   ulp; the counts of Hairer's runs are reproduced (tests/dop853.rs, Stats snapshots);
 //! - initial step by HINIT with `iord = 8`;
 //! - continuous extension CONTD8 of order 7 from three more stages (c = 0.1, 0.2, 7/9). They
 //!   are computed **lazily**: only for steps whose dense output is used (the observer calls

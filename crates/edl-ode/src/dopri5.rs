@@ -22,7 +22,9 @@
 //! counts and the solution of Hairer's Arenstorf runs are reproduced, tests/dopri5.rs):
 //! the factor `facold^β / err^expo1` by which `h` is multiplied is evaluated as
 //! `facold^β · N^(expo1/2) · S^(−expo1/2)` from the error sum `S = N err²` by a table-driven
-//! power (`power`, a few ulp) instead of two `powf` and two divisions; the error weights
+//! power (`power`, a few ulp) instead of two `powf` and two divisions, with `h` and the
+//! constant factor folded into the power's scale and the clamp to `[fac1, fac2]` taken as a
+//! predicted branch (`common::clamped_step`); the error weights
 //! `h / sk_i` are formed while the last stage is evaluated; the stage sums add the newest
 //! derivative last, and the first stage forms `k1 · a21` before `h` is known.
 //!
@@ -168,10 +170,11 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
         // c_accept = safe · N^(expo1/2) · facold^β, and after a rejection
         //   h / min(1/fac1, err^expo1 / safe) = h · max(fac1, c_reject · S^(−expo1/2)),
         // c_reject = safe · N^(expo1/2). Between the error sum S and the next step there are
-        // then one table-driven power (`power`, about 40 cycles), one product, the clamp and
-        // the product with h: no square root, no division, no library call (Hairer: two powers
-        // and two divisions, about 150 cycles). facold^β = max(S/N, 1e-8)^(β/2) is needed only
-        // one step later and is computed off that path (by the same kind of table). Equal to
+        // then one table-driven power (`power`, about 30 cycles, with c_accept · h as its
+        // scale) and the clamp, a predicted branch: no square root, no division, no library
+        // call (Hairer: two powers and two divisions, about 150 cycles). facold^β =
+        // max(S/N, 1e-8)^(β/2) is needed only one step later and is computed off that path (by
+        // the same kind of table). Equal to
         // Hairer's arithmetic to a few ulp; the counts and the solutions of Hairer's runs are
         // reproduced (tests/dopri5.rs, Stats snapshots).
         let expo1 = 0.2 - BETA * 0.75;

@@ -9,11 +9,19 @@
 //! - `Falling`: `g(t_a) > 0` and `g(t_b) ≤ 0`;
 //! - `Either`: one of the two.
 //!
-//! The crossing is then located on the step's continuous extension `y(t)` by the Illinois
-//! variant of regula falsi (Dowell & Jarratt 1971), safeguarded by bisection when the bracket
-//! shrinks by less than half in two consecutive iterations, and with trial points kept at least
-//! half the tolerance inside the bracket (so that a converged end is followed by a step across
-//! the root, as in Brent's method). The bracket always contains the sign
+//! The crossing is then located on the step's continuous extension `y(t)` by the
+//! Anderson–Björck variant of regula falsi (N. Anderson, Å. Björck, BIT 13 (1973) 253-264: when
+//! the same end of the bracket is replaced twice in a row, the function value kept at the other
+//! end is scaled by `1 − f_new/f_old`, or halved as in the Illinois method when that is not
+//! positive), safeguarded by bisection when the bracket
+//! shrinks by less than half in three consecutive iterations, and with trial points kept at
+//! least half the tolerance inside the bracket (so that a converged end is followed by a step
+//! across the root, as in Brent's method, rather than by bisection). Near a simple root the
+//! secant converges from one side while the far end stays put, so the bracket does not halve
+//! although the iteration converges superlinearly: the safeguard waits three iterations so as not
+//! to interrupt that (on the entry benchmark 5 iterations, against 10 for the Illinois method
+//! with a two-iteration safeguard; tests/events.rs counts them on smooth and convex event
+//! functions). The bracket always contains the sign
 //! change; iteration stops when it is narrower than the event tolerance (default 1e-10 s), and the
 //! reported time is the end of the bracket on the *far* side of the crossing. Therefore
 //! `g(t_hit, y_hit)` already has its post-crossing sign (or is zero), and an integration restarted
@@ -231,7 +239,7 @@ impl EventTracker {
         Ok(None)
     }
 
-    /// Illinois regula falsi on g(t, y(t)) over the step, `g0`, `g1` of opposite signs (or `g1 = 0`).
+    /// Anderson–Björck regula falsi on g(t, y(t)) over the step, `g0`, `g1` of opposite signs (or `g1 = 0`).
     fn locate<const N: usize, E: EventSet<N>>(
         &self,
         events: &E,
@@ -258,7 +266,7 @@ impl EventTracker {
             if width <= tol {
                 break;
             }
-            let mut t = if slow >= 2 {
+            let mut t = if slow >= 3 {
                 slow = 0;
                 0.5 * (a + b)
             } else {
@@ -280,19 +288,24 @@ impl EventTracker {
             if ft == 0.0 {
                 return t;
             }
+            // Anderson–Björck: when the same end is replaced twice in a row, the value at the
+            // retained end is scaled by m = 1 − f(t)/f(replaced end) (by ½ if m ≤ 0), so that
+            // the next secant moves towards it.
             if ft.signum() == pre_sign {
+                if last_kept == 1 {
+                    let m = 1.0 - ft / fa;
+                    fb *= if m > 0.0 { m } else { 0.5 };
+                }
                 a = t;
                 fa = ft;
-                if last_kept == 1 {
-                    fb *= 0.5;
-                }
                 last_kept = 1;
             } else {
+                if last_kept == -1 {
+                    let m = 1.0 - ft / fb;
+                    fa *= if m > 0.0 { m } else { 0.5 };
+                }
                 b = t;
                 fb = ft;
-                if last_kept == -1 {
-                    fa *= 0.5;
-                }
                 last_kept = -1;
             }
             if (b - a).abs() > 0.5 * width {

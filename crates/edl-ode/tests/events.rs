@@ -317,3 +317,49 @@ fn root_finder_needs_about_four_iterations_per_crossing() {
         sol.stats.root_iterations
     );
 }
+
+/// y = t (y' = 1), and an event on a convex function of it: g = exp(k y) − exp(0.7 k).
+struct Convex {
+    k: f64,
+}
+impl OdeSystem<2> for Convex {
+    fn rhs(&self, _t: f64, _y: &SVector<f64, 2>) -> SVector<f64, 2> {
+        Vector2::new(1.0, 0.0)
+    }
+}
+impl EventSet<2> for Convex {
+    fn len(&self) -> usize {
+        1
+    }
+    fn value(&self, _i: usize, _t: f64, y: &SVector<f64, 2>) -> f64 {
+        (self.k * y[0]).exp() - (0.7 * self.k).exp()
+    }
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Rising
+    }
+    fn action(&self, _i: usize) -> EventAction {
+        EventAction::Stop
+    }
+}
+
+/// On a convex event function regula falsi converges from one side while the other end of the
+/// bracket stays put. Over k = 0.5 ... 6 (one RK4 step of 1 s holding the root at 0.7 s) the
+/// Anderson–Björck iteration with its three-iteration bisection safeguard takes 46 iterations
+/// in all; the Illinois method took 62 with a two-iteration safeguard and 56 with three.
+#[test]
+fn root_finder_on_convex_event_functions() {
+    let mut total = 0;
+    for k in [0.5, 1.0, 2.0, 3.0, 4.0, 6.0] {
+        let system = Convex { k };
+        let sol = Rk4::new(1.0)
+            .integrate(&system, 0.0, Vector2::new(0.0, 0.0), 5.0, &system, |_| {})
+            .unwrap();
+        let StopReason::Event(hit) = sol.stop else {
+            panic!("k = {k}: no event")
+        };
+        assert!((hit.t - 0.7).abs() < 1e-10, "k = {k}: {}", hit.t);
+        assert!(hit.t >= 0.7 - 1e-15, "k = {k}: {} before the root", hit.t);
+        total += sol.stats.root_iterations;
+    }
+    assert!(total <= 48, "{total} iterations");
+}
