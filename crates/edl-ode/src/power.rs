@@ -4,7 +4,9 @@
 //! Hairer's controllers compute `err^expo` once per step, between the error norm of the last
 //! stage and the first stage of the next step: on the critical path of the integration (see
 //! `common`). `f64::powf`, or `exp(expo · ln err)`, costs about 100 cycles of latency there
-//! (two library calls); this evaluation takes about 30 and is accurate to about 2 ulp:
+//! (two library calls); this evaluation takes about 30 (by the latencies of its instructions)
+//! and is within 2.5 ulp of `powf` (1.5 to
+//! 2.4 ulp at worst for the exponents in use, measured by the test below):
 //!
 //! ```text
 //! x = 2^e · m,  m ∈ [1, 2),  m = c_j (1 + r),  c_j = 1 + (j + ½)/512,  |r| ≤ 1/1025,
@@ -133,7 +135,7 @@ mod tests {
                 worst = worst.max(err);
                 x *= 1.000_733_1;
             }
-            assert!(worst < 4.0, "k = {k}: {worst} ulp");
+            assert!(worst < 3.0, "k = {k}: {worst} ulp");
         }
     }
 
