@@ -5,8 +5,8 @@
 //! stage and the first stage of the next step: on the critical path of the integration (see
 //! `common`). `f64::powf`, or `exp(expo · ln err)`, costs about 100 cycles of latency there
 //! (two library calls); this evaluation takes about 30 (by the latencies of its instructions)
-//! and is within 2.5 ulp of `powf` (1.5 to
-//! 2.4 ulp at worst for the exponents in use, measured by the test below):
+//! and is within 2.5 ulp of `powf` (1.5 to 2.4 ulp at worst for the exponents in use, measured
+//! by the test below):
 //!
 //! ```text
 //! x = 2^e · m,  m ∈ [1, 2),  m = c_j (1 + r),  c_j = 1 + (j + ½)/512,  |r| ≤ 1/1025,
