@@ -298,11 +298,12 @@ pub(crate) fn bounded_by_h_max(dir: f64, h_max: f64) -> f64 {
 
 /// The new step size `h · clamp(f, lo, hi)` (`0 < lo < hi`) from `hf = h · f`, the factor
 /// formed with `h` already in its scale (one multiplication less between the error norm and the
-/// next step). The factor is almost always inside its bounds: the test is a branch, predicted
-/// "inside", so that the step size does not wait for two selects (about 8 cycles) in every
-/// step; the clamping itself is a cold call, which also keeps the compiler from turning the
-/// test back into selects. Equal to `h · clamp_by_compare(hf / h, lo, hi)` for every `hf`
-/// (a NaN gives `h · lo`), for either sign of `h`.
+/// next step): `hf` itself when it lies strictly between `h · lo` and `h · hi`, else
+/// `h · clamp_by_compare(hf / h, lo, hi)`, that is `h · lo` or `h · hi` (a NaN gives `h · lo`),
+/// for either sign of `h`. The factor is almost always inside its bounds: the test is a branch,
+/// predicted "inside", so that the step size does not wait for two selects (about 8 cycles) in
+/// every step; the clamping itself is a cold call, which also keeps the compiler from turning
+/// the test back into selects.
 #[inline(always)]
 pub(crate) fn clamped_step(h: f64, hf: f64, lo: f64, hi: f64) -> f64 {
     if (hf - h * lo) * (hf - h * hi) < 0.0 {
@@ -346,4 +347,27 @@ pub(crate) fn sum_of_squares<const N: usize>(v: &SVector<f64, N>) -> f64 {
 #[inline(always)]
 pub(crate) fn max_by_compare(a: f64, b: f64) -> f64 {
     if a > b { a } else { b }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clamped_step_inside_outside_nan_and_backward() {
+        for h in [0.5, -0.5] {
+            assert_eq!(clamped_step(h, h * 2.0, 0.2, 10.0), h * 2.0);
+            assert_eq!(clamped_step(h, h * 0.1, 0.2, 10.0), h * 0.2);
+            assert_eq!(clamped_step(h, h * 50.0, 0.2, 10.0), h * 10.0);
+            assert_eq!(clamped_step(h, f64::NAN, 0.2, 10.0), h * 0.2);
+            assert_eq!(clamped_step(h, f64::INFINITY * h, 0.2, 10.0), h * 10.0);
+        }
+    }
+
+    #[test]
+    fn sum_of_squares_matches_the_plain_sum() {
+        let v = SVector::<f64, 5>::new(1.0, -2.0, 3.0, 0.5, -0.25);
+        assert_eq!(sum_of_squares(&v), 14.3125);
+        assert_eq!(sum_of_squares(&SVector::<f64, 3>::zeros()), 0.0);
+    }
 }
