@@ -13,20 +13,19 @@
 //! Anderson–Björck variant of regula falsi (N. Anderson, Å. Björck, BIT 13 (1973) 253-264: when
 //! the same end of the bracket is replaced twice in a row, the function value kept at the other
 //! end is scaled by `1 − f_new/f_old`, or halved as in the Illinois method when that is not
-//! positive), safeguarded by bisection when the bracket
-//! shrinks by less than half in three consecutive iterations, and with trial points kept at
-//! least half the tolerance inside the bracket (so that a converged end is followed by a step
-//! across the root, as in Brent's method, rather than by bisection). Near a simple root the
-//! secant converges from one side while the far end stays put, so the bracket does not halve
-//! although the iteration converges superlinearly: the safeguard waits three iterations so as not
-//! to interrupt that (on the entry benchmark 5 iterations, against 10 for the Illinois method
-//! with a two-iteration safeguard; tests/events.rs counts them on smooth and convex event
-//! functions). The bracket always contains the sign
-//! change; iteration stops when it is narrower than the event tolerance (default 1e-10 s), and the
-//! reported time is the end of the bracket on the *far* side of the crossing. Therefore
-//! `g(t_hit, y_hit)` already has its post-crossing sign (or is zero), and an integration restarted
-//! from `(t_hit, y_hit)` does not fire the same event again. An event function that is exactly
-//! zero at the start of an integration does not fire in the first step.
+//! positive), safeguarded by bisection when the bracket shrinks by less than half in three
+//! consecutive iterations, and with trial points kept at least half the tolerance inside the
+//! bracket (so that a converged end is followed by a step across the root, as in Brent's method,
+//! rather than by bisection). Near a simple root the secant converges from one side while the
+//! far end stays put, so the bracket does not halve although the iteration converges
+//! superlinearly: the safeguard waits three iterations so as not to interrupt that (on the entry
+//! benchmark 5 iterations, against 10 for the Illinois method with a two-iteration safeguard;
+//! tests/events.rs counts them on smooth and convex event functions). The bracket always
+//! contains the sign change; iteration stops when it is narrower than the event tolerance
+//! (default 1e-10 s), and the reported time is the end of the bracket on the *far* side of the
+//! crossing. Therefore `g(t_hit, y_hit)` already has its post-crossing sign (or is zero), and an
+//! integration restarted from `(t_hit, y_hit)` does not fire the same event again. An event
+//! function that is exactly zero at the start of an integration does not fire in the first step.
 //!
 //! Several events may fire in one step: they are processed in the order of their times (ties in
 //! index order). Every `Record` event before the first `Stop` event is appended to
@@ -239,7 +238,8 @@ impl EventTracker {
         Ok(None)
     }
 
-    /// Anderson–Björck regula falsi on g(t, y(t)) over the step, `g0`, `g1` of opposite signs (or `g1 = 0`).
+    /// Anderson–Björck regula falsi on g(t, y(t)) over the step, `g0`, `g1` of opposite signs
+    /// (or `g1 = 0`).
     fn locate<const N: usize, E: EventSet<N>>(
         &self,
         events: &E,
@@ -278,8 +278,10 @@ impl EventTracker {
             // Stay at least tol/2 inside both ends (width > tol here): when the secant has
             // converged onto one end (or rounding puts it on or past an end), this steps across
             // the root and collapses the bracket (Brent's minimal step) instead of bisecting.
+            // (max/min rather than `clamp`, which panics if rounding makes the two bounds cross
+            // when the width is within an ulp of tol; then t = hi − tol/2, still inside.)
             let (lo, hi) = if a < b { (a, b) } else { (b, a) };
-            t = t.clamp(lo + 0.5 * tol, hi - 0.5 * tol);
+            t = t.max(lo + 0.5 * tol).min(hi - 0.5 * tol);
             if t == a || t == b {
                 break;
             }
