@@ -26,34 +26,35 @@ fn main() {
     let reps = 50;
     println!("Arenstorf, best of {rounds} interleaved rounds of {reps} runs (µs per run)");
     for tol in [1e-7, 1e-10] {
-        let runners = integrators::runners();
-        let floors = [false, true].map(|dop853| integrators::rhs_evaluations(dop853, tol));
-        let mut best = vec![f64::INFINITY; runners.len() + floors.len()];
-        for _ in 0..rounds {
-            for (i, (_, run)) in runners.iter().enumerate() {
-                let start = Instant::now();
-                for _ in 0..reps {
+        // Every configuration as one job: the competitors' runs, then edl's two floors.
+        let mut jobs: Vec<(String, Box<dyn Fn()>)> = integrators::runners()
+            .into_iter()
+            .map(|(name, run)| {
+                let job: Box<dyn Fn()> = Box::new(move || {
                     black_box(run(black_box(tol)));
-                }
-                best[i] = best[i].min(start.elapsed().as_secs_f64() * 1e6 / reps as f64);
-            }
-            for (j, n) in floors.iter().enumerate() {
+                });
+                (name.to_string(), job)
+            })
+            .collect();
+        for (dop853, label) in [(false, "Dopri5"), (true, "Dop853")] {
+            let n = integrators::rhs_evaluations(dop853, tol);
+            let job: Box<dyn Fn()> = Box::new(move || {
+                black_box(integrators::rhs_chain(black_box(n)));
+            });
+            jobs.push((format!("floor: RHS chain, as many as edl {label}"), job));
+        }
+        let mut best = vec![f64::INFINITY; jobs.len()];
+        for _ in 0..rounds {
+            for ((_, job), best) in jobs.iter().zip(best.iter_mut()) {
                 let start = Instant::now();
                 for _ in 0..reps {
-                    black_box(integrators::rhs_chain(black_box(*n)));
+                    job();
                 }
-                let i = runners.len() + j;
-                best[i] = best[i].min(start.elapsed().as_secs_f64() * 1e6 / reps as f64);
+                *best = best.min(start.elapsed().as_secs_f64() * 1e6 / reps as f64);
             }
         }
-        for ((name, _), b) in runners.iter().zip(&best) {
+        for ((name, _), b) in jobs.iter().zip(&best) {
             println!("{tol:>7.0e} {name:<40} {b:>8.1}");
-        }
-        for (label, b) in ["Dopri5", "Dop853"].iter().zip(&best[runners.len()..]) {
-            println!(
-                "{tol:>7.0e} {:<40} {b:>8.1}",
-                format!("floor: RHS chain, as many as edl {label}")
-            );
         }
     }
 }
