@@ -16,6 +16,10 @@
 //! - [`heating`]: Sutton–Graves stagnation-point heat flux.
 //! - [`source_location`]: file/line/column of a field path in a RON case file, for the
 //!   simulators' error messages.
+//! - [`limits`]: allowed ranges of case-file numbers ([`limits::Bounds`]) and the 6-digit
+//!   number format of messages.
+//! - [`budget`]: the step and wall-clock budget of one run.
+//! - [`warning`]: legal but suspicious cases, reported beside the results.
 //! - [`error`]: the crate's error type [`CoreError`].
 //!
 //! # Example
@@ -40,13 +44,16 @@
 #![warn(missing_docs)]
 
 pub mod aero;
+pub mod budget;
 pub mod constants;
 pub mod error;
 pub mod geodesy;
 pub mod gravity;
 pub mod heating;
+pub mod limits;
 pub mod rotation;
 pub mod source_location;
 pub mod table;
+pub mod warning;
 
 pub use error::CoreError;

@@ -54,6 +54,10 @@ pub struct ParSimCase {
     /// Integrator and output settings (defaults: the paper's).
     #[serde(default)]
     pub integration: Integration,
+    /// Step and wall-clock budget of the run (default 2 000 000 steps, 120 s; see
+    /// [`edl_core::budget`]).
+    #[serde(default)]
+    pub budget: edl_core::budget::RunBudget,
 }
 
 /// Planet model.

@@ -231,6 +231,8 @@ pub struct Summary {
     pub stats: RunStats,
     /// Runs with the mass at (1 ± mass_margin) (empty without a margin).
     pub mass_variants: Vec<MassVariant>,
+    /// Legal but suspicious features of the case and of the run (see [`edl_core::warning`]).
+    pub warnings: Vec<edl_core::warning::Warning>,
 }
 
 /// One trajectory row (SI): the derived quantities, the range and the phase index.

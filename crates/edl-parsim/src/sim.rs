@@ -917,6 +917,7 @@ pub(crate) fn run_once(
         envelope_pass: all_pass,
         stats,
         mass_variants: Vec::new(),
+        warnings: Vec::new(),
     };
     Ok(RunData {
         rows: rec.rows,

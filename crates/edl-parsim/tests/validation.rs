@@ -277,6 +277,7 @@ fn flat_case(rho: f64, mass: f64, cd: f64, diameter: f64, h0: f64) -> ParSimCase
         ground_altitude_m: 0.0,
         mass_margin: None,
         integration: Integration::default(),
+        budget: Default::default(),
     }
 }
 

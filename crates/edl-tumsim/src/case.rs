@@ -72,6 +72,10 @@ pub struct TumSimCase {
     /// Output sampling and summary requests.
     #[serde(default)]
     pub output: Output,
+    /// Step and wall-clock budget of the run (default 2 000 000 steps, 120 s; see
+    /// [`edl_core::budget`]).
+    #[serde(default)]
+    pub budget: edl_core::budget::RunBudget,
 }
 
 fn default_gravity() -> GravityModel {

@@ -317,6 +317,8 @@ pub struct Summary {
     pub end: StateReport,
     /// Integrator statistics.
     pub integrator_stats: Stats,
+    /// Legal but suspicious features of the case and of the run (see [`edl_core::warning`]).
+    pub warnings: Vec<edl_core::warning::Warning>,
 }
 
 /// Everything a run produced.
@@ -528,6 +530,7 @@ pub(crate) fn summarize(
         initial: StateReport::from_sample(&first.unwrap_or(empty)),
         end: StateReport::from_sample(&last.unwrap_or(empty)),
         integrator_stats: stats,
+        warnings: Vec::new(),
     }
 }
 
