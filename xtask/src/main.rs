@@ -130,7 +130,7 @@ fn run(args: &[String]) -> Result<ExitCode> {
             ("EDL_US76_DIR".to_string(), us76_dir.is_some()),
             ("EDL_NESC_DIR".to_string(), nesc_dir.is_some()),
         ];
-        let md = report::markdown(&sections, &data_sets);
+        let md = report::markdown(&sections, &data_sets, util::ci());
         let dir = root.join("validation/report");
         if args.check {
             let stale = stale_files(&dir, &md, &plots)?;

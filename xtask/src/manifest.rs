@@ -17,7 +17,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use serde::Deserialize;
 use serde_json::Value;
 
-use crate::model::{CaseResult, Check, Plot, Section, Tolerance, num};
+use crate::model::{CaseResult, Category, Check, Plot, Section, Tolerance, num};
 use crate::plot::{Panel, Series, render, thin};
 use crate::reference::{Kind, References};
 use crate::util::{interp, json_f64, json_get, json_set};
@@ -231,6 +231,31 @@ pub struct CheckSpec {
     /// Checks of one group share one row of the headline table.
     #[serde(default)]
     pub group: Option<String>,
+    /// `Reference` (the default) or `Consistency`. A row whose value is a case input, whose
+    /// reference is a second run of the case (`Variant`) or a paper input must say
+    /// `Consistency` ([`CheckSpec::required_category`]): it compares edl with itself or with
+    /// its own inputs, not with an independent reference.
+    #[serde(default)]
+    pub kind: Category,
+    /// Why a `NotGated` row is not gated (overrides the case's `ungated_reason`).
+    #[serde(default)]
+    pub reason: Option<String>,
+}
+
+impl CheckSpec {
+    /// The category this row must declare, if its construction fixes one: `Consistency` for
+    /// a case input, a second run of the case, or a paper input.
+    pub fn required_category(&self, refs: &References) -> Option<Category> {
+        let input = matches!(self.value, ValueSource::Input(_));
+        let variant = matches!(self.against, Against::Variant { .. });
+        let paper_input = match &self.against {
+            Against::Figure(id) | Against::PaperParSim(id) | Against::PaperTumSim(id) => {
+                refs.get(id).is_ok_and(|f| f.kind == Kind::PaperInput)
+            }
+            _ => false,
+        };
+        (input || variant || paper_input).then_some(Category::Consistency)
+    }
 }
 
 fn one() -> f64 {
@@ -297,6 +322,10 @@ pub struct CaseSpec {
     /// Extra paragraphs (markdown), e.g. why a quantity is not gated.
     #[serde(default)]
     pub notes: Vec<String>,
+    /// The short reason, listed in the headline, why this case's `NotGated` rows are not gated
+    /// (a row's own `reason` takes precedence). Every `NotGated` reference row needs one.
+    #[serde(default)]
+    pub ungated_reason: Option<String>,
     /// The compared quantities.
     pub checks: Vec<CheckSpec>,
     /// Conditions: (condition, gated).
@@ -603,12 +632,37 @@ fn closed_at(c: &ClosedForm, run: &Run, t: f64) -> Result<f64> {
 /// A second run of a case: its extra overrides and the run (or why it failed).
 type Variant = (Vec<(String, String)>, Result<Run, String>);
 
+/// Why a manifest row is malformed for the report: a category that contradicts how the row
+/// is built, or a `NotGated` reference row without a reason.
+pub fn row_problem(spec: &CheckSpec, case_reason: Option<&str>, refs: &References) -> Option<String> {
+    if let Some(required) = spec.required_category(refs) {
+        if spec.kind != required {
+            return Some(format!(
+                "declared `{:?}` but compares a case input, a second run or a paper input: it \
+                 must say `kind: {required:?}`",
+                spec.kind
+            ));
+        }
+    }
+    let no_reason = spec.reason.is_none() && case_reason.is_none();
+    if matches!(spec.gate, Gate::NotGated) && spec.kind == Category::Reference && no_reason {
+        return Some(
+            "a `NotGated` reference row needs a `reason` (or the case an `ungated_reason`)".into(),
+        );
+    }
+    None
+}
+
 fn check_from_spec(
     spec: &CheckSpec,
+    case_reason: Option<&str>,
     run: Option<&Run>,
     refs: &References,
     variants: &[Variant],
 ) -> Result<Check> {
+    if let Some(problem) = row_problem(spec, case_reason, refs) {
+        bail!("manifest row: {problem}");
+    }
     let variant = |o: &[(String, String)]| -> Result<&Run, String> {
         match variants.iter().find(|(k, _)| k.as_slice() == o) {
             Some((_, Ok(r))) => Ok(r),
@@ -733,6 +787,14 @@ fn check_from_spec(
         };
     }
     check.group.clone_from(&spec.group);
+    check.category = spec.kind;
+    if matches!(spec.gate, Gate::NotGated) {
+        check.reason = spec
+            .reason
+            .clone()
+            .or_else(|| case_reason.map(str::to_string))
+            .unwrap_or_default();
+    }
     if let Some(e) = err {
         check.note = e;
     } else if let Some(n) = &spec.note {
@@ -831,7 +893,13 @@ pub fn run_case(manifest: &Manifest, index: usize, root: &Path, refs: &Reference
         })
         .collect();
     for c in &spec.checks {
-        match check_from_spec(c, run.as_ref(), refs, &variants) {
+        match check_from_spec(
+            c,
+            spec.ungated_reason.as_deref(),
+            run.as_ref(),
+            refs,
+            &variants,
+        ) {
             Ok(check) => section.checks.push(check),
             Err(e) => section
                 .checks
@@ -846,9 +914,11 @@ pub fn run_case(manifest: &Manifest, index: usize, root: &Path, refs: &Reference
         let name = match cond {
             Condition::EnvelopesPass => "every envelope check passes",
         };
-        section
-            .checks
-            .push(Check::condition(name, holds, &detail, *gated));
+        // A condition checks the run against the case's own limits (its envelope), not
+        // against an independent reference.
+        let mut check = Check::condition(name, holds, &detail, *gated);
+        check.category = Category::Consistency;
+        section.checks.push(check);
     }
     let mut plots = Vec::new();
     if let Some(r) = &run {
@@ -1152,6 +1222,62 @@ mod file_tests {
                     assert!(refs.get(id).is_ok(), "{}: unknown figure {id}", case.id);
                 }
             }
+        }
+    }
+
+    /// Every row declares the category its construction requires (case inputs, second runs
+    /// and paper inputs are consistency checks), every `NotGated` reference row has a reason,
+    /// and the headline's reference rows exclude the 58 Table 5 input rows and the 9
+    /// default-vs-tight rows.
+    #[test]
+    fn manifest_rows_are_categorised() {
+        let root = workspace_root();
+        let refs = References::load(&root.join("validation/reference")).unwrap_or_default();
+        let manifest = Manifest::load(&root.join("validation/cases/manifest.ron"))
+            .unwrap_or(Manifest { cases: vec![] });
+        let mut table5 = 0;
+        let mut variants = 0;
+        for case in &manifest.cases {
+            for check in &case.checks {
+                let problem = row_problem(check, case.ungated_reason.as_deref(), &refs);
+                assert!(problem.is_none(), "{}: {problem:?}", case.id);
+                if check.group.as_deref() == Some("Table 5 inputs") {
+                    assert_eq!(check.kind, Category::Consistency);
+                    table5 += 1;
+                }
+                if matches!(check.against, Against::Variant { .. }) {
+                    assert_eq!(check.kind, Category::Consistency);
+                    variants += 1;
+                }
+            }
+        }
+        assert_eq!((table5, variants), (58, 9));
+        // The α = 90 case no longer repeats the α = 0 landing-speed row.
+        let a90 = manifest.cases.iter().find(|c| c.id == "stratos3_alpha90");
+        assert!(a90.is_some_and(|c| c.checks.iter().all(|k| !matches!(
+            &k.against,
+            Against::Figure(id) if id == "stratos3_a90.landing_speed"
+        ))));
+    }
+
+    /// A row comparing a case input that calls itself a reference is refused, and so is an
+    /// ungated reference row without a reason.
+    #[test]
+    fn miscategorised_rows_are_refused() {
+        let refs = References::default();
+        let row = |text: &str| ron::from_str::<CheckSpec>(text);
+        let input = row("(value: Input(\"body.mass_kg\"), against: Computed(label: \"x\", \
+                         quantity: \"m\", unit: \"kg\", value: Const(16.0)), gate: Rel(1e-12))");
+        assert!(input.is_ok(), "{input:?}");
+        if let Ok(r) = &input {
+            assert!(row_problem(r, None, &refs).is_some());
+        }
+        let ungated = row("(value: Summary(\"landing.time_s\"), against: Computed(label: \"x\", \
+                           quantity: \"t\", unit: \"s\", value: Const(1.0)), gate: NotGated)");
+        assert!(ungated.is_ok(), "{ungated:?}");
+        if let Ok(r) = &ungated {
+            assert!(row_problem(r, None, &refs).is_some());
+            assert!(row_problem(r, Some("why"), &refs).is_none());
         }
     }
 

@@ -2,6 +2,8 @@
 
 use std::fmt::Write as _;
 
+use serde::Deserialize;
+
 /// Outcome of one compared quantity.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Status {
@@ -23,6 +25,29 @@ impl Status {
             Status::Fail => "FAIL",
             Status::Skipped(_) => "SKIPPED",
             Status::NotGated => "compared, not gated",
+        }
+    }
+}
+
+/// What a row compares edl with; only `Reference` rows count in the report's headline.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+pub enum Category {
+    /// An independent reference: published data (flight, another tool, the paper's own
+    /// predictions), the standard, NASA's check-cases, or a closed-form solution.
+    #[default]
+    Reference,
+    /// edl against itself or against its own inputs: a case input against the paper's stated
+    /// input, default against tight integration tolerances, the case's own envelope, a
+    /// regression pin. Still gated (a FAIL fails `validate`) but counted apart.
+    Consistency,
+}
+
+impl Category {
+    /// Short label used in the tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Category::Reference => "reference",
+            Category::Consistency => "consistency",
         }
     }
 }
@@ -65,11 +90,33 @@ pub struct Check {
     pub note: String,
     /// Checks of one group share one row of the headline table.
     pub group: Option<String>,
+    /// Reference or consistency.
+    pub category: Category,
+    /// The signed relative difference (edl − reference)/|reference| when one was computed
+    /// (ranks the largest ungated differences of the headline).
+    pub relative_error: Option<f64>,
+    /// Why a "compared, not gated" row is not gated (shown in the headline's list).
+    pub reason: String,
 }
 
 impl Check {
-    /// A check whose data set is missing.
-    pub fn skipped(quantity: &str, tolerance: &Tolerance, unit: &str, reason: &str) -> Check {
+    /// A check whose data set is missing: SKIPPED, or FAIL when `ci` is true (under CI a
+    /// reference comparison must never pass silently without its data).
+    pub fn skipped(
+        quantity: &str,
+        tolerance: &Tolerance,
+        unit: &str,
+        reason: &str,
+        ci: bool,
+    ) -> Check {
+        let (status, note) = if ci {
+            (
+                Status::Fail,
+                format!("data set missing and `CI` is set: {reason}"),
+            )
+        } else {
+            (Status::Skipped(reason.to_string()), String::new())
+        };
         Check {
             quantity: quantity.to_string(),
             unit: unit.to_string(),
@@ -78,9 +125,12 @@ impl Check {
             paper: "—".into(),
             error: "—".into(),
             tolerance: tolerance_text(tolerance, unit),
-            status: Status::Skipped(reason.to_string()),
-            note: String::new(),
+            status,
+            note,
             group: None,
+            category: Category::Reference,
+            relative_error: None,
+            reason: String::new(),
         }
     }
 
@@ -100,6 +150,9 @@ impl Check {
     ) -> Check {
         let edl_ok = edl.filter(|v| v.is_finite());
         let u = if unit == "-" { "" } else { unit };
+        let relative_error = edl_ok
+            .filter(|_| reference != 0.0)
+            .map(|v| (v - reference) / reference.abs());
         let (error, err_text) = match (edl_ok, &tolerance) {
             (Some(v), Tolerance::Abs(_)) => {
                 let e = v - reference;
@@ -158,6 +211,9 @@ impl Check {
                 String::new()
             },
             group: None,
+            category: Category::Reference,
+            relative_error,
+            reason: String::new(),
         }
     }
 
@@ -190,6 +246,9 @@ impl Check {
             status,
             note: note.to_string(),
             group: None,
+            category: Category::Reference,
+            relative_error: None,
+            reason: String::new(),
         }
     }
 
@@ -219,6 +278,9 @@ impl Check {
             status,
             note: detail.to_string(),
             group: None,
+            category: Category::Reference,
+            relative_error: None,
+            reason: String::new(),
         }
     }
 
@@ -235,6 +297,9 @@ impl Check {
             status: Status::Fail,
             note: message.to_string(),
             group: None,
+            category: Category::Reference,
+            relative_error: None,
+            reason: String::new(),
         }
     }
 }
@@ -398,5 +463,23 @@ mod tests {
         assert_eq!(c.status, Status::Fail);
         let c = Check::value("x", "m", Some(f64::NAN), 100.0, "", None, Tolerance::None);
         assert_eq!(c.status, Status::NotGated);
+    }
+
+    #[test]
+    fn missing_data_fails_under_ci() {
+        let local = Check::skipped("x", &Tolerance::Max(1.0), "m", "set EDL_X_DIR", false);
+        assert_eq!(local.status, Status::Skipped("set EDL_X_DIR".into()));
+        let ci = Check::skipped("x", &Tolerance::Max(1.0), "m", "set EDL_X_DIR", true);
+        assert_eq!(ci.status, Status::Fail);
+        assert!(ci.note.contains("EDL_X_DIR"), "{}", ci.note);
+    }
+
+    #[test]
+    fn relative_error_is_recorded_for_ungated_rows() {
+        let c = Check::value("x", "m", Some(110.0), 100.0, "", None, Tolerance::None);
+        assert_eq!(c.status, Status::NotGated);
+        assert_eq!(c.relative_error, Some(0.1));
+        let c = Check::value("x", "m", Some(1.0), 0.0, "", None, Tolerance::None);
+        assert_eq!(c.relative_error, None);
     }
 }

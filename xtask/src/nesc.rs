@@ -323,6 +323,7 @@ pub fn run(number: u32, root: &Path, nesc_dir: Option<&Path>) -> CaseResult {
         ..Section::default()
     };
     let Some(dir) = nesc_dir else {
+        let ci = crate::util::ci();
         let reason = "set EDL_NESC_DIR to the folder of the NESC check-case CSVs";
         for (q, tol, _, _) in case.gates {
             let tolerance = match tol {
@@ -331,7 +332,7 @@ pub fn run(number: u32, root: &Path, nesc_dir: Option<&Path>) -> CaseResult {
             };
             section
                 .checks
-                .push(Check::skipped(q.name(), &tolerance, q.unit(), reason));
+                .push(Check::skipped(q.name(), &tolerance, q.unit(), reason, ci));
         }
         return CaseResult {
             sections: vec![section],

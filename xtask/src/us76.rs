@@ -58,6 +58,7 @@ pub fn run(dir: Option<&Path>) -> CaseResult {
         ..Section::default()
     };
     let Some(dir) = dir else {
+        let ci = crate::util::ci();
         let reason =
             "set EDL_US76_DIR to the folder with reference_table.csv and published_levels.csv";
         for q in [
@@ -67,9 +68,13 @@ pub fn run(dir: Option<&Path>) -> CaseResult {
         ] {
             section
                 .checks
-                .push(Check::skipped(q, &Tolerance::None, "", reason));
+                .push(Check::skipped(q, &Tolerance::None, "", reason, ci));
         }
-        section.notes.push(format!("SKIPPED: {reason}."));
+        section.notes.push(if ci {
+            format!("FAIL (`CI` is set, the data set is missing): {reason}.")
+        } else {
+            format!("SKIPPED: {reason}.")
+        });
         return CaseResult {
             sections: vec![section],
             plots: vec![],

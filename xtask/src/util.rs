@@ -22,6 +22,17 @@ pub fn data_dir(var: &str) -> Option<PathBuf> {
     p.is_dir().then_some(p)
 }
 
+/// True when the `CI` environment variable is set to anything but "", "0" or "false": a
+/// missing reference data set is then a failure, never a skip.
+pub fn ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| is_ci_value(&v))
+}
+
+fn is_ci_value(v: &str) -> bool {
+    let v = v.trim();
+    !(v.is_empty() || v == "0" || v.eq_ignore_ascii_case("false"))
+}
+
 /// A numeric CSV file: header names and columns of f64 (empty cells are NaN).
 #[derive(Debug)]
 pub struct NumericCsv {
@@ -204,6 +215,15 @@ mod tests {
         let mut w = v.clone();
         json_set(&mut w, "stages[0].deploy.time_s", serde_json::json!(4.0)).unwrap_or(());
         assert_eq!(json_f64(&w, "stages[0].deploy.time_s"), Some(4.0));
+    }
+
+    #[test]
+    fn ci_values() {
+        assert!(is_ci_value("1"));
+        assert!(is_ci_value("true"));
+        assert!(!is_ci_value(""));
+        assert!(!is_ci_value("0"));
+        assert!(!is_ci_value("FALSE"));
     }
 
     #[test]
