@@ -634,7 +634,11 @@ type Variant = (Vec<(String, String)>, Result<Run, String>);
 
 /// Why a manifest row is malformed for the report: a category that contradicts how the row
 /// is built, or a `NotGated` reference row without a reason.
-pub fn row_problem(spec: &CheckSpec, case_reason: Option<&str>, refs: &References) -> Option<String> {
+pub fn row_problem(
+    spec: &CheckSpec,
+    case_reason: Option<&str>,
+    refs: &References,
+) -> Option<String> {
     if let Some(required) = spec.required_category(refs) {
         if spec.kind != required {
             return Some(format!(
@@ -1266,14 +1270,18 @@ mod file_tests {
     fn miscategorised_rows_are_refused() {
         let refs = References::default();
         let row = |text: &str| ron::from_str::<CheckSpec>(text);
-        let input = row("(value: Input(\"body.mass_kg\"), against: Computed(label: \"x\", \
-                         quantity: \"m\", unit: \"kg\", value: Const(16.0)), gate: Rel(1e-12))");
+        let input = row(
+            "(value: Input(\"body.mass_kg\"), against: Computed(label: \"x\", \
+                         quantity: \"m\", unit: \"kg\", value: Const(16.0)), gate: Rel(1e-12))",
+        );
         assert!(input.is_ok(), "{input:?}");
         if let Ok(r) = &input {
             assert!(row_problem(r, None, &refs).is_some());
         }
-        let ungated = row("(value: Summary(\"landing.time_s\"), against: Computed(label: \"x\", \
-                           quantity: \"t\", unit: \"s\", value: Const(1.0)), gate: NotGated)");
+        let ungated = row(
+            "(value: Summary(\"landing.time_s\"), against: Computed(label: \"x\", \
+                           quantity: \"t\", unit: \"s\", value: Const(1.0)), gate: NotGated)",
+        );
         assert!(ungated.is_ok(), "{ungated:?}");
         if let Ok(r) = &ungated {
             assert!(row_problem(r, None, &refs).is_some());

@@ -371,7 +371,11 @@ fn write_section(md: &mut String, s: &Section) {
             Status::Skipped(reason) if c.note.is_empty() => reason.clone(),
             _ => c.note.clone(),
         };
-        let note = match (c.status == Status::NotGated, c.reason.is_empty(), note.is_empty()) {
+        let note = match (
+            c.status == Status::NotGated,
+            c.reason.is_empty(),
+            note.is_empty(),
+        ) {
             (true, false, true) => format!("not gated: {}", c.reason),
             (true, false, false) => format!("{note}; not gated: {}", c.reason),
             _ => note,
@@ -481,7 +485,10 @@ mod tests {
         // A failing consistency row still fails the section (and so `validate`).
         assert!(s.failed());
         let md = markdown(std::slice::from_ref(&s), &[], false);
-        assert!(md.contains("**Reference comparisons: 1 PASS, 0 FAIL"), "{md}");
+        assert!(
+            md.contains("**Reference comparisons: 1 PASS, 0 FAIL"),
+            "{md}"
+        );
         assert!(md.contains("Consistency checks (not counted above; a FAIL still fails `validate`): 1 PASS, 1 FAIL"), "{md}");
     }
 

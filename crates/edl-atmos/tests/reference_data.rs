@@ -13,14 +13,12 @@ use std::path::PathBuf;
 
 use edl_atmos::{Atmosphere, Us76};
 
-fn data_dir() -> Option<PathBuf> {
-    match std::env::var_os("EDL_US76_DIR") {
-        Some(dir) => Some(PathBuf::from(dir)),
-        None => {
-            println!("skipped: set EDL_US76_DIR to the folder of reference_table.csv");
-            None
-        }
-    }
+#[path = "support/data_set.rs"]
+mod data_set;
+
+/// `EDL_US76_DIR` for the test `test` (skipped locally, a failure under CI, when missing).
+fn data_dir(test: &str) -> Option<PathBuf> {
+    data_set::data_set("EDL_US76_DIR", test)
 }
 
 /// Rows of a CSV file with a header, skipping `#` comments: (header, rows of optional numbers).
@@ -102,7 +100,9 @@ fn report(title: &str, worst: &[Worst; 3]) {
 
 #[test]
 fn reference_table() {
-    let Some(dir) = data_dir() else { return };
+    let Some(dir) = data_dir("reference_data::reference_table") else {
+        return;
+    };
     let (header, rows) = read_csv(&dir.join("reference_table.csv"));
     let (ia, it, ip, ir) = (
         column(&header, "altitude_m"),
@@ -157,7 +157,9 @@ fn reference_table() {
 
 #[test]
 fn published_levels() {
-    let Some(dir) = data_dir() else { return };
+    let Some(dir) = data_dir("reference_data::published_levels") else {
+        return;
+    };
     let (header, rows) = read_csv(&dir.join("published_levels.csv"));
     let (ia, it, ip, ir) = (
         column(&header, "altitude_km"),
@@ -244,5 +246,24 @@ fn published_levels() {
         "{} values out of tolerance:\n{}",
         failures.len(),
         failures.join("\n")
+    );
+}
+
+/// The data-set lookup tells unset, empty and non-directory apart (cargo sets
+/// `CARGO_MANIFEST_DIR` and `CARGO_PKG_NAME` for the test process).
+#[test]
+fn data_set_lookup() {
+    let unset = data_set::locate("EDL_TEST_VARIABLE_THAT_IS_NEVER_SET");
+    assert_eq!(
+        unset,
+        Err("EDL_TEST_VARIABLE_THAT_IS_NEVER_SET is not set".to_string())
+    );
+    assert!(data_set::locate("CARGO_MANIFEST_DIR").is_ok_and(|d| d.join("Cargo.toml").is_file()));
+    let not_dir = data_set::locate("CARGO_PKG_NAME");
+    assert!(
+        not_dir
+            .as_ref()
+            .is_err_and(|e| e.ends_with("is not a directory")),
+        "{not_dir:?}"
     );
 }

@@ -82,8 +82,10 @@ fn compare(out: &edl_tumsim::RunOutput, sim: &SimData) -> Worst {
 }
 
 /// Runs validation/cases/nesc_NN.ron and compares with SIM 4 and SIM 5.
-fn check(case: u32) -> Option<(Worst, Worst, edl_tumsim::RunOutput)> {
-    let dir = nesc_dir()?;
+/// Runs check-case `case` and compares it with SIM 4 and SIM 5; `None` when `EDL_NESC_DIR` is
+/// missing (the test `test` is then skipped locally and fails under CI).
+fn check(case: u32, test: &str) -> Option<(Worst, Worst, edl_tumsim::RunOutput)> {
+    let dir = nesc_dir(test)?;
     let c = load_case(&format!("validation/cases/nesc_{case:02}.ron"));
     let out = match edl_tumsim::run(&c) {
         Ok(o) => o,
@@ -123,7 +125,7 @@ fn check(case: u32) -> Option<(Worst, Worst, edl_tumsim::RunOutput)> {
 
 #[test]
 fn case_01_dragless_sphere() {
-    let Some((w4, w5, out)) = check(1) else {
+    let Some((w4, w5, out)) = check(1, "nesc::case_01_dragless_sphere") else {
         return;
     };
     for w in [&w4, &w5] {
@@ -138,7 +140,7 @@ fn case_01_dragless_sphere() {
 
 #[test]
 fn case_02_tumbling_brick() {
-    let Some((w4, w5, out)) = check(2) else {
+    let Some((w4, w5, out)) = check(2, "nesc::case_02_tumbling_brick") else {
         return;
     };
     for w in [&w4, &w5] {
@@ -159,13 +161,15 @@ fn case_02_tumbling_brick() {
 
 #[test]
 fn case_06_sphere_with_drag() {
-    let Some((_w4, w5, _)) = check(6) else { return };
+    let Some((_w4, w5, _)) = check(6, "nesc::case_06_sphere_with_drag") else {
+        return;
+    };
     assert!(w5.altitude_m < 5e-3, "altitude error {} m", w5.altitude_m);
 }
 
 #[test]
 fn case_07_sphere_in_steady_wind() {
-    let Some((_w4, w5, out)) = check(7) else {
+    let Some((_w4, w5, out)) = check(7, "nesc::case_07_sphere_in_steady_wind") else {
         return;
     };
     assert!(w5.altitude_m < 5e-3, "altitude error {} m", w5.altitude_m);
@@ -176,14 +180,16 @@ fn case_07_sphere_in_steady_wind() {
 
 #[test]
 fn case_09_eastward_cannonball() {
-    let Some((_w4, w5, _)) = check(9) else { return };
+    let Some((_w4, w5, _)) = check(9, "nesc::case_09_eastward_cannonball") else {
+        return;
+    };
     assert!(w5.altitude_m < 1e-2, "altitude error {} m", w5.altitude_m);
     assert!(w5.east_m < 1e-2, "downrange error {} m", w5.east_m);
 }
 
 #[test]
 fn case_10_northward_cannonball() {
-    let Some((_w4, w5, _)) = check(10) else {
+    let Some((_w4, w5, _)) = check(10, "nesc::case_10_northward_cannonball") else {
         return;
     };
     assert!(w5.altitude_m < 1e-2, "altitude error {} m", w5.altitude_m);
@@ -194,7 +200,9 @@ fn case_10_northward_cannonball() {
 /// meets the bar.
 #[test]
 fn case_02_at_default_tolerances() {
-    let Some(dir) = nesc_dir() else { return };
+    let Some(dir) = nesc_dir("nesc::case_02_at_default_tolerances") else {
+        return;
+    };
     let mut c = load_case("validation/cases/nesc_02.ron");
     c.integrator = edl_tumsim::case::Integrator::default();
     let out = edl_tumsim::run(&c).unwrap_or_else(|e| panic!("{e}"));

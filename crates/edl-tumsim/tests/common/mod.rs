@@ -21,15 +21,13 @@ pub fn load_case(relative: &str) -> edl_tumsim::TumSimCase {
     }
 }
 
-/// `EDL_NESC_DIR`, or `None` after printing that the test is skipped.
-pub fn nesc_dir() -> Option<PathBuf> {
-    match std::env::var_os("EDL_NESC_DIR") {
-        Some(d) if !d.is_empty() => Some(PathBuf::from(d)),
-        _ => {
-            println!("skipped: set EDL_NESC_DIR");
-            None
-        }
-    }
+#[path = "../../../edl-atmos/tests/support/data_set.rs"]
+mod data_set;
+
+/// `EDL_NESC_DIR` for the test `test`: `None` after printing that the test is skipped, a
+/// failure (panic) when `CI` is set.
+pub fn nesc_dir(test: &str) -> Option<PathBuf> {
+    data_set::data_set("EDL_NESC_DIR", test)
 }
 
 /// One simulator's time history: rows keyed by the time in tenths of a second (rounded), only
