@@ -48,11 +48,10 @@ pub fn data_set(var: &str, test: &str) -> Option<PathBuf> {
                 "{test}: {why}, and CI is set: a reference test must not pass without its data"
             );
             // Written to the stderr handle, not with eprintln!: the test harness captures the
-            // print macros of passing tests, and a skip must show without --nocapture.
-            let _ = writeln!(
-                std::io::stderr(),
-                "SKIPPED {test}: {why} (set {var} to run this reference test)"
-            );
+            // print macros of passing tests, and a skip must show without --nocapture. One
+            // write, so that the line is not interleaved with the harness's output.
+            let line = format!("SKIPPED {test}: {why} (set {var} to run this reference test)\n");
+            let _ = std::io::stderr().write_all(line.as_bytes());
             None
         }
     }
