@@ -1,6 +1,8 @@
 //! Validation against the paper's published figures and against closed-form solutions
-//! (issue 4, "Validation"). Every test prints its figures (`cargo test -p edl-parsim --
-//! --nocapture`).
+//! (issue 4, "Validation"). Where no independent reference can be met (the ASPIRE opening
+//! models other than the paper's, the DRAMA sphere's Table 1), the value is pinned tightly as
+//! a regression and said to be one: a pin is a consistency check, not a validation. Every
+//! test prints its figures (`cargo test -p edl-parsim -- --nocapture`).
 
 use std::path::PathBuf;
 
@@ -61,17 +63,25 @@ fn aspire_sr01() {
     assert!((peak / steady - 1.3).abs() < 1e-6, "{}", peak / steady);
     assert!((s.peak_force.unwrap().time_s - 42.8).abs() < 1e-6);
 
-    // the other opening models on the same deployment
+    // The other opening models on the same deployment. Bounds from the models' definitions:
+    // the force at full open is the steady drag there, so the peak is at least that; and the
+    // dynamic pressure only falls after line stretch (the canopy's drag is ten times the
+    // weight), so the peak is at most the over-inflation factor C_x (1 without) times the
+    // instant-opening force q·C_D·S0 at line stretch. Within those bounds the values are
+    // regression pins (consistency, not a reference: issue 4 asks only how far each model is
+    // from the flight's 144.07 kN, which the report shows, not gated), to 1e-4 relative.
+    let q_cds = d.dynamic_pressure_pa * 0.75 * 363.04;
     let variants = [
-        ("fill-time j=1, t_f=0.5 s", 1.0, None),
-        ("fill-time j=2, t_f=0.5 s", 2.0, None),
+        ("fill-time j=1, t_f=0.5 s", 1.0, None, 118_441.4),
+        ("fill-time j=2, t_f=0.5 s", 2.0, None, 122_043.6),
         (
             "fill-time j=1, t_f=0.5 s, C_x=1.3 over 0.2 s",
             1.0,
             Some(1.3),
+            149_916.7,
         ),
     ];
-    for (label, j, cx) in variants {
+    for (label, j, cx, pinned) in variants {
         let mut c = case.clone();
         c.stages[0].inflation = Inflation::FillTime {
             fill_time_s: Some(0.5),
@@ -83,13 +93,28 @@ fn aspire_sr01() {
             }),
         };
         let o = run(&c).unwrap();
-        let p = o.summary().stages[0].peak_force.unwrap().force_n;
+        let st = &o.summary().stages[0];
+        let p = st.peak_force.unwrap().force_n;
+        let steady = st.steady_force_at_full_open_n.unwrap();
         println!(
-            "ASPIRE {label}: peak {:.2} kN, vs flight 144.07 kN ({:+.2} %)",
+            "ASPIRE {label}: peak {:.4} kN (steady at full open {:.4} kN, C_x q CdS0 at line stretch {:.4} kN), vs flight 144.07 kN ({:+.2} %)",
             p / 1e3,
+            steady / 1e3,
+            cx.unwrap_or(1.0) * q_cds / 1e3,
             100.0 * rel(p, 144_070.0)
         );
-        assert!(p > 90e3 && p < 200e3);
+        assert!(
+            p >= steady * (1.0 - 1e-9),
+            "{label}: peak {p} below steady {steady}"
+        );
+        assert!(
+            p <= cx.unwrap_or(1.0) * q_cds * (1.0 + 1e-9),
+            "{label}: peak {p}"
+        );
+        assert!(
+            rel(p, pinned).abs() < 1e-4,
+            "{label}: peak {p} N, pinned {pinned} N"
+        );
     }
     let mut c = case.clone();
     c.stages[0].inflation = Inflation::Instant;
@@ -102,8 +127,7 @@ fn aspire_sr01() {
         p / 1e3,
         100.0 * rel(p, 144_070.0)
     );
-    // instant opening = q·CdS0 at line stretch
-    let q_cds = d.dynamic_pressure_pa * 0.75 * 363.04;
+    // instant opening = q·CdS0 at line stretch (closed form)
     assert!(rel(p, q_cds).abs() < 1e-9);
 }
 
@@ -240,8 +264,26 @@ fn drama_sphere_against_table_1() {
         s.landing.speed_m_s,
         s.landing.time_s
     );
-    assert!(s.landing.time_s > 300.0 && s.landing.time_s < 500.0);
-    assert!(s.max_heat_flux_w_m2 > 1e6);
+    // Table 1 cannot be reproduced from the paper's stated initial state (even the drag-free
+    // flight from it lasts 359.15 s, about 100 s less than DRAMA's: see
+    // `kepler_orbit_from_drama_state` and validation/report), so these are regression pins
+    // (consistency, not a reference), to 1e-4 relative: flight time, range, impact speed and
+    // the largest stagnation heat flux.
+    println!(
+        "DRAMA sphere pins: time {:.4} s, range {:.2} m, impact {:.4} m/s, max heat flux {:.6e} W/m2",
+        s.landing.time_s, s.landing.range_m, s.landing.speed_m_s, s.max_heat_flux_w_m2
+    );
+    for (name, value, pinned) in [
+        ("flight time [s]", s.landing.time_s, 363.828),
+        ("range [m]", s.landing.range_m, 1_757_690.3),
+        ("impact speed [m/s]", s.landing.speed_m_s, 166.363),
+        ("max heat flux [W/m2]", s.max_heat_flux_w_m2, 3.0806e6),
+    ] {
+        assert!(
+            rel(value, pinned).abs() < 1e-4,
+            "{name}: {value}, pinned {pinned}"
+        );
+    }
 }
 
 fn flat_case(rho: f64, mass: f64, cd: f64, diameter: f64, h0: f64) -> ParSimCase {
