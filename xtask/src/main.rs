@@ -3,7 +3,9 @@
 //! `cargo xtask validate` reruns every validation case (in parallel), compares each named
 //! quantity with its reference and tolerance, prints a table, and writes
 //! `validation/report/README.md` with SVG plots. It exits with status 1 on any FAIL. A case
-//! whose data set is missing (`EDL_US76_DIR`, `EDL_NESC_DIR` unset) is SKIPPED, never PASS.
+//! whose data set is missing (`EDL_US76_DIR`, `EDL_NESC_DIR` unset) is SKIPPED, never PASS,
+//! and FAIL when the `CI` variable is set. The headline counts reference comparisons only;
+//! consistency checks (edl against its own inputs or a second run) are counted apart.
 //!
 //! `cargo xtask validate --check` does the same but writes nothing; it also fails when the
 //! committed report differs from the regenerated one (a stale report).
