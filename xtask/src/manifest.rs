@@ -8,6 +8,11 @@
 //!
 //! Closed-form references (Kepler orbit, tanh drop, steady descent) are computed from the
 //! case's own inputs, so that the case file is the single source of its parameters.
+//!
+//! Every row is of a kind: `Reference` (an independent reference, counted in the report's
+//! headline) or `Consistency` (edl against its own inputs or a second run of itself, counted
+//! apart). The kind is declared in the manifest and checked against how the row is built
+//! ([`row_problem`]), so that a case input can never be counted as a validation.
 
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
