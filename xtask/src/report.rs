@@ -416,7 +416,11 @@ pub fn console(sections: &[Section]) -> String {
         for c in &s.checks {
             let status = match &c.status {
                 Status::Skipped(reason) => format!("SKIPPED: {reason}"),
-                Status::Fail if !c.note.is_empty() => format!("FAIL: {}", c.note),
+                // A row without an error value failed for a reason only the note gives (a
+                // failed run, a missing data set under CI).
+                Status::Fail if c.error == "—" && !c.note.is_empty() => {
+                    format!("FAIL: {}", c.note)
+                }
                 other => other.label().to_string(),
             };
             let _ = writeln!(
