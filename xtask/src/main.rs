@@ -10,7 +10,10 @@
 //!
 //! The report is deterministic: no timestamps, no machine paths, fixed ordering; rerunning on
 //! the same commit reproduces the same bytes.
+//!
+//! `cargo xtask fuzz` is the mutation suite of issue 11 (see the `fuzz` module).
 
+mod fuzz;
 mod manifest;
 mod model;
 mod nesc;
@@ -29,6 +32,7 @@ use rayon::prelude::*;
 use crate::model::{CaseResult, Plot, Section};
 
 const USAGE: &str = "usage: cargo xtask validate [--check] [--only ID]\n\
+       cargo xtask fuzz [--mutants N] [--minutes M] ... (cargo xtask fuzz --help)\n\
 \n\
   validate        run every validation case, print the table, write validation/report/\n\
   --check         write nothing; fail if the committed report is stale\n\
@@ -38,7 +42,11 @@ Data sets: EDL_US76_DIR (US76 tables), EDL_NESC_DIR (NASA NESC check-case CSVs).
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
+    let result = match args.first().map(String::as_str) {
+        Some("fuzz") => fuzz::main(&args[1..]),
+        _ => run(&args),
+    };
+    match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("xtask: {e:#}");

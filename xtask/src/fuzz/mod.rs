@@ -1,0 +1,892 @@
+//! `cargo xtask fuzz`: the mutation suite of issue 11.
+//!
+//! Every example (`examples/*.ron`) and every validation case file (`validation/cases/**/*.ron`
+//! except the manifest) is mutated deterministically (see [`mutate`]) and each mutant is put
+//! through the real `edl` binary as a user would: `edl check FILE`, then, if `check` accepts
+//! it, `edl run FILE --out DIR` (cases) or `edl study FILE --out DIR` (studies: in full when
+//! they have at most [`FULL_STUDY_MAX_RUNS`] runs, else the shard `--runs 0..2`). Each
+//! subprocess runs under a wall-clock timeout and, with `prlimit`, an address-space limit.
+//!
+//! The outcome is classified against the contract of DESIGN.md §5 ([`exec::Class`]): a
+//! rejection must be exit 2 with `FILE:LINE:COL`; an accepted file must run to exit 0 with
+//! every output finite, or fail at run time with exit 1 and a message (counted and listed, not
+//! a violation). A panic, a signal, a timeout, a non-finite output, a rejection without a
+//! location, or `run` rejecting what `check` accepted is a violation: its mutant, command and
+//! error are kept in the findings directory, and the task exits 1.
+//!
+//! Why a subprocess and not a library call: aborts (allocation failure), the kernel's OOM
+//! killer and hangs are exactly the failures to catch, and none of them can be caught in
+//! process. Why the unmutated files run first: their outputs tell which JSON keys are numbers,
+//! so that a `null` in a mutant's output where a number belongs (serde's rendering of a
+//! non-finite float) is caught without flagging the legitimately optional fields.
+
+mod exec;
+mod mutate;
+mod scan;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+
+use self::exec::{Class, Limits, Outcome, Status};
+use self::mutate::{Kind, Mutant, Source};
+
+/// A study with at most this many runs is run in full (statistics, plots, summary.md); a larger
+/// one only as the shard `--runs 0..2`.
+pub const FULL_STUDY_MAX_RUNS: u64 = 16;
+
+/// The run count a Monte Carlo source is also mutated with, so that full studies (statistics
+/// and plots) are exercised too.
+const SHRUNK_RUNS: &str = "12";
+
+pub const USAGE: &str = "usage: cargo xtask fuzz [--mutants N] [--minutes M] [--seed S] [--jobs J]\n\
+\x20                         [--findings DIR] [--timeout SECONDS] [--memory-mib MIB] [--edl PATH]\n\
+\n\
+  Mutates every example and validation case file and runs each mutant through `edl check`\n\
+  and `edl run`/`edl study`, asserting the input contract (exit 2 with file:line:col, or a\n\
+  finished run with finite outputs; never a panic, abort, hang or non-finite output).\n\
+  --mutants N        number of mutants (default 2000; with --minutes: at most N, and fewer is a failure)\n\
+  --minutes M        run until M minutes are up (without --mutants: as many mutants as fit)\n\
+  --seed S           mutation seed (default 11); mutant i of seed S is always the same\n\
+  --jobs J           parallel edl processes (default 2)\n\
+  --findings DIR     where violations and summary.md go (default target/fuzz-findings)\n\
+  --timeout SECONDS  wall clock per edl process before it counts as a hang (default 20)\n\
+  --memory-mib MIB   address-space limit per edl process via prlimit (default 2048)\n\
+  --edl PATH         the edl binary (default: build target/release/edl)";
+
+#[derive(Debug)]
+struct Options {
+    mutants: Option<u64>,
+    minutes: Option<f64>,
+    seed: u64,
+    jobs: usize,
+    findings: Option<PathBuf>,
+    timeout_s: f64,
+    memory_mib: u64,
+    edl: Option<PathBuf>,
+}
+
+fn parse(args: &[String]) -> Result<Option<Options>> {
+    let mut o = Options {
+        mutants: None,
+        minutes: None,
+        seed: 11,
+        jobs: 2,
+        findings: None,
+        timeout_s: 20.0,
+        memory_mib: 2048,
+        edl: None,
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |name: &str| {
+            it.next()
+                .cloned()
+                .with_context(|| format!("{name} needs a value\n{USAGE}"))
+        };
+        match a.as_str() {
+            "--mutants" => o.mutants = Some(value(a)?.parse().context("--mutants")?),
+            "--minutes" => o.minutes = Some(value(a)?.parse().context("--minutes")?),
+            "--seed" => o.seed = value(a)?.parse().context("--seed")?,
+            "--jobs" => o.jobs = value(a)?.parse().context("--jobs")?,
+            "--findings" => o.findings = Some(PathBuf::from(value(a)?)),
+            "--timeout" => o.timeout_s = value(a)?.parse().context("--timeout")?,
+            "--memory-mib" => o.memory_mib = value(a)?.parse().context("--memory-mib")?,
+            "--edl" => o.edl = Some(PathBuf::from(value(a)?)),
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return Ok(None);
+            }
+            other => bail!("unknown option `{other}`\n{USAGE}"),
+        }
+    }
+    if o.jobs == 0 {
+        bail!("--jobs must be at least 1");
+    }
+    if !(o.timeout_s.is_finite() && o.timeout_s > 0.0 && o.timeout_s <= 3600.0) {
+        bail!("--timeout must lie in (0, 3600] s");
+    }
+    if o.minutes
+        .is_some_and(|m| !(m.is_finite() && m > 0.0 && m <= 7.0 * 24.0 * 60.0))
+    {
+        bail!("--minutes must lie in (0, 10080]");
+    }
+    if o.mutants.is_none() && o.minutes.is_none() {
+        o.mutants = Some(2000);
+    }
+    Ok(Some(o))
+}
+
+/// Where a source lives and how it is run.
+#[derive(Debug)]
+struct Target {
+    /// Its directory (its siblings are copied beside each mutant).
+    dir: PathBuf,
+    /// Its file name (the mutant keeps it).
+    file: String,
+    /// A study (else a case).
+    study: bool,
+}
+
+fn ron_files_under(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("listing {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            ron_files_under(&p, out)?;
+        } else if p.extension().is_some_and(|e| e == "ron") {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
+/// The first identifier of a RON text (`ParSimCase`, `TumSimCase`, `Study`).
+fn first_item(text: &str) -> &str {
+    scan::tokenize(text)
+        .into_iter()
+        .find(|t| t.kind == scan::TokKind::Ident)
+        .map_or("", |t| &text[t.start..t.end])
+}
+
+/// `text` with a Monte Carlo `runs:` above [`FULL_STUDY_MAX_RUNS`] set to [`SHRUNK_RUNS`].
+fn shrink_runs(text: &str) -> Option<String> {
+    let s = scan::scan(text);
+    let field = s.fields.iter().find(|f| f.key == "runs")?;
+    let n = s
+        .numbers
+        .iter()
+        .find(|n| n.start > field.start && n.end <= field.value_end)?;
+    let value: u64 = text[n.start..n.end].replace('_', "").parse().ok()?;
+    (value > FULL_STUDY_MAX_RUNS)
+        .then(|| format!("{}{SHRUNK_RUNS}{}", &text[..n.start], &text[n.end..]))
+}
+
+/// Every source: examples, validation case files, and Monte Carlo studies also shrunk.
+fn sources(root: &Path) -> Result<(Vec<Source>, Vec<Target>)> {
+    let mut files = Vec::new();
+    ron_files_under(&root.join("examples"), &mut files)?;
+    ron_files_under(&root.join("validation/cases"), &mut files)?;
+    let mut srcs = Vec::new();
+    let mut targets = Vec::new();
+    for path in files {
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
+        let item = first_item(&text).to_string();
+        if !matches!(item.as_str(), "ParSimCase" | "TumSimCase" | "Study") {
+            continue; // the validation manifest
+        }
+        let rel = path
+            .strip_prefix(root)
+            .unwrap_or(&path)
+            .display()
+            .to_string();
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let file = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let study = item == "Study";
+        if study {
+            if let Some(small) = shrink_runs(&text) {
+                srcs.push(Source::new(format!("{rel} (runs: {SHRUNK_RUNS})"), small));
+                targets.push(Target {
+                    dir: dir.clone(),
+                    file: file.clone(),
+                    study,
+                });
+            }
+        }
+        srcs.push(Source::new(rel, text));
+        targets.push(Target { dir, file, study });
+    }
+    if srcs.is_empty() {
+        bail!(
+            "no example or validation case file found under {}",
+            root.display()
+        );
+    }
+    Ok((srcs, targets))
+}
+
+/// What happened to one file.
+#[derive(Clone, Debug)]
+struct Record {
+    /// Mutant index (`None`: the unmutated source).
+    index: Option<u64>,
+    source: usize,
+    kind: Option<Kind>,
+    path: String,
+    location: String,
+    description: String,
+    class: Class,
+    command: String,
+    status: Status,
+    stderr: String,
+    problems: Vec<String>,
+}
+
+/// Shared state of the workers.
+struct Ctx<'a> {
+    edl: &'a Path,
+    limits: Limits,
+    work: PathBuf,
+    targets: &'a [Target],
+    numeric: BTreeSet<String>,
+}
+
+fn copy_siblings(from: &Path, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
+    for entry in std::fs::read_dir(from).with_context(|| format!("listing {}", from.display()))? {
+        let p = entry?.path();
+        if p.is_file() {
+            if let Some(name) = p.file_name() {
+                std::fs::copy(&p, to.join(name))
+                    .with_context(|| format!("copying {}", p.display()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The run count `edl check` printed for a study ("ok (study of 240 runs (parsim))").
+fn study_runs(check_stdout: &str) -> Option<u64> {
+    let rest = check_stdout.split("study of ").nth(1)?;
+    rest.split_whitespace().next()?.parse().ok()
+}
+
+fn status_text(s: Status) -> String {
+    match s {
+        Status::Exited(c) => format!("exit {c}"),
+        Status::Signal(sig) => format!("signal {sig}"),
+        Status::TimedOut => "timeout".into(),
+    }
+}
+
+/// Runs `text` as the file of `target` in `dir`: check, then run or study. Returns the class,
+/// the command that decided it, its outcome and the output problems.
+fn exercise(
+    ctx: &Ctx<'_>,
+    target: &Target,
+    text: &str,
+    dir: &Path,
+) -> Result<(Class, String, Outcome, Vec<String>)> {
+    copy_siblings(&target.dir, dir)?;
+    std::fs::write(dir.join(&target.file), text).context("writing the mutant")?;
+    let file = target.file.as_str();
+    let check = exec::run(ctx.edl, &["check", file], dir, &ctx.limits)?;
+    if let Some(class) = exec::classify_check(&check, file) {
+        return Ok((class, format!("edl check {file}"), check, Vec::new()));
+    }
+    let mut args = vec![];
+    if target.study {
+        args.extend(["study", file, "--out", "out", "--threads", "1"]);
+        if study_runs(&check.stdout).is_none_or(|n| n > FULL_STUDY_MAX_RUNS) {
+            args.extend(["--runs", "0..2"]);
+        }
+    } else {
+        args.extend(["run", file, "--out", "out"]);
+    }
+    let run = exec::run(ctx.edl, &args, dir, &ctx.limits)?;
+    let problems = if run.status == Status::Exited(0) {
+        exec::scan_outputs(&dir.join("out"), &ctx.numeric)
+    } else {
+        Vec::new()
+    };
+    let class = exec::classify_run(&run, &problems);
+    Ok((class, format!("edl {}", args.join(" ")), run, problems))
+}
+
+fn record_of(
+    ctx: &Ctx<'_>,
+    source: usize,
+    text: &str,
+    mutant: Option<&Mutant>,
+    dir: &Path,
+) -> Result<Record> {
+    let target = &ctx.targets[source];
+    let (class, command, outcome, problems) = exercise(ctx, target, text, dir)?;
+    Ok(Record {
+        index: mutant.map(|m| m.index),
+        source,
+        kind: mutant.map(|m| m.kind),
+        path: mutant.map(|m| m.path.clone()).unwrap_or_default(),
+        location: mutant
+            .map(|m| format!("{}:{}", m.line, m.col))
+            .unwrap_or_default(),
+        description: mutant.map_or_else(|| "unmutated".into(), |m| m.description.clone()),
+        class,
+        command,
+        status: outcome.status,
+        stderr: outcome.stderr,
+        problems,
+    })
+}
+
+/// Digits masked, for grouping messages that differ only in numbers.
+fn masked(s: &str) -> String {
+    let mut out = String::new();
+    let mut in_digits = false;
+    for c in s.chars() {
+        if c.is_ascii_digit() {
+            if !in_digits {
+                out.push('#');
+            }
+            in_digits = true;
+        } else {
+            out.push(c);
+            in_digits = false;
+        }
+    }
+    out
+}
+
+fn finding_name(r: &Record) -> String {
+    match r.index {
+        Some(i) => format!("{i:06}-{}", r.class.tag()),
+        None => format!("unmutated-{}-{}", r.source, r.class.tag()),
+    }
+}
+
+fn write_finding(
+    findings: &Path,
+    r: &Record,
+    sources: &[Source],
+    targets: &[Target],
+    text: &str,
+) -> Result<()> {
+    let dir = findings.join(finding_name(r));
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let target = &targets[r.source];
+    std::fs::write(dir.join(&target.file), text)?;
+    let mut md = String::new();
+    let _ = writeln!(md, "# {}: {}\n", r.class.name(), sources[r.source].label);
+    if let Some(k) = r.kind {
+        let _ = writeln!(
+            md,
+            "- mutation: {} at {} (`{}`): {}",
+            k.name(),
+            r.location,
+            r.path,
+            r.description
+        );
+    }
+    let _ = writeln!(
+        md,
+        "- command: `{}` (in a copy of {}, beside its files)",
+        r.command,
+        target
+            .dir
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    );
+    let _ = writeln!(md, "- result: {}", status_text(r.status));
+    let _ = writeln!(
+        md,
+        "- reproduce: copy `{}` into the source's directory and run the command there",
+        target.file
+    );
+    if !r.problems.is_empty() {
+        let _ = writeln!(md, "\nNon-finite outputs:\n");
+        for p in &r.problems {
+            let _ = writeln!(md, "- {p}");
+        }
+    }
+    let head: Vec<&str> = r.stderr.lines().take(30).collect();
+    let _ = writeln!(
+        md,
+        "\nstderr (first lines):\n\n```\n{}\n```",
+        head.join("\n")
+    );
+    std::fs::write(dir.join("finding.md"), md)?;
+    Ok(())
+}
+
+/// Removes a findings directory of an earlier run; refuses a directory that is not one.
+fn reset_findings(dir: &Path) -> Result<()> {
+    if dir.exists() {
+        let ours = dir.join("summary.md").exists()
+            || std::fs::read_dir(dir)
+                .map(|mut d| d.next().is_none())
+                .unwrap_or(false);
+        if !ours {
+            bail!(
+                "{} exists and is not a findings directory (no summary.md): refusing to clear it",
+                dir.display()
+            );
+        }
+        std::fs::remove_dir_all(dir).with_context(|| format!("clearing {}", dir.display()))?;
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))
+}
+
+fn build_edl(root: &Path) -> Result<PathBuf> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = std::process::Command::new(cargo)
+        .args(["build", "--release", "--locked", "-p", "edl-cli"])
+        .current_dir(root)
+        .status()
+        .context("running cargo build")?;
+    if !status.success() {
+        bail!("cargo build --release -p edl-cli failed");
+    }
+    let target_dir =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
+    Ok(target_dir.join("release/edl"))
+}
+
+/// `cargo xtask fuzz ARGS`.
+pub fn main(args: &[String]) -> Result<ExitCode> {
+    let Some(opts) = parse(args)? else {
+        return Ok(ExitCode::SUCCESS);
+    };
+    let root = crate::util::workspace_root();
+    let edl = match &opts.edl {
+        Some(p) => p.clone(),
+        None => build_edl(&root)?,
+    };
+    if !edl.is_file() {
+        bail!("{} does not exist", edl.display());
+    }
+    let findings = opts
+        .findings
+        .clone()
+        .unwrap_or_else(|| root.join("target/fuzz-findings"));
+    reset_findings(&findings)?;
+    let (srcs, targets) = sources(&root)?;
+    let memory_bytes = exec::prlimit_available().then_some(opts.memory_mib * 1024 * 1024);
+    if memory_bytes.is_none() {
+        println!("fuzz: prlimit not available: no memory limit");
+    }
+    let work = std::env::temp_dir().join(format!("edl-fuzz-{}", std::process::id()));
+    std::fs::create_dir_all(&work).with_context(|| format!("creating {}", work.display()))?;
+    let mut ctx = Ctx {
+        edl: &edl,
+        limits: Limits {
+            timeout: Duration::from_secs_f64(opts.timeout_s),
+            memory_bytes,
+        },
+        work: work.clone(),
+        targets: &targets,
+        numeric: BTreeSet::new(),
+    };
+    let result = fuzz(&mut ctx, &opts, &srcs, &findings);
+    let _ = std::fs::remove_dir_all(&work);
+    result
+}
+
+fn fuzz(ctx: &mut Ctx<'_>, opts: &Options, srcs: &[Source], findings: &Path) -> Result<ExitCode> {
+    let started = Instant::now();
+    // The unmutated sources: they must pass, and they tell which JSON keys are numbers.
+    let mut baseline = Vec::new();
+    let mut numeric = BTreeSet::new();
+    for (i, src) in srcs.iter().enumerate() {
+        let dir = ctx.work.join(format!("unmutated-{i}"));
+        let r = record_of(ctx, i, &src.text, None, &dir)?;
+        numeric.extend(exec::numeric_json_keys(&dir.join("out")));
+        let _ = std::fs::remove_dir_all(&dir);
+        if r.class.is_violation() || r.class != Class::RanClean {
+            write_finding(findings, &r, srcs, ctx.targets, &src.text)?;
+        }
+        baseline.push(r);
+    }
+    ctx.numeric = numeric;
+    println!(
+        "fuzz: {} sources, unmutated runs in {:.1} s; seed {}, {} jobs, timeout {} s, memory {}",
+        srcs.len(),
+        started.elapsed().as_secs_f64(),
+        opts.seed,
+        opts.jobs,
+        opts.timeout_s,
+        ctx.limits.memory_bytes.map_or_else(
+            || "unlimited".into(),
+            |b| format!("{} MiB", b / (1024 * 1024))
+        ),
+    );
+
+    let start = Instant::now();
+    let deadline = opts
+        .minutes
+        .map(|m| start + Duration::from_secs_f64(m * 60.0));
+    let cap = opts.mutants.unwrap_or(u64::MAX);
+    let next = AtomicU64::new(0);
+    let stop = AtomicBool::new(false);
+    let records: Mutex<Vec<Record>> = Mutex::new(Vec::new());
+    let error: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let ctx: &Ctx<'_> = ctx;
+    std::thread::scope(|s| {
+        for _ in 0..opts.jobs {
+            s.spawn(|| {
+                while !stop.load(Ordering::Relaxed) {
+                    if deadline.is_some_and(|d| Instant::now() >= d) {
+                        break;
+                    }
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= cap {
+                        break;
+                    }
+                    let outcome = (|| -> Result<Option<Record>> {
+                        let Some(m) = mutate::generate(opts.seed, i, srcs) else {
+                            return Ok(None);
+                        };
+                        let dir = ctx.work.join(format!("m{i}"));
+                        let r = record_of(ctx, m.source, &m.text, Some(&m), &dir);
+                        let _ = std::fs::remove_dir_all(&dir);
+                        let r = r?;
+                        if r.class.is_violation() {
+                            write_finding(findings, &r, srcs, ctx.targets, &m.text)?;
+                        }
+                        Ok(Some(r))
+                    })();
+                    match outcome {
+                        Ok(Some(r)) => {
+                            let mut all = records.lock().unwrap_or_else(|e| e.into_inner());
+                            all.push(r);
+                            let n = all.len();
+                            if n % 250 == 0 {
+                                let v = all.iter().filter(|r| r.class.is_violation()).count();
+                                println!(
+                                    "fuzz: {n} mutants, {v} violations, {:.0} s",
+                                    start.elapsed().as_secs_f64()
+                                );
+                            }
+                        }
+                        Ok(None) => {}
+                        Err(e) => {
+                            *error.lock().unwrap_or_else(|e| e.into_inner()) = Some(e);
+                            stop.store(true, Ordering::Relaxed);
+                        }
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = error.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(e.context("fuzz harness failure"));
+    }
+    let mut records = records.into_inner().unwrap_or_else(|e| e.into_inner());
+    records.sort_by_key(|r| r.index);
+    let elapsed = start.elapsed();
+    let short = opts.minutes.is_some() && opts.mutants.is_some_and(|n| (records.len() as u64) < n);
+
+    let summary = summary(opts, srcs, &baseline, &records, elapsed, ctx);
+    std::fs::write(findings.join("summary.md"), &summary).context("writing summary.md")?;
+    print!("{}", console(&summary));
+    println!("fuzz: findings in {}", findings.display());
+    let violations = records
+        .iter()
+        .chain(&baseline)
+        .filter(|r| r.class.is_violation())
+        .count();
+    let baseline_bad = baseline
+        .iter()
+        .filter(|r| r.class != Class::RanClean)
+        .count();
+    if short {
+        println!(
+            "fuzz: only {} of {} mutants within {} minutes",
+            records.len(),
+            opts.mutants.unwrap_or(0),
+            opts.minutes.unwrap_or(0.0)
+        );
+    }
+    Ok(if violations > 0 || baseline_bad > 0 || short {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// The summary without its long lists, for the console.
+fn console(summary: &str) -> String {
+    let mut out = String::new();
+    let mut lines_in_section = 0;
+    for line in summary.lines() {
+        if line.starts_with('#') {
+            lines_in_section = 0;
+        }
+        lines_in_section += 1;
+        if lines_in_section <= 45 {
+            out.push_str(line);
+            out.push('\n');
+        } else if lines_in_section == 46 {
+            out.push_str("... (see summary.md)\n");
+        }
+    }
+    out
+}
+
+fn summary(
+    opts: &Options,
+    srcs: &[Source],
+    baseline: &[Record],
+    records: &[Record],
+    elapsed: Duration,
+    ctx: &Ctx<'_>,
+) -> String {
+    let mut md = String::new();
+    let violations = records.iter().filter(|r| r.class.is_violation()).count();
+    let _ = writeln!(md, "# edl mutation suite (`cargo xtask fuzz`)\n");
+    let _ = writeln!(
+        md,
+        "{} mutants of {} sources, seed {}, {} jobs, {:.1} s; per edl process: timeout {} s, memory {}. **{} violations.**\n",
+        records.len(),
+        srcs.len(),
+        opts.seed,
+        opts.jobs,
+        elapsed.as_secs_f64(),
+        opts.timeout_s,
+        ctx.limits.memory_bytes.map_or_else(
+            || "unlimited".into(),
+            |b| format!("{} MiB", b / (1024 * 1024))
+        ),
+        violations
+    );
+
+    let _ = writeln!(md, "## Unmutated sources\n");
+    for r in baseline {
+        let _ = writeln!(
+            md,
+            "- {}: {}{}",
+            srcs[r.source].label,
+            r.class.name(),
+            if r.class == Class::RanClean {
+                String::new()
+            } else {
+                format!(" ({}: {})", r.command, exec::first_line(&r.stderr))
+            }
+        );
+    }
+
+    let _ = writeln!(md, "\n## Counts per class\n");
+    let _ = writeln!(md, "| class | mutants | violation |\n|---|---:|---|");
+    for c in Class::ALL {
+        let n = records.iter().filter(|r| r.class == c).count();
+        let _ = writeln!(
+            md,
+            "| {} | {n} | {} |",
+            c.name(),
+            if c.is_violation() { "yes" } else { "no" }
+        );
+    }
+
+    let _ = writeln!(md, "\n## Counts per mutation kind\n");
+    let classes: Vec<Class> = Class::ALL
+        .into_iter()
+        .filter(|c| records.iter().any(|r| r.class == *c))
+        .collect();
+    let _ = writeln!(
+        md,
+        "| kind | total | {} |\n|---|---:|{}",
+        classes
+            .iter()
+            .map(|c| c.name())
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---:|".repeat(classes.len())
+    );
+    for k in Kind::all() {
+        let of_kind: Vec<&Record> = records.iter().filter(|r| r.kind == Some(k)).collect();
+        let cells: Vec<String> = classes
+            .iter()
+            .map(|c| of_kind.iter().filter(|r| r.class == *c).count().to_string())
+            .collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} |",
+            k.name(),
+            of_kind.len(),
+            cells.join(" | ")
+        );
+    }
+
+    // Violations grouped by class, source, field and message (numbers masked).
+    let mut groups: BTreeMap<
+        (Class, String, String, String),
+        (usize, BTreeSet<String>, Vec<&Record>),
+    > = BTreeMap::new();
+    for r in records.iter().filter(|r| r.class.is_violation()) {
+        let msg = if r.class == Class::NonFinite {
+            r.problems.first().cloned().unwrap_or_default()
+        } else {
+            exec::first_line(&r.stderr)
+        };
+        let e = groups
+            .entry((
+                r.class,
+                srcs[r.source].label.clone(),
+                r.path.clone(),
+                masked(&msg),
+            ))
+            .or_default();
+        e.0 += 1;
+        e.1.insert(r.kind.map(Kind::name).unwrap_or_default());
+        e.2.push(r);
+    }
+    let _ = writeln!(
+        md,
+        "\n## Violations: {} in {} groups\n",
+        violations,
+        groups.len()
+    );
+    let _ = writeln!(
+        md,
+        "Grouped by class, source, field path and first error line (digits masked). Each finding directory holds the mutant and its stderr.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| class | source | field | kinds | count | example | first line |\n|---|---|---|---|---:|---|---|"
+    );
+    for ((class, source, path, _), (n, kinds, rs)) in &groups {
+        let ex = rs[0];
+        let msg = if *class == Class::NonFinite {
+            ex.problems.first().cloned().unwrap_or_default()
+        } else {
+            exec::first_line(&ex.stderr)
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | `{}` | {} | {n} | {} ({}) | {} |",
+            class.name(),
+            source,
+            path,
+            kinds.iter().cloned().collect::<Vec<_>>().join(", "),
+            finding_name(ex),
+            ex.description.replace('|', "\\|"),
+            msg.replace('|', "\\|")
+                .chars()
+                .take(160)
+                .collect::<String>()
+        );
+    }
+
+    // Run-time failures (exit 1 after check accepted): allowed, listed for review.
+    let mut failed: BTreeMap<String, (usize, BTreeSet<String>, String)> = BTreeMap::new();
+    for r in records.iter().filter(|r| r.class == Class::RunFailed) {
+        let line = exec::first_line(&r.stderr);
+        let e = failed.entry(masked(&line)).or_default();
+        e.0 += 1;
+        e.1.insert(format!("{} `{}`", srcs[r.source].label, r.path));
+        if e.2.is_empty() {
+            e.2 = format!(
+                "{line} [mutant {}: {}]",
+                r.index.unwrap_or(0),
+                r.description
+            );
+        }
+    }
+    let total_failed: usize = failed.values().map(|v| v.0).sum();
+    let _ = writeln!(
+        md,
+        "\n## Run failures (exit 1 after `check` accepted): {total_failed} in {} distinct messages\n",
+        failed.len()
+    );
+    let _ = writeln!(
+        md,
+        "Allowed when the failure is a run-time outcome (budget, no landing); a failure caused by an input value is a `check`/`run` gap (issue 11 class 5).\n"
+    );
+    let _ = writeln!(md, "| count | message (example) | sites |\n|---:|---|---|");
+    let mut failed: Vec<_> = failed.into_iter().collect();
+    failed.sort_by(|a, b| b.1.0.cmp(&a.1.0).then(a.0.cmp(&b.0)));
+    for (_, (n, sites, example)) in failed {
+        let sites: Vec<String> = sites.into_iter().take(6).collect();
+        let _ = writeln!(
+            md,
+            "| {n} | {} | {} |",
+            example
+                .replace('|', "\\|")
+                .chars()
+                .take(200)
+                .collect::<String>(),
+            sites.join("; ").replace('|', "\\|")
+        );
+    }
+    md
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_parse_with_defaults_and_reject_nonsense() -> Result<()> {
+        let args = |s: &str| s.split_whitespace().map(String::from).collect::<Vec<_>>();
+        let o = parse(&args(""))?.context("options")?;
+        assert_eq!(
+            (o.mutants, o.minutes, o.seed, o.jobs),
+            (Some(2000), None, 11, 2)
+        );
+        let o = parse(&args("--minutes 5 --jobs 3 --seed 9"))?.context("options")?;
+        assert_eq!(
+            (o.mutants, o.minutes, o.seed, o.jobs),
+            (None, Some(5.0), 9, 3)
+        );
+        assert!(parse(&args("--jobs 0")).is_err());
+        assert!(parse(&args("--timeout 0")).is_err());
+        assert!(parse(&args("--minutes inf")).is_err());
+        assert!(parse(&args("--frobnicate")).is_err());
+        assert!(parse(&args("--seed")).is_err());
+        Ok(())
+    }
+
+    #[test]
+    fn monte_carlo_runs_are_shrunk_and_small_studies_are_left() {
+        let mc = "Study(method: MonteCarlo(runs: 10_000, seed: 3), x: 1)";
+        assert_eq!(
+            shrink_runs(mc).as_deref(),
+            Some("Study(method: MonteCarlo(runs: 12, seed: 3), x: 1)")
+        );
+        assert_eq!(
+            shrink_runs("Study(method: MonteCarlo(runs: 8, seed: 3))"),
+            None
+        );
+        assert_eq!(shrink_runs("Study(method: Grid(axes: []))"), None);
+        assert_eq!(first_item("// c\nStudy(x: 1)"), "Study");
+    }
+
+    #[test]
+    fn study_run_counts_are_read_from_check() {
+        assert_eq!(
+            study_runs("s.ron: ok (study of 240 runs (parsim))\n"),
+            Some(240)
+        );
+        assert_eq!(study_runs("c.ron: ok (ParSim case)\n"), None);
+        assert_eq!(masked("a 12 b 3.5e-7"), "a # b #.#e-#");
+    }
+
+    #[test]
+    fn every_repository_file_is_a_source() -> Result<()> {
+        let root = crate::util::workspace_root();
+        let (srcs, targets) = sources(&root)?;
+        assert_eq!(srcs.len(), targets.len());
+        let labels: Vec<&str> = srcs.iter().map(|s| s.label.as_str()).collect();
+        for want in [
+            "examples/aspire_sr01.ron",
+            "examples/stratos3_grid.ron",
+            "examples/stratos3_montecarlo.ron",
+            "examples/stratos3_montecarlo.ron (runs: 12)",
+            "validation/cases/nesc_02.ron",
+        ] {
+            assert!(labels.contains(&want), "{want} missing from {labels:?}");
+        }
+        assert!(!labels.iter().any(|l| l.contains("manifest")));
+        let studies: Vec<&str> = srcs
+            .iter()
+            .zip(&targets)
+            .filter(|(_, t)| t.study)
+            .map(|(s, _)| s.label.as_str())
+            .collect();
+        assert_eq!(studies.len(), 3, "{studies:?}");
+        Ok(())
+    }
+}
