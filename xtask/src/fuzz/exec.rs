@@ -249,20 +249,31 @@ pub fn classify_run(o: &Outcome, problems: &[String]) -> Class {
 }
 
 /// The first meaningful line of an error output: the panic message for a panic, else the first
-/// non-empty line without miette's decoration.
+/// message without miette's decoration (its wrapped continuation lines joined).
 pub fn first_line(stderr: &str) -> String {
     let lines: Vec<&str> = stderr.lines().collect();
     if let Some(i) = lines.iter().position(|l| l.contains("panicked at")) {
         let msg = lines.get(i + 1).map_or("", |l| l.trim());
         return format!("panicked: {msg}");
     }
-    lines
-        .iter()
-        .map(|l| l.trim_start_matches(|c: char| c.is_whitespace() || "×│╭─[]".contains(c)))
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("")
-        .trim()
-        .to_string()
+    let strip = |l: &str| {
+        l.trim_start_matches(|c: char| c.is_whitespace() || "×│╭─[]".contains(c))
+            .trim()
+            .to_string()
+    };
+    let Some(first) = lines.iter().position(|l| !strip(l).is_empty()) else {
+        return String::new();
+    };
+    let mut out = strip(lines[first]);
+    for l in &lines[first + 1..] {
+        let continued = l.trim_start().starts_with('│') && !strip(l).is_empty();
+        if !continued {
+            break;
+        }
+        out.push(' ');
+        out.push_str(&strip(l));
+    }
+    out
 }
 
 /// A JSON path with array indices removed (`stages[].peak_force.force_N`), for comparing the
@@ -336,7 +347,9 @@ const MAX_PROBLEMS_PER_FILE: usize = 5;
 /// Non-finite numbers in the outputs under `dir`: CSV cells that parse as a non-finite number,
 /// JSON that does not parse, a JSON `null` (or a string "inf"/"NaN") where the unmutated run
 /// has a number (`numeric`, from [`numeric_json_keys`]), and `NaN`/`inf` words in Markdown.
-pub fn scan_outputs(dir: &Path, numeric: &BTreeSet<String>) -> Vec<String> {
+/// A `null` whose key is `optional` (the input field the mutant dropped, which may legitimately
+/// leave an output empty) is not counted.
+pub fn scan_outputs(dir: &Path, numeric: &BTreeSet<String>, optional: Option<&str>) -> Vec<String> {
     let mut files = Vec::new();
     files_under(dir, &mut files);
     let mut problems = Vec::new();
@@ -360,7 +373,11 @@ pub fn scan_outputs(dir: &Path, numeric: &BTreeSet<String>) -> Vec<String> {
                         json_numbers(&v, "", &mut BTreeSet::new(), &mut nulls);
                         for p in nulls {
                             let key = p.split(" = ").next().unwrap_or(&p);
-                            if p.contains(" = ") || numeric.contains(&format!("{name}:{key}")) {
+                            let leaf = key.rsplit('.').next().unwrap_or(key);
+                            let exempt = optional.is_some_and(|o| o == leaf);
+                            if p.contains(" = ")
+                                || (!exempt && numeric.contains(&format!("{name}:{key}")))
+                            {
                                 found.push(format!("null/non-finite at {p}"));
                             }
                         }
@@ -493,9 +510,10 @@ mod tests {
     #[test]
     fn first_lines_drop_decoration_and_find_panic_messages() {
         assert_eq!(
-            first_line("\n  × a.ron:1:2: bad value\n  │ more"),
+            first_line("\n  × a.ron:1:2: bad\n  │ value\n\n  more"),
             "a.ron:1:2: bad value"
         );
+        assert_eq!(first_line(""), "");
         assert_eq!(
             first_line("\nthread 'main' (1) panicked at src/x.rs:1:2:\ncapacity overflow\n"),
             "panicked: capacity overflow"
@@ -516,7 +534,7 @@ mod tests {
             numeric.iter().cloned().collect::<Vec<_>>(),
             ["summary.json:.a", "summary.json:.b[].c"]
         );
-        assert!(scan_outputs(&dir, &numeric).is_empty());
+        assert!(scan_outputs(&dir, &numeric, None).is_empty());
 
         // A null where the unmutated run has a number; `d` was null there too.
         std::fs::write(
@@ -531,7 +549,7 @@ mod tests {
             dir.join("summary.md"),
             "peak inf kN, infeasible\nall fine\n",
         )?;
-        let problems = scan_outputs(&dir, &numeric);
+        let problems = scan_outputs(&dir, &numeric, None);
         assert_eq!(
             problems,
             [
@@ -541,8 +559,10 @@ mod tests {
                 "t.csv: row 3 column `x` = NaN",
             ]
         );
+        // The key of a dropped input field may be null.
+        assert_eq!(scan_outputs(&dir, &numeric, Some("a")).len(), 3);
         std::fs::write(dir.join("summary.json"), "{\"a\": NaN}")?;
-        assert!(scan_outputs(&dir, &numeric)[0].starts_with("summary.json: invalid JSON"));
+        assert!(scan_outputs(&dir, &numeric, None)[0].starts_with("summary.json: invalid JSON"));
         std::fs::remove_dir_all(&dir)?;
         Ok(())
     }

@@ -241,7 +241,8 @@ struct Ctx<'a> {
     limits: Limits,
     work: PathBuf,
     targets: &'a [Target],
-    numeric: BTreeSet<String>,
+    /// Per source: the numeric JSON keys of its unmutated run.
+    numeric: Vec<BTreeSet<String>>,
 }
 
 fn copy_siblings(from: &Path, to: &Path) -> Result<()> {
@@ -276,10 +277,12 @@ fn status_text(s: Status) -> String {
 /// the command that decided it, its outcome and the output problems.
 fn exercise(
     ctx: &Ctx<'_>,
-    target: &Target,
+    source: usize,
+    mutant: Option<&Mutant>,
     text: &str,
     dir: &Path,
 ) -> Result<(Class, String, Outcome, Vec<String>)> {
+    let target = &ctx.targets[source];
     copy_siblings(&target.dir, dir)?;
     std::fs::write(dir.join(&target.file), text).context("writing the mutant")?;
     let file = target.file.as_str();
@@ -297,13 +300,33 @@ fn exercise(
         args.extend(["run", file, "--out", "out"]);
     }
     let run = exec::run(ctx.edl, &args, dir, &ctx.limits)?;
+    let dropped = mutant
+        .filter(|m| m.kind == Kind::DropField)
+        .map(|m| m.path.rsplit(['.', ']']).next().unwrap_or(""));
     let problems = if run.status == Status::Exited(0) {
-        exec::scan_outputs(&dir.join("out"), &ctx.numeric)
+        let empty = BTreeSet::new();
+        let numeric = ctx.numeric.get(source).unwrap_or(&empty);
+        exec::scan_outputs(&dir.join("out"), numeric, dropped)
     } else {
         Vec::new()
     };
     let class = exec::classify_run(&run, &problems);
     Ok((class, format!("edl {}", args.join(" ")), run, problems))
+}
+
+/// The message of a record for the reports: the first output problem of a non-finite output,
+/// the timeout of a hang, else the first error line.
+fn message(r: &Record, timeout_s: f64) -> String {
+    match r.class {
+        Class::NonFinite => r.problems.first().cloned().unwrap_or_default(),
+        Class::Hang => {
+            let line = exec::first_line(&r.stderr);
+            format!("still running after {timeout_s} s {line}")
+                .trim()
+                .to_string()
+        }
+        _ => exec::first_line(&r.stderr),
+    }
 }
 
 fn record_of(
@@ -313,8 +336,7 @@ fn record_of(
     mutant: Option<&Mutant>,
     dir: &Path,
 ) -> Result<Record> {
-    let target = &ctx.targets[source];
-    let (class, command, outcome, problems) = exercise(ctx, target, text, dir)?;
+    let (class, command, outcome, problems) = exercise(ctx, source, mutant, text, dir)?;
     Ok(Record {
         index: mutant.map(|m| m.index),
         source,
@@ -458,6 +480,10 @@ pub fn main(args: &[String]) -> Result<ExitCode> {
     if !edl.is_file() {
         bail!("{} does not exist", edl.display());
     }
+    // Each edl process runs in its mutant's directory.
+    let edl = edl
+        .canonicalize()
+        .with_context(|| format!("resolving {}", edl.display()))?;
     let findings = opts
         .findings
         .clone()
@@ -478,7 +504,7 @@ pub fn main(args: &[String]) -> Result<ExitCode> {
         },
         work: work.clone(),
         targets: &targets,
-        numeric: BTreeSet::new(),
+        numeric: Vec::new(),
     };
     let result = fuzz(&mut ctx, &opts, &srcs, &findings);
     let _ = std::fs::remove_dir_all(&work);
@@ -489,11 +515,11 @@ fn fuzz(ctx: &mut Ctx<'_>, opts: &Options, srcs: &[Source], findings: &Path) -> 
     let started = Instant::now();
     // The unmutated sources: they must pass, and they tell which JSON keys are numbers.
     let mut baseline = Vec::new();
-    let mut numeric = BTreeSet::new();
+    let mut numeric = Vec::new();
     for (i, src) in srcs.iter().enumerate() {
         let dir = ctx.work.join(format!("unmutated-{i}"));
         let r = record_of(ctx, i, &src.text, None, &dir)?;
-        numeric.extend(exec::numeric_json_keys(&dir.join("out")));
+        numeric.push(exec::numeric_json_keys(&dir.join("out")));
         let _ = std::fs::remove_dir_all(&dir);
         if r.class.is_violation() || r.class != Class::RanClean {
             write_finding(findings, &r, srcs, ctx.targets, &src.text)?;
@@ -716,11 +742,7 @@ fn summary(
         (usize, BTreeSet<String>, Vec<&Record>),
     > = BTreeMap::new();
     for r in records.iter().filter(|r| r.class.is_violation()) {
-        let msg = if r.class == Class::NonFinite {
-            r.problems.first().cloned().unwrap_or_default()
-        } else {
-            exec::first_line(&r.stderr)
-        };
+        let msg = message(r, opts.timeout_s);
         let e = groups
             .entry((
                 r.class,
@@ -749,11 +771,7 @@ fn summary(
     );
     for ((class, source, path, _), (n, kinds, rs)) in &groups {
         let ex = rs[0];
-        let msg = if *class == Class::NonFinite {
-            ex.problems.first().cloned().unwrap_or_default()
-        } else {
-            exec::first_line(&ex.stderr)
-        };
+        let msg = message(ex, opts.timeout_s);
         let _ = writeln!(
             md,
             "| {} | {} | `{}` | {} | {n} | {} ({}) | {} |",
@@ -774,7 +792,9 @@ fn summary(
     let mut failed: BTreeMap<String, (usize, BTreeSet<String>, String)> = BTreeMap::new();
     for r in records.iter().filter(|r| r.class == Class::RunFailed) {
         let line = exec::first_line(&r.stderr);
-        let e = failed.entry(masked(&line)).or_default();
+        // Grouped by the message up to its details (state, step size), digits masked.
+        let head = line.split([';', '(']).next().unwrap_or(&line);
+        let e = failed.entry(masked(head)).or_default();
         e.0 += 1;
         e.1.insert(format!("{} `{}`", srcs[r.source].label, r.path));
         if e.2.is_empty() {
