@@ -127,6 +127,8 @@ pub enum Class {
     RanClean,
     /// Accepted by `check`, then exit 1 with a message (a run-time outcome).
     RunFailed,
+    /// Exit 0 with a JSON `null` where the unmutated run has a number (for review).
+    NullOutput,
     /// Exit 2 without a location.
     RejectedWithoutLocation,
     /// A panic.
@@ -145,10 +147,11 @@ pub enum Class {
 
 impl Class {
     /// Every class, in report order.
-    pub const ALL: [Class; 10] = [
+    pub const ALL: [Class; 11] = [
         Class::Rejected,
         Class::RanClean,
         Class::RunFailed,
+        Class::NullOutput,
         Class::RejectedWithoutLocation,
         Class::Panic,
         Class::Abort,
@@ -160,7 +163,10 @@ impl Class {
 
     /// Whether it breaks the contract.
     pub fn is_violation(self) -> bool {
-        !matches!(self, Class::Rejected | Class::RanClean | Class::RunFailed)
+        !matches!(
+            self,
+            Class::Rejected | Class::RanClean | Class::RunFailed | Class::NullOutput
+        )
     }
 
     /// Its name in reports.
@@ -169,6 +175,7 @@ impl Class {
             Class::Rejected => "rejected (file:line:col)",
             Class::RanClean => "ran clean",
             Class::RunFailed => "run failed (exit 1)",
+            Class::NullOutput => "ran, null where a number was",
             Class::RejectedWithoutLocation => "rejected WITHOUT line:col",
             Class::Panic => "PANIC",
             Class::Abort => "ABORT/signal",
@@ -185,6 +192,7 @@ impl Class {
             Class::Rejected => "rejected",
             Class::RanClean => "clean",
             Class::RunFailed => "run-failed",
+            Class::NullOutput => "null",
             Class::RejectedWithoutLocation => "no-location",
             Class::Panic => "panic",
             Class::Abort => "abort",
@@ -233,15 +241,16 @@ pub fn classify_check(o: &Outcome, file: &str) -> Option<Class> {
     })
 }
 
-/// The class of `run`'s (or `study`'s) outcome after `check` accepted the file; `problems` are
-/// those [`scan_outputs`] found.
-pub fn classify_run(o: &Outcome, problems: &[String]) -> Class {
+/// The class of `run`'s (or `study`'s) outcome after `check` accepted the file; `scanned` is
+/// what [`scan_outputs`] found (and the printed report's non-finite words).
+pub fn classify_run(o: &Outcome, scanned: &Scanned) -> Class {
     match o.status {
         Status::TimedOut => Class::Hang,
         _ if is_panic(o) => Class::Panic,
         Status::Signal(_) => Class::Abort,
-        Status::Exited(0) if problems.is_empty() => Class::RanClean,
-        Status::Exited(0) => Class::NonFinite,
+        Status::Exited(0) if !scanned.non_finite.is_empty() => Class::NonFinite,
+        Status::Exited(0) if !scanned.nulls.is_empty() => Class::NullOutput,
+        Status::Exited(0) => Class::RanClean,
         Status::Exited(1) if !o.stderr.trim().is_empty() => Class::RunFailed,
         Status::Exited(2) => Class::CheckRunDisagree,
         Status::Exited(_) => Class::UnexpectedExit,
@@ -344,15 +353,48 @@ pub fn numeric_json_keys(dir: &Path) -> BTreeSet<String> {
 
 const MAX_PROBLEMS_PER_FILE: usize = 5;
 
-/// Non-finite numbers in the outputs under `dir`: CSV cells that parse as a non-finite number,
-/// JSON that does not parse, a JSON `null` (or a string "inf"/"NaN") where the unmutated run
-/// has a number (`numeric`, from [`numeric_json_keys`]), and `NaN`/`inf` words in Markdown.
-/// A `null` whose key is `optional` (the input field the mutant dropped, which may legitimately
-/// leave an output empty) is not counted.
-pub fn scan_outputs(dir: &Path, numeric: &BTreeSet<String>, optional: Option<&str>) -> Vec<String> {
+/// What [`scan_outputs`] found.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Scanned {
+    /// Certain non-finite numbers: CSV cells that parse as a non-finite number, JSON that does
+    /// not parse (a bare `NaN`), a JSON string "inf"/"NaN", `NaN`/`inf` words in Markdown or in
+    /// the printed report.
+    pub non_finite: Vec<String>,
+    /// JSON `null`s where the unmutated run has a number: serde's rendering of a non-finite
+    /// float, or a legitimately absent optional value (a canopy that never opened); listed for
+    /// review, not a violation by themselves.
+    pub nulls: Vec<String>,
+}
+
+/// Lines of `text` holding the word `NaN`, `nan`, `inf`, `Infinity` or `infinity`.
+pub fn non_finite_words(text: &str) -> Vec<String> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, line)| {
+            line.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .any(|w| matches!(w, "NaN" | "nan" | "inf" | "Infinity" | "infinity"))
+        })
+        .map(|(n, line)| format!("line {}: {}", n + 1, line.trim()))
+        .collect()
+}
+
+fn capped(rel: &str, found: Vec<String>, out: &mut Vec<String>) {
+    let total = found.len();
+    for p in found.into_iter().take(MAX_PROBLEMS_PER_FILE) {
+        out.push(format!("{rel}: {p}"));
+    }
+    if total > MAX_PROBLEMS_PER_FILE {
+        out.push(format!("{rel}: ... {} more", total - MAX_PROBLEMS_PER_FILE));
+    }
+}
+
+/// Scans the outputs under `dir` (see [`Scanned`]); `numeric` are the numeric JSON keys of the
+/// unmutated run ([`numeric_json_keys`]). A `null` whose key is `optional` (the input field the
+/// mutant dropped) is not listed.
+pub fn scan_outputs(dir: &Path, numeric: &BTreeSet<String>, optional: Option<&str>) -> Scanned {
     let mut files = Vec::new();
     files_under(dir, &mut files);
-    let mut problems = Vec::new();
+    let mut out = Scanned::default();
     for f in files {
         let rel = f.strip_prefix(dir).unwrap_or(&f).display().to_string();
         let name = f
@@ -364,21 +406,23 @@ pub fn scan_outputs(dir: &Path, numeric: &BTreeSet<String>, optional: Option<&st
             .map(|e| e.to_string_lossy().into_owned())
             .unwrap_or_default();
         let mut found = Vec::new();
+        let mut nulls = Vec::new();
         match ext.as_str() {
             "csv" => scan_csv(&f, &mut found),
             "json" => match std::fs::read_to_string(&f) {
                 Ok(t) => match serde_json::from_str::<Value>(&t) {
                     Ok(v) => {
-                        let mut nulls = Vec::new();
-                        json_numbers(&v, "", &mut BTreeSet::new(), &mut nulls);
-                        for p in nulls {
-                            let key = p.split(" = ").next().unwrap_or(&p);
-                            let leaf = key.rsplit('.').next().unwrap_or(key);
+                        let mut all = Vec::new();
+                        json_numbers(&v, "", &mut BTreeSet::new(), &mut all);
+                        for p in all {
+                            if p.contains(" = ") {
+                                found.push(format!("non-finite string at {p}"));
+                                continue;
+                            }
+                            let leaf = p.rsplit('.').next().unwrap_or(&p);
                             let exempt = optional.is_some_and(|o| o == leaf);
-                            if p.contains(" = ")
-                                || (!exempt && numeric.contains(&format!("{name}:{key}")))
-                            {
-                                found.push(format!("null/non-finite at {p}"));
+                            if !exempt && numeric.contains(&format!("{name}:{p}")) {
+                                nulls.push(format!("null at {p}"));
                             }
                         }
                     }
@@ -386,28 +430,13 @@ pub fn scan_outputs(dir: &Path, numeric: &BTreeSet<String>, optional: Option<&st
                 },
                 Err(e) => found.push(format!("unreadable: {e}")),
             },
-            "md" => {
-                let text = std::fs::read_to_string(&f).unwrap_or_default();
-                for (n, line) in text.lines().enumerate() {
-                    let bad = line
-                        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-                        .any(|w| matches!(w, "NaN" | "nan" | "inf" | "Infinity" | "infinity"));
-                    if bad {
-                        found.push(format!("line {}: {}", n + 1, line.trim()));
-                    }
-                }
-            }
+            "md" => found = non_finite_words(&std::fs::read_to_string(&f).unwrap_or_default()),
             _ => {}
         }
-        let total = found.len();
-        for p in found.into_iter().take(MAX_PROBLEMS_PER_FILE) {
-            problems.push(format!("{rel}: {p}"));
-        }
-        if total > MAX_PROBLEMS_PER_FILE {
-            problems.push(format!("{rel}: ... {} more", total - MAX_PROBLEMS_PER_FILE));
-        }
+        capped(&rel, found, &mut out.non_finite);
+        capped(&rel, nulls, &mut out.nulls);
     }
-    problems
+    out
 }
 
 fn scan_csv(path: &Path, found: &mut Vec<String>) {
@@ -486,7 +515,12 @@ mod tests {
         );
         assert_eq!(c(Status::TimedOut, ""), Some(Class::Hang));
         assert_eq!(c(Status::Exited(1), "× io"), Some(Class::UnexpectedExit));
-        for class in [Class::Rejected, Class::RanClean, Class::RunFailed] {
+        for class in [
+            Class::Rejected,
+            Class::RanClean,
+            Class::RunFailed,
+            Class::NullOutput,
+        ] {
             assert!(!class.is_violation());
         }
         assert_eq!(Class::ALL.iter().filter(|c| c.is_violation()).count(), 7);
@@ -494,17 +528,30 @@ mod tests {
 
     #[test]
     fn run_outcomes_are_classified() {
-        let r = |s, e, p: &[String]| classify_run(&outcome(s, e), p);
-        assert_eq!(r(Status::Exited(0), "", &[]), Class::RanClean);
-        assert_eq!(r(Status::Exited(0), "", &["x".into()]), Class::NonFinite);
-        assert_eq!(r(Status::Exited(1), "× no landing", &[]), Class::RunFailed);
-        assert_eq!(r(Status::Exited(1), "  ", &[]), Class::UnexpectedExit);
+        let none = Scanned::default();
+        let bad = Scanned {
+            non_finite: vec!["x".into()],
+            nulls: vec!["y".into()],
+        };
+        let null = Scanned {
+            non_finite: vec![],
+            nulls: vec!["y".into()],
+        };
+        let r = |s, e, p: &Scanned| classify_run(&outcome(s, e), p);
+        assert_eq!(r(Status::Exited(0), "", &none), Class::RanClean);
+        assert_eq!(r(Status::Exited(0), "", &bad), Class::NonFinite);
+        assert_eq!(r(Status::Exited(0), "", &null), Class::NullOutput);
         assert_eq!(
-            r(Status::Exited(2), "× a.ron:1:1", &[]),
+            r(Status::Exited(1), "× no landing", &none),
+            Class::RunFailed
+        );
+        assert_eq!(r(Status::Exited(1), "  ", &none), Class::UnexpectedExit);
+        assert_eq!(
+            r(Status::Exited(2), "× a.ron:1:1", &none),
             Class::CheckRunDisagree
         );
-        assert_eq!(r(Status::Signal(9), "", &[]), Class::Abort);
-        assert_eq!(r(Status::TimedOut, "", &[]), Class::Hang);
+        assert_eq!(r(Status::Signal(9), "", &none), Class::Abort);
+        assert_eq!(r(Status::TimedOut, "", &none), Class::Hang);
     }
 
     #[test]
@@ -534,7 +581,7 @@ mod tests {
             numeric.iter().cloned().collect::<Vec<_>>(),
             ["summary.json:.a", "summary.json:.b[].c"]
         );
-        assert!(scan_outputs(&dir, &numeric, None).is_empty());
+        assert_eq!(scan_outputs(&dir, &numeric, None), Scanned::default());
 
         // A null where the unmutated run has a number; `d` was null there too.
         std::fs::write(
@@ -549,20 +596,31 @@ mod tests {
             dir.join("summary.md"),
             "peak inf kN, infeasible\nall fine\n",
         )?;
-        let problems = scan_outputs(&dir, &numeric, None);
+        let found = scan_outputs(&dir, &numeric, None);
         assert_eq!(
-            problems,
+            found.non_finite,
             [
-                "summary.json: null/non-finite at .a",
                 "summary.md: line 1: peak inf kN, infeasible",
                 "t.csv: row 2 column `y` = inf",
                 "t.csv: row 3 column `x` = NaN",
             ]
         );
+        assert_eq!(found.nulls, ["summary.json: null at .a"]);
         // The key of a dropped input field may be null.
-        assert_eq!(scan_outputs(&dir, &numeric, Some("a")).len(), 3);
-        std::fs::write(dir.join("summary.json"), "{\"a\": NaN}")?;
-        assert!(scan_outputs(&dir, &numeric, None)[0].starts_with("summary.json: invalid JSON"));
+        assert!(scan_outputs(&dir, &numeric, Some("a")).nulls.is_empty());
+        std::fs::write(dir.join("summary.json"), r#"{"a": NaN}"#)?;
+        let found = scan_outputs(&dir, &numeric, None);
+        assert!(found.non_finite[0].starts_with("summary.json: invalid JSON"));
+        std::fs::write(dir.join("summary.json"), r#"{"a": "-inf"}"#)?;
+        let found = scan_outputs(&dir, &numeric, None);
+        assert_eq!(
+            found.non_finite[0],
+            "summary.json: non-finite string at .a = \"-inf\""
+        );
+        assert_eq!(
+            non_finite_words("a\nspeed inf m/s\nNaNx"),
+            ["line 2: speed inf m/s"]
+        );
         std::fs::remove_dir_all(&dir)?;
         Ok(())
     }

@@ -303,14 +303,20 @@ fn exercise(
     let dropped = mutant
         .filter(|m| m.kind == Kind::DropField)
         .map(|m| m.path.rsplit(['.', ']']).next().unwrap_or(""));
-    let problems = if run.status == Status::Exited(0) {
+    let mut scanned = exec::Scanned::default();
+    if run.status == Status::Exited(0) {
         let empty = BTreeSet::new();
         let numeric = ctx.numeric.get(source).unwrap_or(&empty);
-        exec::scan_outputs(&dir.join("out"), numeric, dropped)
-    } else {
-        Vec::new()
-    };
-    let class = exec::classify_run(&run, &problems);
+        scanned = exec::scan_outputs(&dir.join("out"), numeric, dropped);
+        // The report printed on stdout is an output too.
+        let printed = exec::non_finite_words(&run.stdout);
+        scanned
+            .non_finite
+            .extend(printed.into_iter().take(5).map(|l| format!("stdout: {l}")));
+    }
+    let class = exec::classify_run(&run, &scanned);
+    let mut problems = scanned.non_finite;
+    problems.extend(scanned.nulls);
     Ok((class, format!("edl {}", args.join(" ")), run, problems))
 }
 
@@ -318,7 +324,7 @@ fn exercise(
 /// the timeout of a hang, else the first error line.
 fn message(r: &Record, timeout_s: f64) -> String {
     match r.class {
-        Class::NonFinite => r.problems.first().cloned().unwrap_or_default(),
+        Class::NonFinite | Class::NullOutput => r.problems.first().cloned().unwrap_or_default(),
         Class::Hang => {
             let line = exec::first_line(&r.stderr);
             format!("still running after {timeout_s} s {line}")
@@ -569,7 +575,7 @@ fn fuzz(ctx: &mut Ctx<'_>, opts: &Options, srcs: &[Source], findings: &Path) -> 
                         let r = record_of(ctx, m.source, &m.text, Some(&m), &dir);
                         let _ = std::fs::remove_dir_all(&dir);
                         let r = r?;
-                        if r.class.is_violation() {
+                        if r.class.is_violation() || r.class == Class::NullOutput {
                             write_finding(findings, &r, srcs, ctx.targets, &m.text)?;
                         }
                         Ok(Some(r))
@@ -650,6 +656,72 @@ fn console(summary: &str) -> String {
         }
     }
     out
+}
+
+/// A group of violations: class, source label, field path, masked message.
+type GroupKey = (Class, String, String, String);
+/// Its count, mutation kinds and records.
+type Group<'a> = (usize, BTreeSet<String>, Vec<&'a Record>);
+
+/// Writes a table of `records` grouped by class, source, field path and first message (digits
+/// masked); returns the number of groups. `for_review` only changes the heading.
+fn group_table(
+    md: &mut String,
+    records: &[&Record],
+    srcs: &[Source],
+    timeout_s: f64,
+    for_review: Option<()>,
+) -> usize {
+    let mut groups: BTreeMap<GroupKey, Group<'_>> = BTreeMap::new();
+    for r in records {
+        let msg = message(r, timeout_s);
+        let e = groups
+            .entry((
+                r.class,
+                srcs[r.source].label.clone(),
+                r.path.clone(),
+                masked(&msg),
+            ))
+            .or_default();
+        e.0 += 1;
+        e.1.insert(r.kind.map(Kind::name).unwrap_or_default());
+        e.2.push(r);
+    }
+    if for_review.is_none() {
+        let _ = writeln!(
+            md,
+            "\n## Violations: {} in {} groups\n",
+            records.len(),
+            groups.len()
+        );
+        let _ = writeln!(
+            md,
+            "Grouped by class, source, field path and first error line (digits masked). Each finding directory holds the mutant and its stderr.\n"
+        );
+    }
+    let _ = writeln!(
+        md,
+        "| class | source | field | kinds | count | example | first line |\n|---|---|---|---|---:|---|---|"
+    );
+    for ((class, source, path, _), (n, kinds, rs)) in &groups {
+        let ex = rs[0];
+        let msg = message(ex, timeout_s);
+        let _ = writeln!(
+            md,
+            "| {} | {} | `{}` | {} | {n} | {} ({}) | {} |",
+            class.name(),
+            source,
+            path,
+            kinds.iter().cloned().collect::<Vec<_>>().join(", "),
+            finding_name(ex),
+            ex.description.replace('|', "\\|"),
+            msg.replace('|', "\\|")
+                .chars()
+                .take(160)
+                .collect::<String>()
+        );
+    }
+    groups.len()
 }
 
 fn summary(
@@ -736,57 +808,23 @@ fn summary(
         );
     }
 
-    // Violations grouped by class, source, field and message (numbers masked).
-    let mut groups: BTreeMap<
-        (Class, String, String, String),
-        (usize, BTreeSet<String>, Vec<&Record>),
-    > = BTreeMap::new();
-    for r in records.iter().filter(|r| r.class.is_violation()) {
-        let msg = message(r, opts.timeout_s);
-        let e = groups
-            .entry((
-                r.class,
-                srcs[r.source].label.clone(),
-                r.path.clone(),
-                masked(&msg),
-            ))
-            .or_default();
-        e.0 += 1;
-        e.1.insert(r.kind.map(Kind::name).unwrap_or_default());
-        e.2.push(r);
-    }
+    let violating: Vec<&Record> = records.iter().filter(|r| r.class.is_violation()).collect();
+    let n_groups = group_table(&mut md, &violating, srcs, opts.timeout_s, None);
+    let _ = writeln!(md, "\n(violations: {violations} in {n_groups} groups)");
+    let nulls: Vec<&Record> = records
+        .iter()
+        .filter(|r| r.class == Class::NullOutput)
+        .collect();
     let _ = writeln!(
         md,
-        "\n## Violations: {} in {} groups\n",
-        violations,
-        groups.len()
+        "\n## Nulls where the unmutated run has a number: {} (for review)\n",
+        nulls.len()
     );
     let _ = writeln!(
         md,
-        "Grouped by class, source, field path and first error line (digits masked). Each finding directory holds the mutant and its stderr.\n"
+        "Exit 0, every CSV cell and printed number finite, but a JSON `null` where the unmutated file's run has a number: serde's rendering of a non-finite float, or an optional value legitimately absent (a canopy that never opened). Not counted as violations; each is kept in the findings directory.\n"
     );
-    let _ = writeln!(
-        md,
-        "| class | source | field | kinds | count | example | first line |\n|---|---|---|---|---:|---|---|"
-    );
-    for ((class, source, path, _), (n, kinds, rs)) in &groups {
-        let ex = rs[0];
-        let msg = message(ex, opts.timeout_s);
-        let _ = writeln!(
-            md,
-            "| {} | {} | `{}` | {} | {n} | {} ({}) | {} |",
-            class.name(),
-            source,
-            path,
-            kinds.iter().cloned().collect::<Vec<_>>().join(", "),
-            finding_name(ex),
-            ex.description.replace('|', "\\|"),
-            msg.replace('|', "\\|")
-                .chars()
-                .take(160)
-                .collect::<String>()
-        );
-    }
+    group_table(&mut md, &nulls, srcs, opts.timeout_s, Some(()));
 
     // Run-time failures (exit 1 after check accepted): allowed, listed for review.
     let mut failed: BTreeMap<String, (usize, BTreeSet<String>, String)> = BTreeMap::new();

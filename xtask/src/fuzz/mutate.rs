@@ -393,7 +393,7 @@ mod tests {
         let fields = scan(CASE).fields.len();
 
         let m = first_of(Kind::DropField);
-        assert_eq!(scan(&m.text).fields.len() < fields, true, "{}", m.text);
+        assert!(scan(&m.text).fields.len() < fields, "{}", m.text);
         let key = m.path.rsplit('.').next().unwrap_or("");
         let key = key.rsplit(']').next().unwrap_or(key);
         assert_eq!(

@@ -263,10 +263,9 @@ pub fn scan(text: &str) -> Scan {
                     index: 0,
                 });
             }
-            TokKind::Punct(b')' | b']' | b'}') => {
-                if stack.len() > 1 {
-                    stack.pop();
-                }
+            // The outermost frame stays: a stray closing bracket in a broken file pops nothing.
+            TokKind::Punct(b')' | b']' | b'}') if stack.len() > 1 => {
+                stack.pop();
             }
             TokKind::Punct(b',') => {
                 if let Some(top) = stack.last_mut() {
