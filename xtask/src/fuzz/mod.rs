@@ -14,6 +14,12 @@
 //! location, or `run` rejecting what `check` accepted is a violation: its mutant, command and
 //! error are kept in the findings directory, and the task exits 1.
 //!
+//! Every case file (mutated or a study's base beside it) gets `budget: (max_wall_time_s: W)`
+//! (`--run-budget-s`, default 2 s) unless it has a budget: a run is then bounded by its own
+//! budget, so the timeout (default 20 s, well above W times the runs of a study) is a hang
+//! detector that does not depend on the machine's speed, and "never a run past its budget" is
+//! what it checks.
+//!
 //! Why a subprocess and not a library call: aborts (allocation failure), the kernel's OOM
 //! killer and hangs are exactly the failures to catch, and none of them can be caught in
 //! process. Why the unmutated files run first: their outputs tell which JSON keys are numbers,
@@ -43,7 +49,7 @@ pub const FULL_STUDY_MAX_RUNS: u64 = 16;
 
 /// The run count a Monte Carlo source is also mutated with, so that full studies (statistics
 /// and plots) are exercised too.
-const SHRUNK_RUNS: &str = "12";
+const SHRUNK_RUNS: &str = "4";
 
 pub const USAGE: &str = "usage: cargo xtask fuzz [--mutants N] [--minutes M] [--seed S] [--jobs J]\n\
 \x20                         [--findings DIR] [--timeout SECONDS] [--memory-mib MIB] [--edl PATH]\n\
@@ -58,6 +64,7 @@ pub const USAGE: &str = "usage: cargo xtask fuzz [--mutants N] [--minutes M] [--
   --findings DIR     where violations and summary.md go (default target/fuzz-findings)\n\
   --timeout SECONDS  wall clock per edl process before it counts as a hang (default 20)\n\
   --memory-mib MIB   address-space limit per edl process via prlimit (default 2048)\n\
+  --run-budget-s W   `budget: (max_wall_time_s: W)` put into every case file without one (default 2)\n\
   --edl PATH         the edl binary (default: build target/release/edl)";
 
 #[derive(Debug)]
@@ -68,6 +75,7 @@ struct Options {
     jobs: usize,
     findings: Option<PathBuf>,
     timeout_s: f64,
+    run_budget_s: f64,
     memory_mib: u64,
     edl: Option<PathBuf>,
 }
@@ -80,6 +88,7 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
         jobs: 2,
         findings: None,
         timeout_s: 20.0,
+        run_budget_s: 2.0,
         memory_mib: 2048,
         edl: None,
     };
@@ -97,6 +106,7 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
             "--jobs" => o.jobs = value(a)?.parse().context("--jobs")?,
             "--findings" => o.findings = Some(PathBuf::from(value(a)?)),
             "--timeout" => o.timeout_s = value(a)?.parse().context("--timeout")?,
+            "--run-budget-s" => o.run_budget_s = value(a)?.parse().context("--run-budget-s")?,
             "--memory-mib" => o.memory_mib = value(a)?.parse().context("--memory-mib")?,
             "--edl" => o.edl = Some(PathBuf::from(value(a)?)),
             "-h" | "--help" => {
@@ -158,6 +168,27 @@ fn first_item(text: &str) -> &str {
         .map_or("", |t| &text[t.start..t.end])
 }
 
+/// A case text (`ParSimCase`, `TumSimCase`) without a top-level `budget` gets
+/// `budget: (max_wall_time_s: W)` as its first field; other texts are returned unchanged.
+fn with_budget(text: &str, wall_s: f64) -> String {
+    if !matches!(first_item(text), "ParSimCase" | "TumSimCase") {
+        return text.to_string();
+    }
+    let s = scan::scan(text);
+    if s.fields.iter().any(|f| f.path == "budget") {
+        return text.to_string();
+    }
+    let toks = scan::tokenize(text);
+    let Some(open) = toks.iter().find(|t| t.kind == scan::TokKind::Punct(b'(')) else {
+        return text.to_string();
+    };
+    format!(
+        "{}\n    budget: (max_wall_time_s: {wall_s:?}),{}",
+        &text[..open.end],
+        &text[open.end..]
+    )
+}
+
 /// `text` with a Monte Carlo `runs:` above [`FULL_STUDY_MAX_RUNS`] set to [`SHRUNK_RUNS`].
 fn shrink_runs(text: &str) -> Option<String> {
     let s = scan::scan(text);
@@ -171,8 +202,9 @@ fn shrink_runs(text: &str) -> Option<String> {
         .then(|| format!("{}{SHRUNK_RUNS}{}", &text[..n.start], &text[n.end..]))
 }
 
-/// Every source: examples, validation case files, and Monte Carlo studies also shrunk.
-fn sources(root: &Path) -> Result<(Vec<Source>, Vec<Target>)> {
+/// Every source: examples, validation case files, and Monte Carlo studies also shrunk; cases
+/// with the run budget `wall_s` (see [`with_budget`]).
+fn sources(root: &Path, wall_s: f64) -> Result<(Vec<Source>, Vec<Target>)> {
     let mut files = Vec::new();
     ron_files_under(&root.join("examples"), &mut files)?;
     ron_files_under(&root.join("validation/cases"), &mut files)?;
@@ -181,6 +213,7 @@ fn sources(root: &Path) -> Result<(Vec<Source>, Vec<Target>)> {
     for path in files {
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("reading {}", path.display()))?;
+        let text = with_budget(&text, wall_s);
         let item = first_item(&text).to_string();
         if !matches!(item.as_str(), "ParSimCase" | "TumSimCase" | "Study") {
             continue; // the validation manifest
@@ -241,20 +274,45 @@ struct Ctx<'a> {
     limits: Limits,
     work: PathBuf,
     targets: &'a [Target],
+    /// Per source directory: its files.
+    siblings: BTreeMap<PathBuf, Siblings>,
     /// Per source: the numeric JSON keys of its unmutated run.
     numeric: Vec<BTreeSet<String>>,
 }
 
-fn copy_siblings(from: &Path, to: &Path) -> Result<()> {
-    std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
-    for entry in std::fs::read_dir(from).with_context(|| format!("listing {}", from.display()))? {
+/// The files of a source directory, as copied beside each mutant (case files with the run
+/// budget, see [`with_budget`]).
+type Siblings = Vec<(std::ffi::OsString, Vec<u8>)>;
+
+fn read_siblings(dir: &Path, wall_s: f64) -> Result<Siblings> {
+    let mut out = Vec::new();
+    for entry in std::fs::read_dir(dir).with_context(|| format!("listing {}", dir.display()))? {
         let p = entry?.path();
-        if p.is_file() {
-            if let Some(name) = p.file_name() {
-                std::fs::copy(&p, to.join(name))
-                    .with_context(|| format!("copying {}", p.display()))?;
-            }
+        let Some(name) = p.file_name().map(ToOwned::to_owned) else {
+            continue;
+        };
+        if !p.is_file() {
+            continue;
         }
+        let bytes = std::fs::read(&p).with_context(|| format!("reading {}", p.display()))?;
+        let bytes = match (
+            p.extension().is_some_and(|e| e == "ron"),
+            String::from_utf8(bytes),
+        ) {
+            (true, Ok(text)) => with_budget(&text, wall_s).into_bytes(),
+            (_, Ok(text)) => text.into_bytes(),
+            (_, Err(e)) => e.into_bytes(),
+        };
+        out.push((name, bytes));
+    }
+    Ok(out)
+}
+
+fn write_siblings(siblings: &Siblings, to: &Path) -> Result<()> {
+    std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
+    for (name, bytes) in siblings {
+        std::fs::write(to.join(name), bytes)
+            .with_context(|| format!("writing {}", to.join(name).display()))?;
     }
     Ok(())
 }
@@ -283,7 +341,11 @@ fn exercise(
     dir: &Path,
 ) -> Result<(Class, String, Outcome, Vec<String>)> {
     let target = &ctx.targets[source];
-    copy_siblings(&target.dir, dir)?;
+    let siblings = ctx
+        .siblings
+        .get(&target.dir)
+        .context("source directory not read")?;
+    write_siblings(siblings, dir)?;
     std::fs::write(dir.join(&target.file), text).context("writing the mutant")?;
     let file = target.file.as_str();
     let check = exec::run(ctx.edl, &["check", file], dir, &ctx.limits)?;
@@ -495,14 +557,21 @@ pub fn main(args: &[String]) -> Result<ExitCode> {
         .clone()
         .unwrap_or_else(|| root.join("target/fuzz-findings"));
     reset_findings(&findings)?;
-    let (srcs, targets) = sources(&root)?;
+    let (srcs, targets) = sources(&root, opts.run_budget_s)?;
     let memory_bytes = exec::prlimit_available().then_some(opts.memory_mib * 1024 * 1024);
     if memory_bytes.is_none() {
         println!("fuzz: prlimit not available: no memory limit");
     }
     let work = std::env::temp_dir().join(format!("edl-fuzz-{}", std::process::id()));
     std::fs::create_dir_all(&work).with_context(|| format!("creating {}", work.display()))?;
+    let mut siblings = BTreeMap::new();
+    for t in &targets {
+        if !siblings.contains_key(&t.dir) {
+            siblings.insert(t.dir.clone(), read_siblings(&t.dir, opts.run_budget_s)?);
+        }
+    }
     let mut ctx = Ctx {
+        siblings,
         edl: &edl,
         limits: Limits {
             timeout: Duration::from_secs_f64(opts.timeout_s),
@@ -902,7 +971,7 @@ mod tests {
         let mc = "Study(method: MonteCarlo(runs: 10_000, seed: 3), x: 1)";
         assert_eq!(
             shrink_runs(mc).as_deref(),
-            Some("Study(method: MonteCarlo(runs: 12, seed: 3), x: 1)")
+            Some("Study(method: MonteCarlo(runs: 4, seed: 3), x: 1)")
         );
         assert_eq!(
             shrink_runs("Study(method: MonteCarlo(runs: 8, seed: 3))"),
@@ -910,6 +979,21 @@ mod tests {
         );
         assert_eq!(shrink_runs("Study(method: Grid(axes: []))"), None);
         assert_eq!(first_item("// c\nStudy(x: 1)"), "Study");
+    }
+
+    #[test]
+    fn cases_get_a_run_budget_once() {
+        let case = "// c\nParSimCase(\n    name: \"x\",\n)";
+        let with = with_budget(case, 2.0);
+        assert_eq!(
+            with,
+            "// c\nParSimCase(\n    budget: (max_wall_time_s: 2.0),\n    name: \"x\",\n)"
+        );
+        assert_eq!(with_budget(&with, 5.0), with);
+        let study = "Study(base: File(\"a.ron\"))";
+        assert_eq!(with_budget(study, 2.0), study);
+        let own = "TumSimCase(stages: [(budget: 1)], budget: (max_steps: 10))";
+        assert_eq!(with_budget(own, 2.0), own);
     }
 
     #[test]
@@ -925,14 +1009,14 @@ mod tests {
     #[test]
     fn every_repository_file_is_a_source() -> Result<()> {
         let root = crate::util::workspace_root();
-        let (srcs, targets) = sources(&root)?;
+        let (srcs, targets) = sources(&root, 2.0)?;
         assert_eq!(srcs.len(), targets.len());
         let labels: Vec<&str> = srcs.iter().map(|s| s.label.as_str()).collect();
         for want in [
             "examples/aspire_sr01.ron",
             "examples/stratos3_grid.ron",
             "examples/stratos3_montecarlo.ron",
-            "examples/stratos3_montecarlo.ron (runs: 12)",
+            "examples/stratos3_montecarlo.ron (runs: 4)",
             "validation/cases/nesc_02.ron",
         ] {
             assert!(labels.contains(&want), "{want} missing from {labels:?}");
