@@ -141,13 +141,16 @@ pub enum Class {
     NonFinite,
     /// `check` accepted it and `run`/`study` rejected it as input (exit 2).
     CheckRunDisagree,
+    /// `check` accepted a number replaced by NaN or ±inf (every number has a finite range),
+    /// and the run showed nothing worse.
+    AcceptedNonFinite,
     /// Any other exit (`check` exiting 1, exit 1 without a message, another code).
     UnexpectedExit,
 }
 
 impl Class {
     /// Every class, in report order.
-    pub const ALL: [Class; 11] = [
+    pub const ALL: [Class; 12] = [
         Class::Rejected,
         Class::RanClean,
         Class::RunFailed,
@@ -158,6 +161,7 @@ impl Class {
         Class::Hang,
         Class::NonFinite,
         Class::CheckRunDisagree,
+        Class::AcceptedNonFinite,
         Class::UnexpectedExit,
     ];
 
@@ -182,6 +186,7 @@ impl Class {
             Class::Hang => "HANG (timeout)",
             Class::NonFinite => "NON-FINITE output",
             Class::CheckRunDisagree => "check ok, run exit 2",
+            Class::AcceptedNonFinite => "check accepted NaN/inf",
             Class::UnexpectedExit => "unexpected exit",
         }
     }
@@ -199,6 +204,7 @@ impl Class {
             Class::Hang => "hang",
             Class::NonFinite => "non-finite",
             Class::CheckRunDisagree => "check-run",
+            Class::AcceptedNonFinite => "accepted-non-finite",
             Class::UnexpectedExit => "unexpected-exit",
         }
     }
@@ -523,7 +529,7 @@ mod tests {
         ] {
             assert!(!class.is_violation());
         }
-        assert_eq!(Class::ALL.iter().filter(|c| c.is_violation()).count(), 7);
+        assert_eq!(Class::ALL.iter().filter(|c| c.is_violation()).count(), 8);
     }
 
     #[test]

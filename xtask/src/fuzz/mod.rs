@@ -376,7 +376,17 @@ fn exercise(
             .non_finite
             .extend(printed.into_iter().take(5).map(|l| format!("stdout: {l}")));
     }
-    let class = exec::classify_run(&run, &scanned);
+    let mut class = exec::classify_run(&run, &scanned);
+    // A NaN/inf number that `check` let through breaks the contract even when the run copes.
+    let non_finite_input = mutant.is_some_and(|m| match m.kind {
+        Kind::Number(v) => mutate::NUMBER_VALUES
+            .get(v)
+            .is_some_and(|x| x.parse::<f64>().is_ok_and(|x| !x.is_finite())),
+        _ => false,
+    });
+    if non_finite_input && !class.is_violation() {
+        class = Class::AcceptedNonFinite;
+    }
     let mut problems = scanned.non_finite;
     problems.extend(scanned.nulls);
     Ok((class, format!("edl {}", args.join(" ")), run, problems))
@@ -393,6 +403,13 @@ fn message(r: &Record, timeout_s: f64) -> String {
                 .trim()
                 .to_string()
         }
+        Class::AcceptedNonFinite => format!(
+            "check ok; run {}: {}",
+            status_text(r.status),
+            exec::first_line(&r.stderr)
+        )
+        .trim_end_matches([' ', ':'])
+        .to_string(),
         _ => exec::first_line(&r.stderr),
     }
 }
