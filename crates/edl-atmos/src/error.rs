@@ -1,5 +1,7 @@
 //! The error type of the crate.
 
+use edl_core::limits::format_number;
+
 /// Everything that can go wrong in edl-atmos. Each variant carries the offending value and,
 /// for files, the file name and line.
 #[derive(Debug, thiserror::Error)]
@@ -32,15 +34,15 @@ pub enum AtmosError {
         /// Its value.
         value: f64,
     },
-    /// A model parameter is impossible (for example a negative scale height).
-    #[error("invalid {name} = {value}: {reason}")]
+    /// A model parameter outside its allowed range (for example a negative scale height).
+    #[error("invalid {name} = {}: {reason}", format_number(*value))]
     InvalidParameter {
         /// Name of the parameter, as in files.
         name: &'static str,
         /// Its value.
         value: f64,
-        /// What is required of it.
-        reason: &'static str,
+        /// What is required of it, with the allowed range (`must lie in [100, 1e6] m`).
+        reason: String,
     },
     /// A file could not be read.
     #[error("cannot read {path}: {source}")]
@@ -60,10 +62,35 @@ pub enum AtmosError {
         /// What is wrong.
         reason: String,
     },
-    /// A wind profile is malformed (lengths, ordering, non-finite values).
-    #[error("invalid wind profile: {reason}")]
+    /// A wind profile is malformed (lengths, ordering, values out of range).
+    #[error("invalid wind profile: `{field}` = {value}: {reason}")]
     InvalidWind {
-        /// What is wrong.
+        /// The field of the profile, as in files (`north_m_s[2]`, `altitude_m`).
+        field: String,
+        /// The offending value as text.
+        value: String,
+        /// What is wrong, with the allowed range where there is one.
         reason: String,
     },
+}
+
+impl AtmosError {
+    /// For an invalid model parameter or wind profile: (the field relative to the model or
+    /// profile as written in a case file, the value as text, the reason), so that a case file's
+    /// validation can name `atmosphere.scale_height_m` or `wind.north_m_s[2]`.
+    pub fn parameter(&self) -> Option<(String, String, String)> {
+        match self {
+            AtmosError::InvalidParameter {
+                name,
+                value,
+                reason,
+            } => Some((name.to_string(), format_number(*value), reason.clone())),
+            AtmosError::InvalidWind {
+                field,
+                value,
+                reason,
+            } => Some((field.clone(), value.clone(), reason.clone())),
+            _ => None,
+        }
+    }
 }

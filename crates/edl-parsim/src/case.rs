@@ -102,6 +102,7 @@ impl Default for Earth {
 
 /// The two planet models.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
 pub enum EarthModel {
     /// Spherical non-rotating Earth, gravity μ/r² (the paper's model).
     #[default]

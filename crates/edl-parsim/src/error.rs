@@ -63,11 +63,9 @@ impl CaseError {
         }
     }
 
-    pub(crate) fn invalid(
-        field: impl Into<String>,
-        value: impl fmt::Display,
-        reason: &str,
-    ) -> Self {
+    /// A validation error of `field` (no location yet: [`crate::ParSimCase::from_ron_str`]
+    /// adds it). The value is printed with [`edl_core::limits::format_number`] for numbers.
+    pub(crate) fn invalid(field: impl Into<String>, value: impl ValueText, reason: &str) -> Self {
         CaseError::Invalid {
             location: Box::new(Location {
                 file: "<case>".to_string(),
@@ -75,9 +73,52 @@ impl CaseError {
                 column: None,
             }),
             field: field.into(),
-            value: value.to_string(),
+            value: value.value_text(),
             reason: reason.to_string(),
         }
+    }
+}
+
+/// How a rejected value is printed in a [`CaseError::Invalid`]: numbers with at most 6
+/// significant digits (never a 300-digit decimal), text as given.
+pub(crate) trait ValueText {
+    /// The value as message text.
+    fn value_text(&self) -> String;
+}
+
+impl ValueText for f64 {
+    fn value_text(&self) -> String {
+        edl_core::limits::format_number(*self)
+    }
+}
+
+impl ValueText for &f64 {
+    fn value_text(&self) -> String {
+        edl_core::limits::format_number(**self)
+    }
+}
+
+impl ValueText for bool {
+    fn value_text(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl ValueText for &str {
+    fn value_text(&self) -> String {
+        (*self).to_string()
+    }
+}
+
+impl ValueText for String {
+    fn value_text(&self) -> String {
+        self.clone()
+    }
+}
+
+impl ValueText for &String {
+    fn value_text(&self) -> String {
+        (*self).clone()
     }
 }
 

@@ -1,61 +1,140 @@
 //! `ParSimCase::validate`: every rule, with the field path it names.
+//!
+//! edl's input contract (DESIGN.md §5): every number of a case has a finite, physically generous
+//! range ([`Bounds`], listed in the crate documentation's field tables), and everything a run
+//! would reject for input reasons is rejected here, before any simulation, by `edl check` and
+//! `edl run` alike. A message names the field path, the value (6 significant digits) and the
+//! allowed range: ``field `earth.radius_m` = 1e-300: must lie in [100000, 1e8] m``.
+//!
+//! The ranges are wide enough for any descent an EDL engineer would simulate (planets from
+//! Ceres to Jupiter, bodies from a gram to a thousand tonnes, speeds to 30 km/s) and narrow
+//! enough that no arithmetic of the simulator can overflow, underflow to a hang or produce a
+//! NaN from them. Cross-field rules: a trigger that can never fire, a time trigger at or after
+//! the time limit, the mass contingency taking the mass out of its range, and the trajectory's
+//! size budget ([`MAX_SAMPLES`] rows over `integration.max_time_s`).
 
+use edl_core::limits::{Bounds, format_number};
 use edl_core::table::Table1D;
 
 use crate::case::{
     AtmosphereChoice, BodyDrag, EarthModel, Envelope, Inflation, ParSimCase, Range, Trigger,
 };
-use crate::error::CaseError;
+use crate::error::{CaseError, ValueText};
 
 type R = Result<(), CaseError>;
 
-fn finite(field: &str, v: f64) -> R {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(CaseError::invalid(field, v, "must be a finite number"))
-    }
+/// `earth.radius_m`: Ceres (470 km) to beyond Jupiter.
+pub(crate) const EARTH_RADIUS: Bounds = Bounds::closed(1e5, 1e8, "m");
+/// `earth.mu_m3_s2`: Ceres (6.3e10) to Jupiter (1.3e17).
+pub(crate) const EARTH_MU: Bounds = Bounds::closed(1e9, 1e18, "m³/s²");
+/// `earth.flat_g_m_s2`.
+pub(crate) const FLAT_G: Bounds = Bounds::closed(0.01, 100.0, "m/s²");
+/// `atmosphere: Constant(density_kg_m3:)` (0: vacuum).
+pub(crate) const DENSITY: Bounds = Bounds::closed(0.0, 1e3, "kg/m³");
+/// `atmosphere: Constant(speed_of_sound_m_s:)`.
+pub(crate) const SPEED_OF_SOUND: Bounds = Bounds::closed(1.0, 1e4, "m/s");
+/// `ground_altitude_m` (Dead Sea to beyond Olympus Mons).
+pub(crate) const GROUND_ALTITUDE: Bounds = Bounds::closed(-2e4, 1e5, "m");
+/// `initial.altitude_m` and trigger altitudes.
+pub(crate) const ALTITUDE: Bounds = Bounds::closed(-2e4, 1e7, "m");
+/// The top of US76 \[m\]: `initial.altitude_m` with `atmosphere: Us76`.
+const US76_TOP_M: f64 = 1e6;
+/// `initial.range_m`.
+pub(crate) const RANGE: Bounds = Bounds::closed(-1e9, 1e9, "m");
+/// `initial.speed_m_s` (0: a drop from rest).
+pub(crate) const SPEED: Bounds = Bounds::closed(0.0, 3e4, "m/s");
+/// `initial.flight_path_angle_deg`.
+pub(crate) const FLIGHT_PATH_ANGLE: Bounds = Bounds::closed(-90.0, 90.0, "deg");
+/// `initial.time_s`.
+pub(crate) const INITIAL_TIME: Bounds = Bounds::closed(-1e6, 1e6, "s");
+/// `body.mass_kg` (also each mass of `mass_margin`).
+pub(crate) const MASS: Bounds = Bounds::closed(1e-3, 1e6, "kg");
+/// `body.diameter_m`.
+pub(crate) const DIAMETER: Bounds = Bounds::closed(1e-3, 100.0, "m");
+/// `body.reference_area_m2`.
+pub(crate) const REFERENCE_AREA: Bounds = Bounds::closed(1e-6, 1e4, "m²");
+/// `body.nose_radius_m`.
+pub(crate) const NOSE_RADIUS: Bounds = Bounds::closed(1e-4, 100.0, "m");
+/// Angles of attack (`body.alpha_deg`, tables, `body_alpha_after_deg`).
+pub(crate) const ALPHA: Bounds = Bounds::closed(0.0, 180.0, "deg");
+/// Drag coefficients and C_D factors (body tables, `cd_mach_factor`; 0: no drag).
+pub(crate) const DRAG_COEFFICIENT: Bounds = Bounds::closed(0.0, 100.0, "");
+/// Mach breakpoints of the drag tables, Mach triggers and envelopes.
+pub(crate) const MACH: Bounds = Bounds::closed(0.0, 200.0, "");
+/// `stages[].area_m2`.
+pub(crate) const STAGE_AREA: Bounds = Bounds::closed(1e-4, 1e4, "m²");
+/// `stages[].nominal_diameter_m`.
+pub(crate) const STAGE_DIAMETER: Bounds = Bounds::closed(0.01, 200.0, "m");
+/// `stages[].cd0`.
+pub(crate) const CD0: Bounds = Bounds::closed(1e-3, 10.0, "");
+/// Time triggers (also below `integration.max_time_s`).
+pub(crate) const TRIGGER_TIME: Bounds = Bounds::closed(0.0, 1e6, "s");
+/// `MachBelow(mach:)`.
+pub(crate) const TRIGGER_MACH: Bounds = Bounds::above(0.0, 200.0, "");
+/// `DynamicPressureBelow(dynamic_pressure_Pa:)` and the envelopes' q.
+pub(crate) const DYNAMIC_PRESSURE: Bounds = Bounds::above(0.0, 1e8, "Pa");
+/// `stages[].delay_s`.
+pub(crate) const DELAY: Bounds = Bounds::closed(0.0, 1e4, "s");
+/// Inflation, fill and over-inflation decay times.
+pub(crate) const OPENING_TIME: Bounds = Bounds::closed(1e-3, 1e3, "s");
+/// `Paper(shock_load_factor:)`.
+pub(crate) const SHOCK_LOAD_FACTOR: Bounds = Bounds::closed(1.0, 10.0, "");
+/// `FillTime(fill_constant:)`.
+pub(crate) const FILL_CONSTANT: Bounds = Bounds::closed(0.1, 1e3, "");
+/// `FillTime(exponent:)`.
+pub(crate) const FILL_EXPONENT: Bounds = Bounds::closed(0.1, 10.0, "");
+/// `overinflation.factor`.
+pub(crate) const OVERINFLATION_FACTOR: Bounds = Bounds::closed(1.0, 10.0, "");
+/// `stages[].line_length_m`.
+pub(crate) const LINE_LENGTH: Bounds = Bounds::closed(0.01, 1e3, "m");
+/// `envelope.max_force_N`.
+pub(crate) const MAX_FORCE: Bounds = Bounds::closed(1e-3, 1e9, "N");
+/// The lower end of an envelope range (q, Mach).
+pub(crate) const ENVELOPE_MIN_Q: Bounds = Bounds::closed(0.0, 1e8, "Pa");
+/// `mass_margin`.
+pub(crate) const MASS_MARGIN: Bounds = Bounds::closed(0.0, 0.9, "");
+/// `integration.rtol`.
+pub(crate) const RTOL: Bounds = Bounds::closed(1e-14, 0.1, "");
+/// `integration.atol`.
+pub(crate) const ATOL: Bounds = Bounds::closed(1e-14, 10.0, "");
+/// `integration.max_step_free_fall_s`.
+pub(crate) const MAX_STEP: Bounds = Bounds::closed(1e-4, 1e4, "s");
+/// `integration.max_step_inflation_fraction`.
+pub(crate) const MAX_STEP_FRACTION: Bounds = Bounds::closed(1e-4, 1.0, "");
+/// `integration.output_step_s` (also at least `max_time_s / MAX_SAMPLES`).
+pub(crate) const OUTPUT_STEP: Bounds = Bounds::closed(1e-4, 1e4, "s");
+/// `integration.max_time_s`.
+pub(crate) const MAX_TIME: Bounds = Bounds::closed(1e-3, 1e6, "s");
+/// The trajectory's size budget: at most this many output rows on the `output_step_s` grid
+/// over `max_time_s`, checked before anything is allocated (0.01 s over the default 36 000 s
+/// is 3.6e6 rows).
+pub(crate) const MAX_SAMPLES: f64 = 4e6;
+
+/// `v` must lie in `bounds`; the error states the range.
+fn within(field: &str, v: f64, bounds: Bounds) -> R {
+    bounds
+        .check(v)
+        .map_err(|reason| CaseError::invalid(field, v, &reason))
 }
 
-fn positive(field: &str, v: f64) -> R {
-    finite(field, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(CaseError::invalid(field, v, "must be positive"))
+fn table_within(field: &str, t: &Table1D, x: Bounds, y: Bounds) -> R {
+    for (i, &v) in t.x().iter().enumerate() {
+        within(&format!("{field}.x[{i}]"), v, x)?;
     }
-}
-
-fn non_negative(field: &str, v: f64) -> R {
-    finite(field, v)?;
-    if v >= 0.0 {
-        Ok(())
-    } else {
-        Err(CaseError::invalid(field, v, "must not be negative"))
-    }
-}
-
-fn table_non_negative(field: &str, t: &Table1D) -> R {
-    for (i, &y) in t.y().iter().enumerate() {
-        if !(y.is_finite() && y >= 0.0) {
-            return Err(CaseError::invalid(
-                format!("{field}.y[{i}]"),
-                y,
-                "a drag coefficient (factor) must be finite and not negative",
-            ));
-        }
+    for (i, &v) in t.y().iter().enumerate() {
+        within(&format!("{field}.y[{i}]"), v, y)?;
     }
     Ok(())
 }
 
-fn range(field: &str, r: &Range) -> R {
-    non_negative(&format!("{field}.min"), r.min)?;
-    positive(&format!("{field}.max"), r.max)?;
+fn range(field: &str, r: &Range, min: Bounds, max: Bounds) -> R {
+    within(&format!("{field}.min"), r.min, min)?;
+    within(&format!("{field}.max"), r.max, max)?;
     if r.min > r.max {
         return Err(CaseError::invalid(
             format!("{field}.min"),
             r.min,
-            "must not exceed max",
+            &format!("must not exceed max ({})", format_number(r.max)),
         ));
     }
     Ok(())
@@ -63,13 +142,18 @@ fn range(field: &str, r: &Range) -> R {
 
 fn envelope(field: &str, e: &Envelope) -> R {
     if let Some(f) = e.max_force_n {
-        positive(&format!("{field}.max_force_N"), f)?;
+        within(&format!("{field}.max_force_N"), f, MAX_FORCE)?;
     }
     if let Some(r) = &e.dynamic_pressure_pa {
-        range(&format!("{field}.dynamic_pressure_Pa"), r)?;
+        range(
+            &format!("{field}.dynamic_pressure_Pa"),
+            r,
+            ENVELOPE_MIN_Q,
+            DYNAMIC_PRESSURE,
+        )?;
     }
     if let Some(r) = &e.mach {
-        range(&format!("{field}.mach"), r)?;
+        range(&format!("{field}.mach"), r, MACH, TRIGGER_MACH)?;
     }
     Ok(())
 }
@@ -79,49 +163,43 @@ fn trigger(field: &str, t: &Trigger, case: &ParSimCase) -> R {
     match t {
         Trigger::AltitudeBelow { altitude_m } => {
             let f = format!("{field}.altitude_m");
-            finite(&f, *altitude_m)?;
+            within(&f, *altitude_m, ALTITUDE)?;
             if *altitude_m <= case.ground_altitude_m {
                 return Err(CaseError::invalid(
                     f,
                     altitude_m,
-                    "can never fire: the run ends on the ground first (ground_altitude_m)",
+                    &format!(
+                        "can never fire: the run ends on the ground first (ground_altitude_m = {})",
+                        format_number(case.ground_altitude_m)
+                    ),
                 ));
             }
         }
         Trigger::TimeAfterRelease { time_s } | Trigger::TimeAfterPrevious { time_s } => {
             let f = format!("{field}.time_s");
-            non_negative(&f, *time_s)?;
+            within(&f, *time_s, TRIGGER_TIME)?;
             if *time_s >= t_max {
                 return Err(CaseError::invalid(
                     f,
                     time_s,
-                    "can never fire: not before integration.max_time_s",
+                    &format!(
+                        "can never fire: not before integration.max_time_s = {} s",
+                        format_number(t_max)
+                    ),
                 ));
             }
         }
         Trigger::MachBelow { mach } => {
-            let f = format!("{field}.mach");
-            finite(&f, *mach)?;
-            if *mach <= 0.0 {
-                return Err(CaseError::invalid(
-                    f,
-                    mach,
-                    "can never fire: Mach cannot fall below zero",
-                ));
-            }
+            within(&format!("{field}.mach"), *mach, TRIGGER_MACH)?;
         }
         Trigger::DynamicPressureBelow {
             dynamic_pressure_pa,
         } => {
-            let f = format!("{field}.dynamic_pressure_Pa");
-            finite(&f, *dynamic_pressure_pa)?;
-            if *dynamic_pressure_pa <= 0.0 {
-                return Err(CaseError::invalid(
-                    f,
-                    dynamic_pressure_pa,
-                    "can never fire: dynamic pressure cannot fall below zero",
-                ));
-            }
+            within(
+                &format!("{field}.dynamic_pressure_Pa"),
+                *dynamic_pressure_pa,
+                DYNAMIC_PRESSURE,
+            )?;
         }
         Trigger::FirstOf { triggers } => {
             if triggers.is_empty() {
@@ -139,25 +217,19 @@ fn trigger(field: &str, t: &Trigger, case: &ParSimCase) -> R {
     Ok(())
 }
 
-fn alpha_ok(field: &str, a: f64) -> R {
-    finite(field, a)?;
-    if !(0.0..=180.0).contains(&a) {
-        return Err(CaseError::invalid(field, a, "must lie in 0 ... 180 deg"));
+fn earth(case: &ParSimCase) -> R {
+    let e = &case.earth;
+    within("earth.radius_m", e.radius_m, EARTH_RADIUS)?;
+    within("earth.mu_m3_s2", e.mu_m3_s2, EARTH_MU)?;
+    if e.model == EarthModel::Flat {
+        within("earth.flat_g_m_s2", e.flat_g_m_s2, FLAT_G)?;
     }
     Ok(())
 }
 
-pub(crate) fn validate(case: &ParSimCase) -> R {
-    // earth
-    let e = &case.earth;
-    positive("earth.radius_m", e.radius_m)?;
-    positive("earth.mu_m3_s2", e.mu_m3_s2)?;
-    if e.model == EarthModel::Flat {
-        positive("earth.flat_g_m_s2", e.flat_g_m_s2)?;
-    }
-    // atmosphere
+fn atmosphere(case: &ParSimCase) -> R {
     match &case.atmosphere {
-        AtmosphereChoice::Us76 => {}
+        AtmosphereChoice::Us76 => Ok(()),
         // A sounding file is read when the run starts (relative to the case's folder with
         // `run_in`); the other models are checked here.
         AtmosphereChoice::Model(edl_atmos::AtmosphereModel::Table { path }) => {
@@ -168,75 +240,77 @@ pub(crate) fn validate(case: &ParSimCase) -> R {
                     "is empty",
                 ));
             }
+            Ok(())
         }
-        AtmosphereChoice::Model(m) => {
-            if let Err(e) = m.validate() {
-                return Err(CaseError::invalid(
-                    "atmosphere",
-                    format!("{m:?}"),
-                    &e.to_string(),
-                ));
+        AtmosphereChoice::Model(m) => m.validate().map_err(|e| match e.parameter() {
+            Some((field, value, reason)) => {
+                CaseError::invalid(format!("atmosphere.{field}"), value, &reason)
             }
-        }
+            None => CaseError::invalid("atmosphere", format!("{m:?}"), &e.to_string()),
+        }),
         AtmosphereChoice::Constant {
             density_kg_m3,
             speed_of_sound_m_s,
         } => {
-            non_negative("atmosphere.density_kg_m3", *density_kg_m3)?;
-            positive("atmosphere.speed_of_sound_m_s", *speed_of_sound_m_s)?;
+            within("atmosphere.density_kg_m3", *density_kg_m3, DENSITY)?;
+            within(
+                "atmosphere.speed_of_sound_m_s",
+                *speed_of_sound_m_s,
+                SPEED_OF_SOUND,
+            )
         }
     }
-    // initial
+}
+
+fn initial(case: &ParSimCase) -> R {
     let i = &case.initial;
-    finite("ground_altitude_m", case.ground_altitude_m)?;
-    finite("initial.altitude_m", i.altitude_m)?;
+    within("ground_altitude_m", case.ground_altitude_m, GROUND_ALTITUDE)?;
+    within("initial.altitude_m", i.altitude_m, ALTITUDE)?;
     if i.altitude_m <= case.ground_altitude_m {
         return Err(CaseError::invalid(
             "initial.altitude_m",
             i.altitude_m,
-            "must lie above the ground (ground_altitude_m)",
+            &format!(
+                "must lie above the ground (ground_altitude_m = {})",
+                format_number(case.ground_altitude_m)
+            ),
         ));
     }
-    if matches!(case.atmosphere, AtmosphereChoice::Us76) && i.altitude_m > 1.0e6 {
+    if matches!(case.atmosphere, AtmosphereChoice::Us76) && i.altitude_m > US76_TOP_M {
         return Err(CaseError::invalid(
             "initial.altitude_m",
             i.altitude_m,
-            "lies above the 1000 km top of US76",
+            "lies above the 1e6 m top of US76",
         ));
     }
-    finite("initial.range_m", i.range_m)?;
-    non_negative("initial.speed_m_s", i.speed_m_s)?;
-    finite("initial.flight_path_angle_deg", i.flight_path_angle_deg)?;
-    if i.flight_path_angle_deg.abs() > 90.0 {
-        return Err(CaseError::invalid(
-            "initial.flight_path_angle_deg",
-            i.flight_path_angle_deg,
-            "must lie in -90 ... 90 deg",
-        ));
-    }
-    finite("initial.time_s", i.time_s)?;
-    // body
+    within("initial.range_m", i.range_m, RANGE)?;
+    within("initial.speed_m_s", i.speed_m_s, SPEED)?;
+    within(
+        "initial.flight_path_angle_deg",
+        i.flight_path_angle_deg,
+        FLIGHT_PATH_ANGLE,
+    )?;
+    within("initial.time_s", i.time_s, INITIAL_TIME)
+}
+
+fn body_drag(case: &ParSimCase) -> R {
     let b = &case.body;
-    positive("body.mass_kg", b.mass_kg)?;
-    positive("body.diameter_m", b.diameter_m)?;
-    if let Some(a) = b.reference_area_m2 {
-        positive("body.reference_area_m2", a)?;
-    }
-    positive("body.nose_radius_m", b.nose_radius_m)?;
-    alpha_ok("body.alpha_deg", b.alpha_deg)?;
     let mut alphas = vec![("body.alpha_deg".to_string(), b.alpha_deg)];
     for (k, s) in case.stages.iter().enumerate() {
         if let Some(a) = s.body_alpha_after_deg {
             let f = format!("stages[{k}].body_alpha_after_deg");
-            alpha_ok(&f, a)?;
+            within(&f, a, ALPHA)?;
             alphas.push((f, a));
         }
     }
     match &b.drag {
-        BodyDrag::Constant { cd } => non_negative("body.drag.cd", *cd)?,
-        BodyDrag::Mach { cd_over_mach } => {
-            table_non_negative("body.drag.cd_over_mach", cd_over_mach)?
-        }
+        BodyDrag::Constant { cd } => within("body.drag.cd", *cd, DRAG_COEFFICIENT),
+        BodyDrag::Mach { cd_over_mach } => table_within(
+            "body.drag.cd_over_mach",
+            cd_over_mach,
+            MACH,
+            DRAG_COEFFICIENT,
+        ),
         BodyDrag::PerAlpha { tables } => {
             if tables.is_empty() {
                 return Err(CaseError::invalid(
@@ -246,10 +320,16 @@ pub(crate) fn validate(case: &ParSimCase) -> R {
                 ));
             }
             for (k, t) in tables.iter().enumerate() {
-                alpha_ok(&format!("body.drag.tables[{k}].alpha_deg"), t.alpha_deg)?;
-                table_non_negative(
+                within(
+                    &format!("body.drag.tables[{k}].alpha_deg"),
+                    t.alpha_deg,
+                    ALPHA,
+                )?;
+                table_within(
                     &format!("body.drag.tables[{k}].cd_over_mach"),
                     &t.cd_over_mach,
+                    MACH,
+                    DRAG_COEFFICIENT,
                 )?;
                 for (j, u) in tables.iter().enumerate().take(k) {
                     if u.alpha_deg == t.alpha_deg {
@@ -270,21 +350,115 @@ pub(crate) fn validate(case: &ParSimCase) -> R {
                     ));
                 }
             }
+            Ok(())
         }
         BodyDrag::MachAlpha { cd_mach_alpha_deg } => {
-            // Table2D validates its grid on reading; the values must be drag coefficients.
-            for (i, &z) in cd_mach_alpha_deg.z().iter().enumerate() {
-                if !(z.is_finite() && z >= 0.0) {
-                    return Err(CaseError::invalid(
-                        format!("body.drag.cd_mach_alpha_deg.z[{i}]"),
-                        z,
-                        "a drag coefficient must be finite and not negative",
-                    ));
-                }
+            let t = cd_mach_alpha_deg;
+            let f = "body.drag.cd_mach_alpha_deg";
+            for (i, &v) in t.x().iter().enumerate() {
+                within(&format!("{f}.x[{i}]"), v, MACH)?;
             }
+            for (i, &v) in t.y().iter().enumerate() {
+                within(&format!("{f}.y[{i}]"), v, ALPHA)?;
+            }
+            for (i, &v) in t.z().iter().enumerate() {
+                within(&format!("{f}.z[{i}]"), v, DRAG_COEFFICIENT)?;
+            }
+            Ok(())
         }
     }
-    // stages
+}
+
+fn body(case: &ParSimCase) -> R {
+    let b = &case.body;
+    within("body.mass_kg", b.mass_kg, MASS)?;
+    within("body.diameter_m", b.diameter_m, DIAMETER)?;
+    // The reference area defaults to π d²/4, which lies in its range for every diameter that
+    // does.
+    if let Some(a) = b.reference_area_m2 {
+        within("body.reference_area_m2", a, REFERENCE_AREA)?;
+    }
+    within("body.nose_radius_m", b.nose_radius_m, NOSE_RADIUS)?;
+    within("body.alpha_deg", b.alpha_deg, ALPHA)?;
+    body_drag(case)
+}
+
+/// Exactly one of two alternative fields must be given: `Ok((its name, its value))`.
+fn one_of<'a>(
+    p: &str,
+    (name_a, a): (&'a str, Option<f64>),
+    (name_b, b): (&'a str, Option<f64>),
+) -> Result<(&'a str, f64), CaseError> {
+    match (a, b) {
+        (Some(v), None) => Ok((name_a, v)),
+        (None, Some(v)) => Ok((name_b, v)),
+        (None, None) => Err(CaseError::invalid(
+            format!("{p}.{name_a}"),
+            "None",
+            &format!("give {name_a} or {name_b}"),
+        )),
+        (Some(v), Some(_)) => Err(CaseError::invalid(
+            format!("{p}.{name_a}"),
+            v,
+            &format!("give {name_a} or {name_b}, not both"),
+        )),
+    }
+}
+
+fn inflation(p: &str, inflation: &Inflation) -> R {
+    match inflation {
+        Inflation::Instant => Ok(()),
+        Inflation::Paper {
+            inflation_time_s,
+            shock_load_factor,
+        } => {
+            within(
+                &format!("{p}.inflation_time_s"),
+                *inflation_time_s,
+                OPENING_TIME,
+            )?;
+            within(
+                &format!("{p}.shock_load_factor"),
+                *shock_load_factor,
+                SHOCK_LOAD_FACTOR,
+            )
+        }
+        Inflation::FillTime {
+            fill_time_s,
+            fill_constant,
+            exponent,
+            overinflation,
+        } => {
+            let (name, v) = one_of(
+                p,
+                ("fill_time_s", *fill_time_s),
+                ("fill_constant", *fill_constant),
+            )?;
+            let bounds = if name == "fill_time_s" {
+                OPENING_TIME
+            } else {
+                FILL_CONSTANT
+            };
+            within(&format!("{p}.{name}"), v, bounds)?;
+            within(&format!("{p}.exponent"), *exponent, FILL_EXPONENT)?;
+            if let Some(o) = overinflation {
+                within(
+                    &format!("{p}.overinflation.factor"),
+                    o.factor,
+                    OVERINFLATION_FACTOR,
+                )?;
+                within(
+                    &format!("{p}.overinflation.decay_time_s"),
+                    o.decay_time_s,
+                    OPENING_TIME,
+                )?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn stages(case: &ParSimCase) -> R {
     if case.stages.is_empty() && !case.ballistic {
         return Err(CaseError::invalid(
             "stages",
@@ -317,85 +491,26 @@ pub(crate) fn validate(case: &ParSimCase) -> R {
                 ));
             }
         }
-        match (s.area_m2, s.nominal_diameter_m) {
-            (Some(a), None) => positive(&format!("{p}.area_m2"), a)?,
-            (None, Some(d)) => positive(&format!("{p}.nominal_diameter_m"), d)?,
-            (None, None) => {
-                return Err(CaseError::invalid(
-                    format!("{p}.area_m2"),
-                    "None",
-                    "give area_m2 or nominal_diameter_m",
-                ));
-            }
-            (Some(a), Some(_)) => {
-                return Err(CaseError::invalid(
-                    format!("{p}.area_m2"),
-                    a,
-                    "give area_m2 or nominal_diameter_m, not both",
-                ));
-            }
-        }
-        positive(&format!("{p}.cd0"), s.cd0)?;
+        let (name, v) = one_of(
+            &p,
+            ("area_m2", s.area_m2),
+            ("nominal_diameter_m", s.nominal_diameter_m),
+        )?;
+        let bounds = if name == "area_m2" {
+            STAGE_AREA
+        } else {
+            STAGE_DIAMETER
+        };
+        within(&format!("{p}.{name}"), v, bounds)?;
+        within(&format!("{p}.cd0"), s.cd0, CD0)?;
         if let Some(t) = &s.cd_mach_factor {
-            table_non_negative(&format!("{p}.cd_mach_factor"), t)?;
+            table_within(&format!("{p}.cd_mach_factor"), t, MACH, DRAG_COEFFICIENT)?;
         }
         trigger(&format!("{p}.trigger"), &s.trigger, case)?;
-        non_negative(&format!("{p}.delay_s"), s.delay_s)?;
-        match &s.inflation {
-            Inflation::Instant => {}
-            Inflation::Paper {
-                inflation_time_s,
-                shock_load_factor,
-            } => {
-                positive(
-                    &format!("{p}.inflation.inflation_time_s"),
-                    *inflation_time_s,
-                )?;
-                positive(
-                    &format!("{p}.inflation.shock_load_factor"),
-                    *shock_load_factor,
-                )?;
-            }
-            Inflation::FillTime {
-                fill_time_s,
-                fill_constant,
-                exponent,
-                overinflation,
-            } => {
-                match (fill_time_s, fill_constant) {
-                    (Some(t), None) => positive(&format!("{p}.inflation.fill_time_s"), *t)?,
-                    (None, Some(n)) => positive(&format!("{p}.inflation.fill_constant"), *n)?,
-                    (None, None) => {
-                        return Err(CaseError::invalid(
-                            format!("{p}.inflation.fill_time_s"),
-                            "None",
-                            "give fill_time_s or fill_constant",
-                        ));
-                    }
-                    (Some(t), Some(_)) => {
-                        return Err(CaseError::invalid(
-                            format!("{p}.inflation.fill_time_s"),
-                            t,
-                            "give fill_time_s or fill_constant, not both",
-                        ));
-                    }
-                }
-                positive(&format!("{p}.inflation.exponent"), *exponent)?;
-                if let Some(o) = overinflation {
-                    let f = format!("{p}.inflation.overinflation.factor");
-                    finite(&f, o.factor)?;
-                    if o.factor < 1.0 {
-                        return Err(CaseError::invalid(f, o.factor, "must be at least 1"));
-                    }
-                    positive(
-                        &format!("{p}.inflation.overinflation.decay_time_s"),
-                        o.decay_time_s,
-                    )?;
-                }
-            }
-        }
+        within(&format!("{p}.delay_s"), s.delay_s, DELAY)?;
+        inflation(&format!("{p}.inflation"), &s.inflation)?;
         if let Some(l) = s.line_length_m {
-            positive(&format!("{p}.line_length_m"), l)?;
+            within(&format!("{p}.line_length_m"), l, LINE_LENGTH)?;
         }
         if s.release_previous && k == 0 {
             return Err(CaseError::invalid(
@@ -406,27 +521,76 @@ pub(crate) fn validate(case: &ParSimCase) -> R {
         }
         envelope(&format!("{p}.envelope"), &s.envelope)?;
     }
-    // mass margin
-    if let Some(m) = case.mass_margin {
-        finite("mass_margin", m)?;
-        if !(0.0..1.0).contains(&m) {
+    Ok(())
+}
+
+fn mass_margin(case: &ParSimCase) -> R {
+    let Some(m) = case.mass_margin else {
+        return Ok(());
+    };
+    within("mass_margin", m, MASS_MARGIN)?;
+    for factor in [1.0 - m, 1.0 + m] {
+        let mass = factor * case.body.mass_kg;
+        if !MASS.contains(mass) {
             return Err(CaseError::invalid(
                 "mass_margin",
                 m,
-                "must lie in 0 ... 1 (a fraction of the mass)",
+                &format!(
+                    "takes the mass to {} kg, outside body.mass_kg's range {MASS}",
+                    format_number(mass)
+                ),
             ));
         }
     }
-    // integration
+    Ok(())
+}
+
+fn integration(case: &ParSimCase) -> R {
     let g = &case.integration;
-    positive("integration.rtol", g.rtol)?;
-    positive("integration.atol", g.atol)?;
-    positive("integration.max_step_free_fall_s", g.max_step_free_fall_s)?;
-    positive(
+    within("integration.rtol", g.rtol, RTOL)?;
+    within("integration.atol", g.atol, ATOL)?;
+    within(
+        "integration.max_step_free_fall_s",
+        g.max_step_free_fall_s,
+        MAX_STEP,
+    )?;
+    within(
         "integration.max_step_inflation_fraction",
         g.max_step_inflation_fraction,
+        MAX_STEP_FRACTION,
     )?;
-    positive("integration.output_step_s", g.output_step_s)?;
-    positive("integration.max_time_s", g.max_time_s)?;
+    within("integration.max_time_s", g.max_time_s, MAX_TIME)?;
+    within("integration.output_step_s", g.output_step_s, OUTPUT_STEP)?;
+    let samples = g.max_time_s / g.output_step_s;
+    if samples > MAX_SAMPLES {
+        return Err(CaseError::invalid(
+            "integration.output_step_s",
+            g.output_step_s,
+            &format!(
+                "must be at least integration.max_time_s / {} = {} s: the trajectory's size \
+                 budget is {} rows over max_time_s (lower max_time_s for a finer output)",
+                format_number(MAX_SAMPLES),
+                format_number(g.max_time_s / MAX_SAMPLES),
+                format_number(MAX_SAMPLES)
+            ),
+        ));
+    }
     Ok(())
+}
+
+fn budget(case: &ParSimCase) -> R {
+    case.budget.check().map_err(|(field, value, reason)| {
+        CaseError::invalid(format!("budget.{field}"), value.value_text(), &reason)
+    })
+}
+
+pub(crate) fn validate(case: &ParSimCase) -> R {
+    earth(case)?;
+    atmosphere(case)?;
+    initial(case)?;
+    body(case)?;
+    stages(case)?;
+    mass_margin(case)?;
+    integration(case)?;
+    budget(case)
 }

@@ -59,6 +59,7 @@ pub struct StudyFile {
 
 /// The base case of a study.
 #[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Base {
     /// A case file, relative to the study file's directory.
     File(String),
@@ -232,6 +233,7 @@ impl Constraint {
 
 /// The objective of a grid search.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Objective {
     /// Lowest value of the metric among feasible runs.
     Minimize(String),

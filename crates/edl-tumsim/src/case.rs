@@ -28,6 +28,7 @@ use std::path::Path;
 
 use edl_atmos::{AtmosphereModel, WindProfile};
 use edl_core::gravity::GravityModel;
+use edl_core::limits::{Bounds, format_number};
 use nalgebra::{Matrix3, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
@@ -84,6 +85,7 @@ fn default_gravity() -> GravityModel {
 
 /// Shape and rotation of the Earth.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
 pub enum EarthModel {
     /// WGS-84 ellipsoid rotating at ω = 7.292115e-5 rad/s; ECI and ECEF coincide at t = 0.
     #[default]
@@ -167,6 +169,7 @@ pub struct BodyPoint {
 
 /// An aerodynamic coefficient as a function of Mach number M and total angle of attack α_t.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum Coefficient {
     /// The same value everywhere.
     Constant(f64),
@@ -214,6 +217,7 @@ impl Default for Coefficient {
 // A configuration value, read once: the size difference of the variants does not matter.
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
 pub enum AeroModel {
     /// No aerodynamic force or moment.
     #[default]
@@ -366,6 +370,7 @@ pub struct Stop {
 /// Integrator choice (edl-ode). Tolerances are applied to every state component (ECI
 /// position \[m\], ECI velocity \[m/s\], quaternion \[-\], body rates \[rad/s\]).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
 pub enum Integrator {
     /// Dormand-Prince 8(5,3) with 7th-order dense output.
     Dop853 {
@@ -506,31 +511,36 @@ impl TumSimCase {
             })
     }
 
-    /// Rejects impossible inputs; the error names the field path and its value.
+    /// Rejects impossible inputs before anything runs: every number outside its allowed range
+    /// (the constants of [`limits`], listed in the crate documentation), and the cross-field
+    /// rules (a start below the ground, an inertia tensor no rigid body has, an output grid or
+    /// an RK4 step count over its budget). The error names the field path, the value and the
+    /// allowed range.
     pub fn validate(&self) -> Result<(), CaseError> {
+        use limits::*;
         match self.earth {
             EarthModel::Wgs84 => {}
             EarthModel::Spherical {
                 radius_m,
                 rotation_rad_s,
             } => {
-                positive("earth.radius_m", radius_m)?;
-                finite("earth.rotation_rad_s", rotation_rad_s)?;
+                within("earth.radius_m", radius_m, PLANET_RADIUS)?;
+                within("earth.rotation_rad_s", rotation_rad_s, ROTATION)?;
             }
             EarthModel::Flat { gravity_m_s2 } => {
-                finite("earth.gravity_m_s2", gravity_m_s2)?;
+                within("earth.gravity_m_s2", gravity_m_s2, FLAT_GRAVITY)?;
             }
         }
         match self.gravity {
-            GravityModel::PointMass { mu_m3_s2 } => positive("gravity.mu_m3_s2", mu_m3_s2)?,
+            GravityModel::PointMass { mu_m3_s2 } => within("gravity.mu_m3_s2", mu_m3_s2, MU)?,
             GravityModel::J2 {
                 mu_m3_s2,
                 j2,
                 radius_m,
             } => {
-                positive("gravity.mu_m3_s2", mu_m3_s2)?;
-                finite("gravity.j2", j2)?;
-                positive("gravity.radius_m", radius_m)?;
+                within("gravity.mu_m3_s2", mu_m3_s2, MU)?;
+                within("gravity.j2", j2, J2)?;
+                within("gravity.radius_m", radius_m, PLANET_RADIUS)?;
             }
             GravityModel::Wgs84Normal => {}
         }
@@ -545,70 +555,73 @@ impl TumSimCase {
                 });
             }
             AtmosphereModel::Table { .. } => {}
-            other => other.validate().map_err(|e| CaseError::Invalid {
-                field: "atmosphere".into(),
-                value: format!("{other:?}"),
-                reason: e.to_string(),
-            })?,
+            other => other
+                .validate()
+                .map_err(|e| atmos_error("atmosphere", &format!("{other:?}"), &e))?,
         }
-        self.wind.validate().map_err(|e| CaseError::Invalid {
-            field: "wind".into(),
-            value: format!("{:?}", self.wind),
-            reason: e.to_string(),
-        })?;
-        positive("body.mass_kg", self.body.mass_kg)?;
+        self.wind
+            .validate()
+            .map_err(|e| atmos_error("wind", &format!("{:?}", self.wind), &e))?;
+        within("body.mass_kg", self.body.mass_kg, MASS)?;
         validate_inertia(&self.body.inertia_kg_m2)?;
         validate_aero(&self.aero)?;
         let i = &self.initial;
-        finite("initial.latitude_deg", i.latitude_deg)?;
-        if !(-90.0..=90.0).contains(&i.latitude_deg) {
-            return Err(invalid(
-                "initial.latitude_deg",
-                i.latitude_deg,
-                "must lie in [-90, 90]",
-            ));
-        }
-        for (name, v) in [
-            ("initial.longitude_deg", i.longitude_deg),
-            ("initial.altitude_m", i.altitude_m),
-            ("initial.velocity_north_m_s", i.velocity_north_m_s),
-            ("initial.velocity_east_m_s", i.velocity_east_m_s),
-            ("initial.velocity_down_m_s", i.velocity_down_m_s),
-            ("initial.yaw_deg", i.yaw_deg),
-            ("initial.pitch_deg", i.pitch_deg),
-            ("initial.roll_deg", i.roll_deg),
-            ("initial.p_deg_s", i.p_deg_s),
-            ("initial.q_deg_s", i.q_deg_s),
-            ("initial.r_deg_s", i.r_deg_s),
+        for (name, v, bounds) in [
+            ("initial.latitude_deg", i.latitude_deg, LATITUDE),
+            ("initial.longitude_deg", i.longitude_deg, ANGLE),
+            ("initial.altitude_m", i.altitude_m, ALTITUDE),
+            ("initial.velocity_north_m_s", i.velocity_north_m_s, VELOCITY),
+            ("initial.velocity_east_m_s", i.velocity_east_m_s, VELOCITY),
+            ("initial.velocity_down_m_s", i.velocity_down_m_s, VELOCITY),
+            ("initial.yaw_deg", i.yaw_deg, ANGLE),
+            ("initial.pitch_deg", i.pitch_deg, PITCH),
+            ("initial.roll_deg", i.roll_deg, ANGLE),
+            ("initial.p_deg_s", i.p_deg_s, RATE),
+            ("initial.q_deg_s", i.q_deg_s, RATE),
+            ("initial.r_deg_s", i.r_deg_s, RATE),
         ] {
-            finite(name, v)?;
+            within(name, v, bounds)?;
         }
-        if !(-90.0..=90.0).contains(&i.pitch_deg) {
+        let speed = (i.velocity_north_m_s.powi(2)
+            + i.velocity_east_m_s.powi(2)
+            + i.velocity_down_m_s.powi(2))
+        .sqrt();
+        if speed > SPEED_MAX_M_S {
             return Err(invalid(
-                "initial.pitch_deg",
-                i.pitch_deg,
-                "must lie in [-90, 90]",
+                "initial.velocity_north_m_s",
+                speed,
+                &format!(
+                    "is the initial speed |v| (north, east, down): must not exceed {} m/s",
+                    format_number(SPEED_MAX_M_S)
+                ),
             ));
         }
         let s = &self.stop;
-        positive("stop.end_time_s", s.end_time_s)?;
-        finite("stop.ground_altitude_m", s.ground_altitude_m)?;
+        within("stop.end_time_s", s.end_time_s, END_TIME)?;
+        within(
+            "stop.ground_altitude_m",
+            s.ground_altitude_m,
+            GROUND_ALTITUDE,
+        )?;
         if i.altitude_m < s.ground_altitude_m {
             return Err(invalid(
                 "initial.altitude_m",
                 i.altitude_m,
-                "starts below the ground (stop.ground_altitude_m)",
+                &format!(
+                    "starts below the ground (stop.ground_altitude_m = {})",
+                    format_number(s.ground_altitude_m)
+                ),
             ));
         }
         if let Some(h) = s.stop_altitude_m {
-            finite("stop.stop_altitude_m", h)?;
+            within("stop.stop_altitude_m", h, ALTITUDE)?;
         }
         if let EarthModel::Flat { .. } = self.earth {
-            if i.altitude_m > 1.0e6 {
+            if i.altitude_m > FLAT_TOP_M {
                 return Err(invalid(
                     "initial.altitude_m",
                     i.altitude_m,
-                    "a flat Earth is only meant for heights below 1000 km",
+                    "a flat Earth is only meant for heights up to 1e6 m",
                 ));
             }
         }
@@ -623,41 +636,63 @@ impl TumSimCase {
                 atol,
                 max_step_s,
             } => {
-                positive("integrator.rtol", rtol)?;
-                positive("integrator.atol", atol)?;
-                if rtol < 1e-15 {
-                    return Err(invalid(
-                        "integrator.rtol",
-                        rtol,
-                        "is below what double precision can deliver (1e-15)",
-                    ));
-                }
+                within("integrator.rtol", rtol, RTOL)?;
+                within("integrator.atol", atol, ATOL)?;
                 if let Some(h) = max_step_s {
-                    positive("integrator.max_step_s", h)?;
+                    within("integrator.max_step_s", h, STEP)?;
                 }
             }
-            Integrator::Rk4 { step_s } => positive("integrator.step_s", step_s)?,
+            Integrator::Rk4 { step_s } => {
+                within("integrator.step_s", step_s, STEP)?;
+                // A fixed step: the step count is known before the run.
+                let steps = s.end_time_s / step_s;
+                let budget = self.budget.max_steps as f64;
+                if steps > budget {
+                    return Err(invalid(
+                        "integrator.step_s",
+                        step_s,
+                        &format!(
+                            "needs {} steps to stop.end_time_s = {} s, more than budget.max_steps = {}",
+                            format_number(steps.ceil()),
+                            format_number(s.end_time_s),
+                            format_number(budget)
+                        ),
+                    ));
+                }
+            }
         }
         let o = &self.output;
-        positive("output.output_step_s", o.output_step_s)?;
-        if s.end_time_s / o.output_step_s > 1.0e7 {
+        within("output.output_step_s", o.output_step_s, STEP)?;
+        let samples = s.end_time_s / o.output_step_s;
+        if samples > MAX_SAMPLES {
             return Err(invalid(
                 "output.output_step_s",
                 o.output_step_s,
-                "gives more than 1e7 samples",
+                &format!(
+                    "must be at least stop.end_time_s / {} = {} s: the trajectory's size budget \
+                     is {} samples",
+                    format_number(MAX_SAMPLES),
+                    format_number(s.end_time_s / MAX_SAMPLES),
+                    format_number(MAX_SAMPLES)
+                ),
             ));
         }
         for (k, w) in o.oscillation_windows.iter().enumerate() {
-            finite(
+            within(
                 &format!("output.oscillation_windows[{k}].start_s"),
                 w.start_s,
+                WINDOW_TIME,
             )?;
-            finite(&format!("output.oscillation_windows[{k}].end_s"), w.end_s)?;
+            within(
+                &format!("output.oscillation_windows[{k}].end_s"),
+                w.end_s,
+                WINDOW_TIME,
+            )?;
             if w.end_s <= w.start_s {
                 return Err(invalid(
                     &format!("output.oscillation_windows[{k}].end_s"),
                     w.end_s,
-                    "must be after start_s",
+                    &format!("must be after start_s = {}", format_number(w.start_s)),
                 ));
             }
             if !crate::output::COLUMNS.contains(&w.column.as_str()) {
@@ -669,68 +704,176 @@ impl TumSimCase {
             }
         }
         for (k, h) in o.report_altitudes_m.iter().enumerate() {
-            finite(&format!("output.report_altitudes_m[{k}]"), *h)?;
+            within(&format!("output.report_altitudes_m[{k}]"), *h, ALTITUDE)?;
         }
-        Ok(())
+        self.budget
+            .check()
+            .map_err(|(field, value, reason)| invalid(&format!("budget.{field}"), value, &reason))
     }
+}
+
+/// The allowed range of every number of a TumSim case (DESIGN.md §5): physically generous,
+/// finite, and narrow enough that no arithmetic of the run overflows, underflows into a hang or
+/// makes a NaN. Listed with the fields in the crate documentation.
+pub mod limits {
+    use edl_core::limits::Bounds;
+
+    /// `earth.radius_m` of `Spherical`, `gravity.radius_m` of `J2`: Ceres to beyond Jupiter.
+    pub const PLANET_RADIUS: Bounds = Bounds::closed(1e5, 1e8, "m");
+    /// `earth.rotation_rad_s` (Earth 7.29e-5, Jupiter 1.76e-4).
+    pub const ROTATION: Bounds = Bounds::closed(-0.01, 0.01, "rad/s");
+    /// `earth.gravity_m_s2` of `Flat` (0: no gravity).
+    pub const FLAT_GRAVITY: Bounds = Bounds::closed(0.0, 100.0, "m/s²");
+    /// `gravity.mu_m3_s2`: Ceres (6.3e10) to Jupiter (1.3e17).
+    pub const MU: Bounds = Bounds::closed(1e9, 1e18, "m³/s²");
+    /// `gravity.j2` (Earth 1.08e-3, Jupiter 1.47e-2).
+    pub const J2: Bounds = Bounds::closed(-0.1, 0.1, "");
+    /// `body.mass_kg`.
+    pub const MASS: Bounds = Bounds::closed(1e-3, 1e6, "kg");
+    /// `body.inertia_kg_m2.ixx`, `iyy`, `izz`.
+    pub const MOMENT_OF_INERTIA: Bounds = Bounds::closed(1e-10, 1e10, "kg·m²");
+    /// `body.inertia_kg_m2.ixy`, `ixz`, `iyz`.
+    pub const PRODUCT_OF_INERTIA: Bounds = Bounds::closed(-1e10, 1e10, "kg·m²");
+    /// Largest ratio of the largest to the smallest principal moment (a thin rod of length
+    /// 1000 diameters has about 1e6/1.5).
+    pub const MAX_INERTIA_CONDITION: f64 = 1e6;
+    /// `aero.reference_area_m2`.
+    pub const REFERENCE_AREA: Bounds = Bounds::closed(1e-6, 1e4, "m²");
+    /// `aero.reference_diameter_m`, `span_m`, `chord_m`.
+    pub const REFERENCE_LENGTH: Bounds = Bounds::closed(1e-4, 1e3, "m");
+    /// Each component of `aero.moment_reference_from_cg_m`.
+    pub const MOMENT_REFERENCE: Bounds = Bounds::closed(-1e3, 1e3, "m");
+    /// Every aerodynamic coefficient value (constants, table values, series terms).
+    pub const COEFFICIENT: Bounds = Bounds::closed(-1e4, 1e4, "");
+    /// Mach breakpoints of coefficient tables.
+    pub const MACH: Bounds = Bounds::closed(0.0, 200.0, "");
+    /// Total-angle-of-attack breakpoints of coefficient tables.
+    pub const ALPHA_TOTAL: Bounds = Bounds::closed(0.0, 180.0, "deg");
+    /// `initial.latitude_deg`.
+    pub const LATITUDE: Bounds = Bounds::closed(-90.0, 90.0, "deg");
+    /// `initial.pitch_deg`.
+    pub const PITCH: Bounds = Bounds::closed(-90.0, 90.0, "deg");
+    /// `initial.longitude_deg`, `yaw_deg`, `roll_deg`.
+    pub const ANGLE: Bounds = Bounds::closed(-360.0, 360.0, "deg");
+    /// `initial.altitude_m`, `stop.stop_altitude_m`, `output.report_altitudes_m`.
+    pub const ALTITUDE: Bounds = Bounds::closed(-2e4, 1e7, "m");
+    /// The highest start of a `Flat` Earth case \[m\].
+    pub const FLAT_TOP_M: f64 = 1e6;
+    /// `stop.ground_altitude_m`.
+    pub const GROUND_ALTITUDE: Bounds = Bounds::closed(-2e4, 1e5, "m");
+    /// Each initial velocity component.
+    pub const VELOCITY: Bounds = Bounds::closed(-3e4, 3e4, "m/s");
+    /// The largest initial speed |v| \[m/s\].
+    pub const SPEED_MAX_M_S: f64 = 3e4;
+    /// `initial.p_deg_s`, `q_deg_s`, `r_deg_s` (1e5 deg/s is 280 revolutions a second).
+    pub const RATE: Bounds = Bounds::closed(-1e5, 1e5, "deg/s");
+    /// `stop.end_time_s`.
+    pub const END_TIME: Bounds = Bounds::closed(1e-3, 1e6, "s");
+    /// `integrator.rtol`.
+    pub const RTOL: Bounds = Bounds::closed(1e-14, 0.1, "");
+    /// `integrator.atol`.
+    pub const ATOL: Bounds = Bounds::closed(1e-14, 10.0, "");
+    /// `integrator.max_step_s`, `Rk4(step_s:)`, `output.output_step_s`.
+    pub const STEP: Bounds = Bounds::closed(1e-6, 1e4, "s");
+    /// The trajectory's size budget: at most this many samples (`stop.end_time_s /
+    /// output.output_step_s`), checked before anything is allocated.
+    pub const MAX_SAMPLES: f64 = 2e6;
+    /// `output.oscillation_windows[].start_s`, `end_s`.
+    pub const WINDOW_TIME: Bounds = Bounds::closed(0.0, 1e6, "s");
 }
 
 fn invalid(field: &str, value: f64, reason: &str) -> CaseError {
     CaseError::Invalid {
         field: field.to_string(),
-        value: format!("{value}"),
+        value: format_number(value),
         reason: reason.to_string(),
     }
 }
 
-fn finite(field: &str, v: f64) -> Result<(), CaseError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(invalid(field, v, "must be a finite number"))
-    }
+/// `v` must lie in `bounds`; the error states the range.
+fn within(field: &str, v: f64, bounds: Bounds) -> Result<(), CaseError> {
+    bounds.check(v).map_err(|reason| invalid(field, v, &reason))
 }
 
-fn positive(field: &str, v: f64) -> Result<(), CaseError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(invalid(field, v, "must be a finite number > 0"))
+/// An edl-atmos validation error as a case error under `prefix` (`atmosphere`, `wind`).
+fn atmos_error(prefix: &str, whole: &str, e: &edl_atmos::AtmosError) -> CaseError {
+    match e.parameter() {
+        Some((field, value, reason)) => CaseError::Invalid {
+            field: format!("{prefix}.{field}"),
+            value,
+            reason,
+        },
+        None => CaseError::Invalid {
+            field: prefix.to_string(),
+            value: whole.to_string(),
+            reason: e.to_string(),
+        },
     }
 }
 
 fn validate_inertia(i: &Inertia) -> Result<(), CaseError> {
-    for (name, v) in [
-        ("ixx", i.ixx),
-        ("iyy", i.iyy),
-        ("izz", i.izz),
-        ("ixy", i.ixy),
-        ("ixz", i.ixz),
-        ("iyz", i.iyz),
+    use limits::{MAX_INERTIA_CONDITION, MOMENT_OF_INERTIA, PRODUCT_OF_INERTIA};
+    for (name, v, bounds) in [
+        ("ixx", i.ixx, MOMENT_OF_INERTIA),
+        ("iyy", i.iyy, MOMENT_OF_INERTIA),
+        ("izz", i.izz, MOMENT_OF_INERTIA),
+        ("ixy", i.ixy, PRODUCT_OF_INERTIA),
+        ("ixz", i.ixz, PRODUCT_OF_INERTIA),
+        ("iyz", i.iyz, PRODUCT_OF_INERTIA),
     ] {
-        finite(&format!("body.inertia_kg_m2.{name}"), v)?;
-    }
-    for (name, v) in [("ixx", i.ixx), ("iyy", i.iyy), ("izz", i.izz)] {
-        positive(&format!("body.inertia_kg_m2.{name}"), v)?;
+        within(&format!("body.inertia_kg_m2.{name}"), v, bounds)?;
     }
     let eig = SymmetricEigen::new(i.tensor()).eigenvalues;
     let (a, b, c) = (eig[0], eig[1], eig[2]);
-    let scale = a.abs().max(b.abs()).max(c.abs());
-    if a <= 0.0 || b <= 0.0 || c <= 0.0 {
+    let moments = || {
+        format!(
+            "principal moments {}, {}, {} kg·m²",
+            format_number(a),
+            format_number(b),
+            format_number(c)
+        )
+    };
+    let value = || {
+        format!(
+            "(ixx: {}, iyy: {}, izz: {}, ixy: {}, ixz: {}, iyz: {})",
+            format_number(i.ixx),
+            format_number(i.iyy),
+            format_number(i.izz),
+            format_number(i.ixy),
+            format_number(i.ixz),
+            format_number(i.iyz)
+        )
+    };
+    let largest = a.max(b).max(c);
+    let smallest = a.min(b).min(c);
+    if smallest <= 0.0 {
         return Err(CaseError::Invalid {
             field: "body.inertia_kg_m2".into(),
-            value: format!("{i:?}"),
-            reason: format!("is not positive definite (principal moments {a}, {b}, {c})"),
+            value: value(),
+            reason: format!("is not positive definite ({})", moments()),
         });
     }
     // Triangle inequality of the principal moments (a real mass distribution).
-    let slack = 1e-9 * scale;
+    let slack = 1e-9 * largest;
     if a > b + c + slack || b > a + c + slack || c > a + b + slack {
         return Err(CaseError::Invalid {
             field: "body.inertia_kg_m2".into(),
-            value: format!("{i:?}"),
+            value: value(),
             reason: format!(
-                "violates the triangle inequality (principal moments {a}, {b}, {c}): no mass distribution has it"
+                "violates the triangle inequality ({}): no mass distribution has it",
+                moments()
+            ),
+        });
+    }
+    if largest / smallest > MAX_INERTIA_CONDITION {
+        return Err(CaseError::Invalid {
+            field: "body.inertia_kg_m2".into(),
+            value: value(),
+            reason: format!(
+                "has a largest-to-smallest principal moment ratio of {}, above {} ({})",
+                format_number(largest / smallest),
+                format_number(MAX_INERTIA_CONDITION),
+                moments()
             ),
         });
     }
@@ -738,19 +881,24 @@ fn validate_inertia(i: &Inertia) -> Result<(), CaseError> {
 }
 
 fn validate_aero(a: &AeroModel) -> Result<(), CaseError> {
+    use limits::{REFERENCE_AREA, REFERENCE_LENGTH};
     match a {
         AeroModel::None => {}
         AeroModel::Drag {
             reference_area_m2, ..
-        } => positive("aero.reference_area_m2", *reference_area_m2)?,
+        } => within("aero.reference_area_m2", *reference_area_m2, REFERENCE_AREA)?,
         AeroModel::Axisymmetric {
             reference_area_m2,
             reference_diameter_m,
             moment_reference_from_cg_m,
             ..
         } => {
-            positive("aero.reference_area_m2", *reference_area_m2)?;
-            positive("aero.reference_diameter_m", *reference_diameter_m)?;
+            within("aero.reference_area_m2", *reference_area_m2, REFERENCE_AREA)?;
+            within(
+                "aero.reference_diameter_m",
+                *reference_diameter_m,
+                REFERENCE_LENGTH,
+            )?;
             validate_point(moment_reference_from_cg_m)?;
         }
         AeroModel::BodyAxis {
@@ -760,9 +908,9 @@ fn validate_aero(a: &AeroModel) -> Result<(), CaseError> {
             moment_reference_from_cg_m,
             ..
         } => {
-            positive("aero.reference_area_m2", *reference_area_m2)?;
-            positive("aero.span_m", *span_m)?;
-            positive("aero.chord_m", *chord_m)?;
+            within("aero.reference_area_m2", *reference_area_m2, REFERENCE_AREA)?;
+            within("aero.span_m", *span_m, REFERENCE_LENGTH)?;
+            within("aero.chord_m", *chord_m, REFERENCE_LENGTH)?;
             validate_point(moment_reference_from_cg_m)?;
         }
     }
@@ -772,12 +920,25 @@ fn validate_aero(a: &AeroModel) -> Result<(), CaseError> {
 }
 
 fn validate_point(p: &BodyPoint) -> Result<(), CaseError> {
-    finite("aero.moment_reference_from_cg_m.x_m", p.x_m)?;
-    finite("aero.moment_reference_from_cg_m.y_m", p.y_m)?;
-    finite("aero.moment_reference_from_cg_m.z_m", p.z_m)
+    use limits::MOMENT_REFERENCE;
+    within(
+        "aero.moment_reference_from_cg_m.x_m",
+        p.x_m,
+        MOMENT_REFERENCE,
+    )?;
+    within(
+        "aero.moment_reference_from_cg_m.y_m",
+        p.y_m,
+        MOMENT_REFERENCE,
+    )?;
+    within(
+        "aero.moment_reference_from_cg_m.z_m",
+        p.z_m,
+        MOMENT_REFERENCE,
+    )
 }
 
-fn strictly_increasing(field: &str, x: &[f64]) -> Result<(), CaseError> {
+fn strictly_increasing(field: &str, x: &[f64], bounds: Bounds) -> Result<(), CaseError> {
     if x.is_empty() {
         return Err(CaseError::Invalid {
             field: field.into(),
@@ -786,29 +947,39 @@ fn strictly_increasing(field: &str, x: &[f64]) -> Result<(), CaseError> {
         });
     }
     for (k, v) in x.iter().enumerate() {
-        finite(&format!("{field}[{k}]"), *v)?;
+        within(&format!("{field}[{k}]"), *v, bounds)?;
         if k > 0 && *v <= x[k - 1] {
             return Err(invalid(
                 &format!("{field}[{k}]"),
                 *v,
-                "breakpoints must be strictly increasing",
+                &format!(
+                    "breakpoints must be strictly increasing (the one before is {})",
+                    format_number(x[k - 1])
+                ),
             ));
         }
     }
     Ok(())
 }
 
-/// Rejects a coefficient that is not finite or whose tables are malformed; `field` is its path.
+/// Rejects a coefficient outside [`limits::COEFFICIENT`] or whose tables are malformed
+/// (breakpoints outside [`limits::MACH`] / [`limits::ALPHA_TOTAL`], not increasing, sizes that
+/// do not match); `field` is its path.
 pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), CaseError> {
+    use limits::{ALPHA_TOTAL, COEFFICIENT, MACH};
     match c {
-        Coefficient::Constant(v) => finite(field, *v),
+        Coefficient::Constant(v) => within(field, *v, COEFFICIENT),
         Coefficient::Table {
             mach,
             alpha_total_deg,
             values,
         } => {
-            strictly_increasing(&format!("{field}.mach"), mach)?;
-            strictly_increasing(&format!("{field}.alpha_total_deg"), alpha_total_deg)?;
+            strictly_increasing(&format!("{field}.mach"), mach, MACH)?;
+            strictly_increasing(
+                &format!("{field}.alpha_total_deg"),
+                alpha_total_deg,
+                ALPHA_TOTAL,
+            )?;
             if values.len() != mach.len() * alpha_total_deg.len() {
                 return Err(CaseError::Invalid {
                     field: format!("{field}.values"),
@@ -820,12 +991,12 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                 });
             }
             for (k, v) in values.iter().enumerate() {
-                finite(&format!("{field}.values[{k}]"), *v)?;
+                within(&format!("{field}.values[{k}]"), *v, COEFFICIENT)?;
             }
             Ok(())
         }
         Coefficient::Series { mach, c0, c2, c4 } => {
-            strictly_increasing(&format!("{field}.mach"), mach)?;
+            strictly_increasing(&format!("{field}.mach"), mach, MACH)?;
             for (name, terms, optional) in [("c0", c0, false), ("c2", c2, true), ("c4", c4, true)] {
                 if optional && terms.is_empty() {
                     continue;
@@ -838,7 +1009,7 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                     });
                 }
                 for (k, v) in terms.iter().enumerate() {
-                    finite(&format!("{field}.{name}[{k}]"), *v)?;
+                    within(&format!("{field}.{name}[{k}]"), *v, COEFFICIENT)?;
                 }
             }
             Ok(())
