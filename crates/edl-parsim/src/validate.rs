@@ -39,6 +39,8 @@ pub(crate) const GROUND_ALTITUDE: Bounds = Bounds::closed(-2e4, 1e5, "m");
 pub(crate) const ALTITUDE: Bounds = Bounds::closed(-2e4, 1e7, "m");
 /// The top of US76 \[m\]: `initial.altitude_m` with `atmosphere: Us76`.
 const US76_TOP_M: f64 = 1e6;
+/// The bottom of US76 \[m\]: `ground_altitude_m` with `atmosphere: Model(Us76)`.
+const US76_BOTTOM_M: f64 = -5e3;
 /// `initial.range_m`.
 pub(crate) const RANGE: Bounds = Bounds::closed(-1e9, 1e9, "m");
 /// `initial.speed_m_s` (0: a drop from rest).
@@ -283,6 +285,28 @@ fn initial(case: &ParSimCase) -> R {
             "lies above the 1e6 m top of US76",
         ));
     }
+    // edl-atmos's US76 (`Model(Us76)`, unlike the clamped `Us76`) is an error outside its
+    // range: the run would fail at the start above it or on the way down below it.
+    if matches!(
+        case.atmosphere,
+        AtmosphereChoice::Model(edl_atmos::AtmosphereModel::Us76)
+    ) {
+        if i.altitude_m > US76_TOP_M {
+            return Err(CaseError::invalid(
+                "initial.altitude_m",
+                i.altitude_m,
+                "lies above the 1e6 m top of Model(Us76) (use `Us76`, clamped, to start higher)",
+            ));
+        }
+        if case.ground_altitude_m < US76_BOTTOM_M {
+            return Err(CaseError::invalid(
+                "ground_altitude_m",
+                case.ground_altitude_m,
+                "lies below the -5000 m bottom of Model(Us76): the descent would leave the \
+                 atmosphere before landing",
+            ));
+        }
+    }
     within("initial.range_m", i.range_m, RANGE)?;
     within("initial.speed_m_s", i.speed_m_s, SPEED)?;
     within(
@@ -458,6 +482,38 @@ fn inflation(p: &str, inflation: &Inflation) -> R {
     }
 }
 
+/// Whether `t`, armed at release, fires at once.
+fn fires_at_release(t: &Trigger, case: &ParSimCase) -> bool {
+    match t {
+        Trigger::AltitudeBelow { altitude_m } => *altitude_m >= case.initial.altitude_m,
+        Trigger::TimeAfterRelease { time_s } | Trigger::TimeAfterPrevious { time_s } => {
+            *time_s == 0.0
+        }
+        Trigger::MachBelow { .. } | Trigger::DynamicPressureBelow { .. } => false,
+        Trigger::FirstOf { triggers } => triggers.iter().any(|t| fires_at_release(t, case)),
+    }
+}
+
+/// The fill time n·D0/V of a first stage that reaches line stretch at release from rest is
+/// undefined (V = 0): rejected here rather than failing when the run gets there.
+fn fill_time_defined_at_release(case: &ParSimCase, p: &str, s: &crate::case::Stage) -> R {
+    if let Inflation::FillTime {
+        fill_constant: Some(n),
+        ..
+    } = s.inflation
+    {
+        if case.initial.speed_m_s == 0.0 && s.delay_s == 0.0 && fires_at_release(&s.trigger, case) {
+            return Err(CaseError::invalid(
+                format!("{p}.inflation.fill_constant"),
+                n,
+                "gives an undefined fill time n·D0/V: the stage reaches line stretch at release, \
+                 where initial.speed_m_s = 0 (give fill_time_s, a delay_s or a later trigger)",
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn stages(case: &ParSimCase) -> R {
     if case.stages.is_empty() && !case.ballistic {
         return Err(CaseError::invalid(
@@ -509,6 +565,9 @@ fn stages(case: &ParSimCase) -> R {
         trigger(&format!("{p}.trigger"), &s.trigger, case)?;
         within(&format!("{p}.delay_s"), s.delay_s, DELAY)?;
         inflation(&format!("{p}.inflation"), &s.inflation)?;
+        if k == 0 {
+            fill_time_defined_at_release(case, &p, s)?;
+        }
         if let Some(l) = s.line_length_m {
             within(&format!("{p}.line_length_m"), l, LINE_LENGTH)?;
         }

@@ -616,6 +616,25 @@ impl TumSimCase {
         if let Some(h) = s.stop_altitude_m {
             within("stop.stop_altitude_m", h, ALTITUDE)?;
         }
+        // edl-atmos's US76 is an error outside −5 … 1000 km: the run would fail at the start
+        // above it, or on the way down to a ground below it.
+        if let AtmosphereModel::Us76 = self.atmosphere {
+            if i.altitude_m > US76_TOP_M {
+                return Err(invalid(
+                    "initial.altitude_m",
+                    i.altitude_m,
+                    "lies above the 1e6 m top of the US76 atmosphere",
+                ));
+            }
+            if s.ground_altitude_m < US76_BOTTOM_M {
+                return Err(invalid(
+                    "stop.ground_altitude_m",
+                    s.ground_altitude_m,
+                    "lies below the -5000 m bottom of the US76 atmosphere: the descent would \
+                     leave the atmosphere before the impact",
+                ));
+            }
+        }
         if let EarthModel::Flat { .. } = self.earth {
             if i.altitude_m > FLAT_TOP_M {
                 return Err(invalid(
@@ -759,6 +778,10 @@ pub mod limits {
     pub const ALTITUDE: Bounds = Bounds::closed(-2e4, 1e7, "m");
     /// The highest start of a `Flat` Earth case \[m\].
     pub const FLAT_TOP_M: f64 = 1e6;
+    /// The top of US76 \[m\] (`initial.altitude_m` with `atmosphere: Us76`).
+    pub const US76_TOP_M: f64 = 1e6;
+    /// The bottom of US76 \[m\] (`stop.ground_altitude_m` with `atmosphere: Us76`).
+    pub const US76_BOTTOM_M: f64 = -5e3;
     /// `stop.ground_altitude_m`.
     pub const GROUND_ALTITUDE: Bounds = Bounds::closed(-2e4, 1e5, "m");
     /// Each initial velocity component.

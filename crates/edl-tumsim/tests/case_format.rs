@@ -177,7 +177,7 @@ fn bad_atmosphere_and_wind_are_rejected() {
     let err = TumSimCase::from_ron_str(&text, "a.ron").err();
     assert_eq!(
         err.as_ref().and_then(|e| e.field()),
-        Some("atmosphere"),
+        Some("atmosphere.scale_height_m"),
         "{err:?}"
     );
     let text = MINIMAL.replace(
@@ -187,7 +187,7 @@ fn bad_atmosphere_and_wind_are_rejected() {
     let err = TumSimCase::from_ron_str(&text, "w.ron").err();
     assert_eq!(
         err.as_ref().and_then(|e| e.field()),
-        Some("wind"),
+        Some("wind.altitude_m[1]"),
         "{err:?}"
     );
 }
