@@ -5,7 +5,8 @@
 //! own equations — the seven layers to 86 km and, above, the four temperature segments and the
 //! diffusion equations of N2, O, O2, Ar, He and H — plus an exponential atmosphere, a tabulated
 //! atmosphere read from a sounding file, and wind profiles. It depends only on `serde`,
-//! `thiserror` and `nalgebra` and can be used on its own.
+//! `thiserror`, `nalgebra` and edl-core (for the allowed ranges of model parameters,
+//! [`edl_core::limits`]) and can be used on its own.
 //!
 //! ```
 //! use edl_atmos::{Atmosphere, Us76};
@@ -31,6 +32,9 @@
 //!   pressure and/or density) from a CSV file.
 //! - [`AtmosphereModel`] ([`model`]): the choice of one of these in a case file.
 //! - [`WindProfile`] ([`wind`]): none, constant, or tabulated north/east wind over altitude.
+//! - Allowed ranges of the case-file parameters: [`exponential::SURFACE_DENSITY_BOUNDS`] and
+//!   its siblings, [`wind::WIND_SPEED_BOUNDS`], [`wind::WIND_ALTITUDE_BOUNDS`]; `validate`
+//!   rejects a value outside them with the range ([`AtmosError::parameter`] gives the field).
 //! - [`AtmosError`]: the error type.
 //!
 //! ## Accuracy

@@ -16,7 +16,9 @@
 //! (serde `try_from`): at least one breakpoint per axis, strictly increasing finite
 //! breakpoints, finite values, and matching sizes (`y.len() == x.len()` in 1-D,
 //! `z.len() == x.len() · y.len()` in 2-D). A table that exists is therefore valid, and a
-//! lookup cannot fail.
+//! lookup cannot fail. The allowed ranges of breakpoints and values depend on what the table
+//! holds (Mach, a drag coefficient) and are checked by the simulator that reads it; messages
+//! print numbers with [`format_number`] (at most 6 significant digits).
 //!
 //! # Cost
 //! A lookup is a binary search (`partition_point`) per axis and a few flops: no allocation.
@@ -26,6 +28,8 @@
 //! `z[i * y.len() + j] = z(x_i, y_j)`.
 
 use serde::{Deserialize, Serialize};
+
+use crate::limits::format_number;
 
 /// Why a table was rejected. Axis names are `"x"`, `"y"`, `"z"` as in the file format.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -48,8 +52,8 @@ pub enum TableError {
     },
     /// A breakpoint not strictly greater than the previous one.
     #[error(
-        "table axis `{axis}` is not strictly increasing: {axis}[{index}] = {value} follows \
-         {axis}[{}] = {previous}", index - 1
+        "table axis `{axis}` is not strictly increasing: {axis}[{index}] = {} follows \
+         {axis}[{}] = {}", format_number(*value), index - 1, format_number(*previous)
     )]
     NotIncreasing {
         /// The axis.
@@ -62,7 +66,7 @@ pub enum TableError {
         value: f64,
     },
     /// A NaN or infinite breakpoint or value.
-    #[error("table `{axis}[{index}]` = {value} is not finite")]
+    #[error("table `{axis}[{index}]` = {} is not finite", format_number(*value))]
     NonFinite {
         /// The array holding it.
         axis: &'static str,

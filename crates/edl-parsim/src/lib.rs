@@ -75,38 +75,80 @@
 //! (externally tagged enums add the variant name to the JSON path), `initial.altitude_m`.
 //!
 //! ### Top level ([`ParSimCase`])
-//! | field | type, unit | default | meaning |
+//! Every number has a finite allowed range (DESIGN.md §5), generous for any planet from Ceres
+//! to Jupiter and any body from a gram to a thousand tonnes; a value outside it, NaN or
+//! infinity is rejected by validation (`edl check` and `edl run` alike) with the field, the
+//! value and the range. Ranges are written `[a, b]` (ends included) or `(a, b]` (`a` excluded).
+//!
+//! | field | type, unit | default | allowed | meaning |
+//! |---|---|---|---|---|
+//! | `name` | string | `""` | | report name |
+//! | `description` | string | `""` | | provenance, assumptions |
+//! | `earth` | [`Earth`] | spherical | below | planet |
+//! | `atmosphere` | `Us76` \| `Constant(density_kg_m3:, speed_of_sound_m_s:)` \| `Model(<edl-atmos AtmosphereModel>)` | `Us76` | below | US76 is clamped outside −5 … 1000 km; a `Model(Table(path:))` sounding is read when the run starts, relative to the case file's folder with [`run_in`] (the working directory with [`run`]) |
+//! | `initial` | [`Initial`] | required | below | state at release |
+//! | `body` | [`Body`] | required | below | the descending body |
+//! | `stages` | list of [`Stage`] | `[]` | | canopies in deployment order |
+//! | `ballistic` | bool | `false` | | allows an empty `stages` (a free fall) |
+//! | `ground_altitude_m` | m | 0 | [−20 000, 100 000]; ≥ −5000 with `Model(Us76)` | landing altitude |
+//! | `mass_margin` | fraction | none | [0, 0.9], and (1 ± m)·mass in `body.mass_kg`'s range | also runs (1 ± m)·mass (the paper's 0.1) |
+//! | `integration` | [`Integration`] | paper's | below | tolerances, steps, output |
+//! | `budget` | `(max_steps:, max_wall_time_s:)` | 2 000 000 steps, 120 s | [1, 1e9] steps, [0.001, 86 400] s | work budget of the run ([`edl_core::budget`]) |
+//!
+//! `earth`:
+//!
+//! | field | unit | default | allowed |
 //! |---|---|---|---|
-//! | `name` | string | `""` | report name |
-//! | `description` | string | `""` | provenance, assumptions |
-//! | `earth` | [`Earth`] | spherical | planet |
-//! | `atmosphere` | `Us76` \| `Constant(density_kg_m3:, speed_of_sound_m_s:)` \| `Model(<edl-atmos AtmosphereModel>)` | `Us76` | US76 is clamped outside −5 … 1000 km; a `Model(Table(path:))` sounding is read when the run starts, relative to the case file's folder with [`run_in`] (the working directory with [`run`]) |
-//! | `initial` | [`Initial`] | required | state at release |
-//! | `body` | [`Body`] | required | the descending body |
-//! | `stages` | list of [`Stage`] | `[]` | canopies in deployment order |
-//! | `ballistic` | bool | `false` | allows an empty `stages` (a free fall) |
-//! | `ground_altitude_m` | m | 0 | landing altitude |
-//! | `mass_margin` | fraction | none | also runs (1 ± m)·mass (the paper's 0.1) |
-//! | `integration` | [`Integration`] | paper's | tolerances, steps, output |
+//! | `model` | `Spherical` \| `Flat` | `Spherical` | |
+//! | `radius_m` | m | 6 371 000 | [1e5, 1e8] |
+//! | `mu_m3_s2` | m³/s² | 3.986004418e14 | [1e9, 1e18] |
+//! | `flat_g_m_s2` | m/s² | 9.80665 | [0.01, 100] (`Flat` only) |
 //!
-//! `earth`: `model` (`Spherical` \| `Flat`, default `Spherical`), `radius_m` (6 371 000),
-//! `mu_m3_s2` (3.986004418e14), `flat_g_m_s2` (9.80665, `Flat` only).
+//! `atmosphere`: `Constant(density_kg_m3:` [0, 1000] kg/m³`, speed_of_sound_m_s:` [1, 10 000]
+//! m/s`)`; `Model(Exponential((surface_density_kg_m3:` [1e-9, 1000]`, scale_height_m:` [100,
+//! 1e6]`, temperature_k:` [1, 10 000]`, molar_mass_kg_mol:` [0.001, 1]`)))`; with `Model(Us76)`
+//! (not clamped) `initial.altitude_m` ≤ 1e6 m and `ground_altitude_m` ≥ −5000 m.
 //!
-//! `initial`: `altitude_m` (required, above the ground), `range_m` (0), `speed_m_s`
-//! (required, ≥ 0; 0 is a drop from rest), `flight_path_angle_deg` (0, −90 … 90, above the
-//! horizontal), `time_s` (0).
+//! `initial`:
 //!
-//! `integration`: `rtol` (5e-5), `atol` (5e-8), `max_step_free_fall_s` (1.0),
-//! `max_step_inflation_fraction` (0.01 of the inflation/fill/over-inflation time),
-//! `output_step_s` (0.1; the trajectory has a row every step and at every event),
-//! `max_time_s` (36 000 after release; a run that has not landed by then is
-//! [`SimError::NoLanding`] with the state reached).
+//! | field | unit | default | allowed |
+//! |---|---|---|---|
+//! | `altitude_m` | m | required | [−20 000, 1e7], above `ground_altitude_m`; ≤ 1e6 with `Us76` |
+//! | `range_m` | m | 0 | [−1e9, 1e9] |
+//! | `speed_m_s` | m/s | required | [0, 30 000] (0: a drop from rest) |
+//! | `flight_path_angle_deg` | deg | 0 | [−90, 90], above the horizontal |
+//! | `time_s` | s | 0 | [−1e6, 1e6] |
+//!
+//! `integration`:
+//!
+//! | field | unit | default | allowed |
+//! |---|---|---|---|
+//! | `rtol` | – | 5e-5 | [1e-14, 0.1] |
+//! | `atol` | – | 5e-8 | [1e-14, 10] |
+//! | `max_step_free_fall_s` | s | 1.0 | [1e-4, 1e4] |
+//! | `max_step_inflation_fraction` | of the inflation/fill/over-inflation time | 0.01 | [1e-4, 1] |
+//! | `output_step_s` | s | 0.1 | [1e-4, 1e4], and ≥ `max_time_s` / 4e6 |
+//! | `max_time_s` | s after release | 36 000 | [0.001, 1e6] |
+//!
+//! The trajectory has a row every `output_step_s` and at every event; its size budget is 4e6
+//! rows over `max_time_s` (checked before the run: a finer output needs a shorter
+//! `max_time_s`). A run that has not landed by `max_time_s` is [`SimError::NoLanding`] with the
+//! state reached.
 //!
 //! ### Body ([`Body`])
-//! `mass_kg` (> 0), `diameter_m` (> 0), `reference_area_m2` (default π d²/4), `nose_radius_m`
-//! (> 0, for the heat flux), `alpha_deg` (free-fall angle of attack, default 0, 0 … 180),
-//! `drag_under_canopy` (default `true`: the body's drag stays on under the canopies, as in the
-//! paper; `false` switches it off from the first line stretch), and `drag`, one of:
+//!
+//! | field | unit | default | allowed |
+//! |---|---|---|---|
+//! | `mass_kg` | kg | required | [0.001, 1e6] |
+//! | `diameter_m` | m | required | [0.001, 100] |
+//! | `reference_area_m2` | m² | π d²/4 | [1e-6, 1e4] |
+//! | `nose_radius_m` | m (for the heat flux) | required | [1e-4, 100] |
+//! | `alpha_deg` | deg, free-fall angle of attack | 0 | [0, 180] |
+//! | `drag_under_canopy` | bool | `true` | |
+//! | `drag` | see below | required | C_D values [0, 100], Mach breakpoints [0, 200], angles [0, 180] deg |
+//!
+//! `drag_under_canopy`: `true` keeps the body's drag on under the canopies, as in the paper;
+//! `false` switches it off from the first line stretch. `drag` is one of:
 //!
 //! - `Constant(cd: 0.5)`;
 //! - `Mach(cd_over_mach: (x: [Mach..], y: [C_D..]))`;
@@ -117,34 +159,39 @@
 //!   row-major in Mach.
 //!
 //! Tables are edl-core's: linear, end values held, strictly increasing breakpoints (checked
-//! when the file is read), values finite and ≥ 0.
+//! when the file is read), values in the ranges above.
 //!
 //! ### Stage ([`Stage`])
-//! | field | unit | default | meaning |
-//! |---|---|---|---|
-//! | `name` | | required | unique; names the column `force_<name>_N` |
-//! | `area_m2` or `nominal_diameter_m` | m², m | one required | S0 (S0 = π D0²/4) |
-//! | `cd0` | – | required | C_D at M = 0 on S0 |
-//! | `cd_mach_factor` | table | none | C_D(M) = cd0·f(M) |
-//! | `trigger` | [`Trigger`] | required | when the stage is deployed |
-//! | `delay_s` | s | 0 | trigger → line stretch (no drag meanwhile) |
-//! | `inflation` | [`Inflation`] | required | opening model |
-//! | `line_length_m` | m | none | reported only: the paper's model has no line-stretch dynamics |
-//! | `release_previous` | bool | `false` | the previous stage is cut away at this stage's line stretch |
-//! | `body_alpha_after_deg` | deg | unchanged | body angle of attack from this line stretch on |
-//! | `envelope` | [`Envelope`] | no checks | `max_force_N`, `dynamic_pressure_Pa: (min:, max:)`, `mach: (min:, max:)` |
+//! | field | unit | default | allowed | meaning |
+//! |---|---|---|---|---|
+//! | `name` | | required | non-empty, unique, no `,` `"` or line break | names the column `force_<name>_N` |
+//! | `area_m2` or `nominal_diameter_m` | m², m | one required | [1e-4, 1e4] m², [0.01, 200] m | S0 (S0 = π D0²/4) |
+//! | `cd0` | – | required | [0.001, 10] | C_D at M = 0 on S0 |
+//! | `cd_mach_factor` | table | none | Mach [0, 200], factor [0, 100] | C_D(M) = cd0·f(M) |
+//! | `trigger` | [`Trigger`] | required | below | when the stage is deployed |
+//! | `delay_s` | s | 0 | [0, 1e4] | trigger → line stretch (no drag meanwhile) |
+//! | `inflation` | [`Inflation`] | required | below | opening model |
+//! | `line_length_m` | m | none | [0.01, 1000] | reported only: the paper's model has no line-stretch dynamics |
+//! | `release_previous` | bool | `false` | not on the first stage | the previous stage is cut away at this stage's line stretch |
+//! | `body_alpha_after_deg` | deg | unchanged | [0, 180] | body angle of attack from this line stretch on |
+//! | `envelope` | [`Envelope`] | no checks | `max_force_N` [0.001, 1e9] N; `dynamic_pressure_Pa: (min:` [0, 1e8]`, max:` (0, 1e8]`)` Pa; `mach: (min:` [0, 200]`, max:` (0, 200]`)`; min ≤ max | limits checked at deployment and over the opening |
 //!
-//! Triggers ([`Trigger`]): `AltitudeBelow(altitude_m:)` (falling through; at once if armed
-//! below), `TimeAfterRelease(time_s:)` (after `initial.time_s`; at once if armed later),
-//! `TimeAfterPrevious(time_s:)` (after the previous stage's trigger), `MachBelow(mach:)` and
-//! `DynamicPressureBelow(dynamic_pressure_Pa:)` (a downward crossing after arming: "after the
-//! peak"), `FirstOf(triggers: [..])`. A trigger that can never fire (an altitude at or below
-//! the ground, a Mach number or q ≤ 0, a time at or beyond `max_time_s`, an empty `FirstOf`)
-//! is a validation error.
+//! Triggers ([`Trigger`]): `AltitudeBelow(altitude_m:)` ([−20 000, 1e7] m, above the ground;
+//! falling through; at once if armed below), `TimeAfterRelease(time_s:)` ([0, 1e6] s, before
+//! `max_time_s`; after `initial.time_s`; at once if armed later), `TimeAfterPrevious(time_s:)`
+//! (the same range; after the previous stage's trigger), `MachBelow(mach:)` ((0, 200]) and
+//! `DynamicPressureBelow(dynamic_pressure_Pa:)` ((0, 1e8] Pa) (a downward crossing after
+//! arming: "after the peak"), `FirstOf(triggers: [..])` (at least one). A trigger that can never
+//! fire (an altitude at or below the ground, a time at or beyond `max_time_s`, an empty
+//! `FirstOf`) is a validation error; a trigger above the initial altitude is allowed (it fires
+//! when armed).
 //!
 //! Inflation ([`Inflation`]; equations in [`opening`]): `Instant`;
-//! `Paper(inflation_time_s:, shock_load_factor:)`;
-//! `FillTime(fill_time_s: | fill_constant:, exponent: 1, overinflation: (factor:, decay_time_s:))`.
+//! `Paper(inflation_time_s:` [0.001, 1000] s`, shock_load_factor:` [1, 10]`)`;
+//! `FillTime(fill_time_s:` [0.001, 1000] s ` | fill_constant:` [0.1, 1000]`, exponent:` [0.1,
+//! 10], default 1`, overinflation: (factor:` [1, 10]`, decay_time_s:` [0.001, 1000] s`))`. A
+//! first stage with `fill_constant` that reaches line stretch at release from rest (speed 0, no
+//! delay, a trigger true at release) is rejected: its fill time n·D0/V is undefined.
 //!
 //! Envelope checks: the q and Mach ranges at line stretch, the maximum against the stage's
 //! peak reported load; each with pass/fail and a margin (1 − value/limit for the force; the
@@ -153,15 +200,16 @@
 //!
 //! ### Errors
 //! [`ParSimCase::from_ron_str`] / [`ParSimCase::from_path`] parse *and validate*. Every error
-//! names the file, line, column and field path: parse errors (syntax, unknown or missing
-//! fields, a non-monotonic table) from RON's span, validation errors ([`CaseError::Invalid`],
-//! with the value and the reason) located by finding the field in the text.
-//! [`ParSimCase::validate`] alone (for a case built or overridden in code) names the field path
-//! and value. Rejected: zero/negative mass, diameter, area, nose radius, C_D0, inflation times;
-//! NaN or infinity anywhere; negative C_D values; a never-firing trigger; an empty stage list
-//! without `ballistic: true`; a body angle without a drag table; duplicate stage names;
-//! `release_previous` on the first stage; an initial state below the ground. A sounding file
-//! (`Model(Table(path:))`) is read when the run starts: a missing or bad one is a
+//! names the file, line, column and field path: parse errors (syntax, unknown fields — also
+//! inside enum variants such as `Paper(..)` —, missing fields, a non-monotonic table) from
+//! RON's span, validation errors ([`CaseError::Invalid`], with the value in at most 6
+//! significant digits and the allowed range: ``field `earth.radius_m` = 1e-300: must lie in
+//! [100000, 1e8] m``) located by finding the field in the text. [`ParSimCase::validate`] alone
+//! (for a case built or overridden in code) names the field path and value. Rejected besides
+//! the ranges above: a never-firing trigger; an empty stage list without `ballistic: true`; a
+//! body angle without a drag table; duplicate stage names; `release_previous` on the first
+//! stage; an initial state at or below the ground; an output grid over its size budget. A
+//! sounding file (`Model(Table(path:))`) is read when the run starts: a missing or bad one is a
 //! [`SimError::Atmosphere`].
 //!
 //! ## Outputs ([`RunOutput`])

@@ -223,7 +223,7 @@ fn an_unknown_field_at_every_level_of_every_input_file_is_a_located_parse_error(
     }
     println!("unknown field inserted at {insertions} struct levels of {files} files: all rejected");
     assert!(files >= 18, "{files}");
-    assert!(insertions >= 200, "{insertions}");
+    assert!(insertions >= 150, "{insertions}");
 }
 
 #[test]

@@ -19,9 +19,11 @@
 //! )
 //! ```
 //!
-//! [`TumSimCase::validate`] rejects the impossible (negative mass, an inertia tensor that is not
-//! a physical one, NaN, tables that are not strictly increasing, ...) before anything runs; the
-//! error names the field path (`body.inertia_kg_m2.izz`) and the offending value, and
+//! [`TumSimCase::validate`] rejects every number outside its allowed range ([`limits`], listed
+//! in the crate documentation; NaN and infinity lie in none) and the impossible (an inertia
+//! tensor that is not a physical one, tables that are not strictly increasing, an output grid
+//! over its size budget, ...) before anything runs; the error names the field path
+//! (`body.inertia_kg_m2.izz`), the offending value and the allowed range, and
 //! [`TumSimCase::from_ron_str`] adds the file, line and column.
 
 use std::path::Path;

@@ -27,6 +27,45 @@
 //! - Integration: edl-ode's DOP853 (default, rtol = atol = 1e-10), DOPRI5 or RK4; events for
 //!   ground impact, a stop altitude and report altitudes, located on the dense output.
 //!
+//! ## Case file
+//! RON, starting `TumSimCase(` (format and example in [`case`]); every struct and every enum
+//! variant with fields denies unknown fields, so a typo such as
+//! `Dop853(rtol: 1e-8, atol: 1e-8, max_stepp_s: 0.001)` is a parse error with line and column.
+//! Every number has a finite allowed range (DESIGN.md §5; the constants of [`case::limits`]),
+//! checked by [`TumSimCase::validate`] before any run (by `edl check` and `edl run` alike); the
+//! error names the file, line, column, field path, the value (at most 6 significant digits) and
+//! the range: ``field `body.inertia_kg_m2.ixx` = 1e-300: must lie in [1e-10, 1e10] kg·m²``.
+//!
+//! | field | unit | default | allowed |
+//! |---|---|---|---|
+//! | `earth` | `Wgs84` \| `Spherical(radius_m:, rotation_rad_s:)` \| `Flat(gravity_m_s2:)` | `Wgs84` | radius [1e5, 1e8] m, rotation [−0.01, 0.01] rad/s, gravity [0, 100] m/s² |
+//! | `gravity` | `J2(mu_m3_s2:, j2:, radius_m:)` \| `PointMass(mu_m3_s2:)` \| `Wgs84Normal` | J2, WGS-84 | μ [1e9, 1e18] m³/s², J2 [−0.1, 0.1], radius [1e5, 1e8] m |
+//! | `atmosphere` | edl-atmos `AtmosphereModel` | `Us76` | `Exponential`: ρ0 [1e-9, 1000] kg/m³, H [100, 1e6] m, T [1, 10 000] K, M [0.001, 1] kg/mol; `Us76`: start ≤ 1e6 m, ground ≥ −5000 m |
+//! | `wind` | `None` \| `Constant(north_m_s:, east_m_s:)` \| `Table(altitude_m:, north_m_s:, east_m_s:)` | `None` | components [−1000, 1000] m/s, altitudes [−20 000, 1e7] m, strictly increasing |
+//! | `body.mass_kg` | kg | required | [0.001, 1e6] |
+//! | `body.inertia_kg_m2.ixx`, `iyy`, `izz` | kg·m² | required | [1e-10, 1e10] |
+//! | `body.inertia_kg_m2.ixy`, `ixz`, `iyz` | kg·m² | 0 | [−1e10, 1e10] |
+//! | the inertia tensor | | | positive definite, principal moments obeying the triangle inequality, largest/smallest ≤ 1e6 |
+//! | `aero.reference_area_m2` | m² | required | [1e-6, 1e4] |
+//! | `aero.reference_diameter_m`, `span_m`, `chord_m` | m | required | [1e-4, 1000] |
+//! | `aero.moment_reference_from_cg_m.x_m`, `y_m`, `z_m` | m | 0 | [−1000, 1000] |
+//! | every coefficient (`Constant`, table values, series terms) | – | 0 | [−1e4, 1e4] |
+//! | coefficient breakpoints `mach`, `alpha_total_deg` | –, deg | required | [0, 200], [0, 180], strictly increasing |
+//! | `initial.latitude_deg` | deg | required | [−90, 90] |
+//! | `initial.longitude_deg`, `yaw_deg`, `roll_deg` | deg | required, 0, 0 | [−360, 360] |
+//! | `initial.pitch_deg` | deg | 0 | [−90, 90] |
+//! | `initial.altitude_m` | m | required | [−20 000, 1e7], at or above `stop.ground_altitude_m`; ≤ 1e6 with `Flat` or `Us76` |
+//! | `initial.velocity_north_m_s`, `_east_`, `_down_` | m/s | 0 | [−30 000, 30 000] each, speed ≤ 30 000 |
+//! | `initial.p_deg_s`, `q_deg_s`, `r_deg_s` | deg/s | 0 | [−1e5, 1e5] |
+//! | `stop.end_time_s` | s | required | [0.001, 1e6] |
+//! | `stop.ground_altitude_m` | m | 0 | [−20 000, 100 000] |
+//! | `stop.stop_altitude_m` | m | none | [−20 000, 1e7] |
+//! | `integrator` | `Dop853(rtol:, atol:, max_step_s:)` \| `Dopri5(..)` \| `Rk4(step_s:)` | DOP853, 1e-10, 1e-10 | rtol [1e-14, 0.1], atol [1e-14, 10], steps [1e-6, 1e4] s; RK4: `end_time_s / step_s` ≤ `budget.max_steps` |
+//! | `output.output_step_s` | s | 0.1 | [1e-6, 1e4], and ≥ `end_time_s` / 2e6 (the trajectory's size budget of 2e6 samples) |
+//! | `output.oscillation_windows[].start_s`, `end_s` | s | required | [0, 1e6], end after start |
+//! | `output.report_altitudes_m[]` | m | none | [−20 000, 1e7] |
+//! | `budget` | `(max_steps:, max_wall_time_s:)` | 2 000 000, 120 s | [1, 1e9] steps, [0.001, 86 400] s |
+//!
 //! ## Use
 //! ```no_run
 //! let case = edl_tumsim::TumSimCase::from_path(std::path::Path::new("examples/stratos3_tumsim.ron"))?;
