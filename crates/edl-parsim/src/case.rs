@@ -519,9 +519,27 @@ impl ParSimCase {
         ron::ser::to_string_pretty(self, config).unwrap_or_default()
     }
 
-    /// Rejects the impossible before any simulation: the error names the field path and value.
+    /// Rejects the impossible before any simulation: every number outside its allowed range
+    /// and the cross-field rules (crate documentation, "Case file"); the error names the field
+    /// path, the value and the allowed range.
     pub fn validate(&self) -> Result<(), CaseError> {
         crate::validate::validate(self)
+    }
+
+    /// [`ParSimCase::validate`], then what needs the case file's folder: a
+    /// `Model(Table(path:))` sounding is read (relative to `base_dir`, as [`crate::run_in`]
+    /// reads it) and checked, so that a missing or bad sounding is an input error before the
+    /// run (`atmosphere.path`) rather than a [`crate::SimError::Atmosphere`] during it.
+    pub fn validate_in(&self, base_dir: Option<&Path>) -> Result<(), CaseError> {
+        self.validate()?;
+        if let AtmosphereChoice::Model(m @ edl_atmos::AtmosphereModel::Table { path }) =
+            &self.atmosphere
+        {
+            m.validate_in(base_dir).map_err(|e| {
+                CaseError::invalid("atmosphere.path", format!("{path:?}"), &e.to_string())
+            })?;
+        }
+        Ok(())
     }
 }
 

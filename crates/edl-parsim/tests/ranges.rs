@@ -399,3 +399,31 @@ fn every_parsim_case_file_of_the_repository_validates() {
     println!("{count} ParSim case files validate");
     assert!(count >= 9, "{count}");
 }
+
+/// A sounding file is checked by `validate_in` (relative to the case's folder), so that a
+/// missing one is an input error before the run; `validate` alone cannot know the folder.
+#[test]
+fn validate_in_reads_the_sounding_relative_to_the_case_folder() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("parsim_ranges_sounding");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("sounding.csv"),
+        "altitude_m,temperature_K,pressure_Pa\n0,288.15,101325\n200000,288.15,1\n",
+    )
+    .unwrap();
+    for (file, ok) in [("sounding.csv", true), ("missing.csv", false)] {
+        let text = stratos3_with(
+            "atmosphere: Us76,",
+            &format!("atmosphere: Model(Table(path: \"{file}\")),"),
+        );
+        let case = ParSimCase::from_ron_str(&text, "case.ron").unwrap_or_else(|e| panic!("{e}"));
+        match case.validate_in(Some(&dir)) {
+            Ok(()) => assert!(ok, "{file} accepted"),
+            Err(e) => {
+                assert!(!ok, "{file}: {e}");
+                assert_eq!(e.field(), Some("atmosphere.path"));
+                assert!(e.to_string().contains("missing.csv"), "{e}");
+            }
+        }
+    }
+}

@@ -73,7 +73,7 @@ fn insertion_points(text: &str) -> Vec<Point> {
     let b = text.as_bytes();
     let mut points = Vec::new();
     let (mut i, mut line, mut column) = (0usize, 1usize, 1usize);
-    let mut step = |i: &mut usize, line: &mut usize, column: &mut usize| {
+    let step = |i: &mut usize, line: &mut usize, column: &mut usize| {
         if b[*i] == b'\n' {
             *line += 1;
             *column = 1;

@@ -589,14 +589,20 @@ impl TumSimCase {
             + i.velocity_down_m_s.powi(2))
         .sqrt();
         if speed > SPEED_MAX_M_S {
-            return Err(invalid(
-                "initial.velocity_north_m_s",
-                speed,
-                &format!(
-                    "is the initial speed |v| (north, east, down): must not exceed {} m/s",
+            return Err(CaseError::Invalid {
+                field: "initial".into(),
+                value: format!(
+                    "(velocity_north_m_s: {}, velocity_east_m_s: {}, velocity_down_m_s: {})",
+                    format_number(i.velocity_north_m_s),
+                    format_number(i.velocity_east_m_s),
+                    format_number(i.velocity_down_m_s)
+                ),
+                reason: format!(
+                    "gives the initial speed {} m/s: it must not exceed {} m/s",
+                    format_number(speed),
                     format_number(SPEED_MAX_M_S)
                 ),
-            ));
+            });
         }
         let s = &self.stop;
         within("stop.end_time_s", s.end_time_s, END_TIME)?;
@@ -730,6 +736,24 @@ impl TumSimCase {
         self.budget
             .check()
             .map_err(|(field, value, reason)| invalid(&format!("budget.{field}"), value, &reason))
+    }
+
+    /// [`TumSimCase::validate`], then what needs the case file's folder: a `Table` sounding is
+    /// read (relative to `base_dir`, as [`crate::run_in`] reads it) and checked, so that a
+    /// missing or bad sounding is an input error before the run (`atmosphere.path`) rather than
+    /// a [`crate::SimError::AtmosphereSetup`] when it starts.
+    pub fn validate_in(&self, base_dir: Option<&Path>) -> Result<(), CaseError> {
+        self.validate()?;
+        if let AtmosphereModel::Table { path } = &self.atmosphere {
+            self.atmosphere
+                .validate_in(base_dir)
+                .map_err(|e| CaseError::Invalid {
+                    field: "atmosphere.path".into(),
+                    value: format!("{path:?}"),
+                    reason: e.to_string(),
+                })?;
+        }
+        Ok(())
     }
 }
 

@@ -163,6 +163,22 @@ fn mass_speed_and_rates_are_bounded() {
 }
 
 #[test]
+fn the_initial_speed_is_bounded_as_a_whole() {
+    let text = with(
+        STRATOS,
+        "velocity_north_m_s: 340.0",
+        "velocity_north_m_s: 25000.0",
+    )
+    .replacen("velocity_east_m_s: 0.0", "velocity_east_m_s: 25000.0", 1);
+    rejected(
+        &text,
+        "initial",
+        "(velocity_north_m_s: 25000, velocity_east_m_s: 25000, velocity_down_m_s: 0)",
+        "gives the initial speed 35355.3 m/s: it must not exceed 30000 m/s",
+    );
+}
+
+#[test]
 fn output_step_and_rk4_steps_have_size_budgets() {
     let text = text_of(STRATOS);
     let output = text
@@ -327,4 +343,33 @@ fn every_tumsim_case_file_of_the_repository_validates() {
     }
     println!("{count} TumSim case files validate");
     assert!(count >= 7, "{count}");
+}
+
+/// A sounding file is checked by `validate_in` (relative to the case's folder), so that a
+/// missing one is an input error before the run; `validate` alone cannot know the folder.
+#[test]
+fn validate_in_reads_the_sounding_relative_to_the_case_folder() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("tumsim_ranges_sounding");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("sounding.csv"),
+        "altitude_m,temperature_K,pressure_Pa\n0,288.15,101325\n200000,288.15,1\n",
+    )
+    .unwrap();
+    for (file, ok) in [("sounding.csv", true), ("missing.csv", false)] {
+        let text = with(
+            STRATOS,
+            "atmosphere: Us76",
+            &format!("atmosphere: Table(path: \"{file}\")"),
+        );
+        let case = TumSimCase::from_ron_str(&text, "case.ron").unwrap_or_else(|e| panic!("{e}"));
+        match case.validate_in(Some(&dir)) {
+            Ok(()) => assert!(ok, "{file} accepted"),
+            Err(e) => {
+                assert!(!ok, "{file}: {e}");
+                assert_eq!(e.field(), Some("atmosphere.path"));
+                assert!(e.to_string().contains("missing.csv"), "{e}");
+            }
+        }
+    }
 }
