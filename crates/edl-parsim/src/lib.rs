@@ -113,7 +113,7 @@
 //!
 //! | field | unit | default | allowed |
 //! |---|---|---|---|
-//! | `altitude_m` | m | required | [−20 000, 1e7], above `ground_altitude_m`; ≤ 1e6 with `Us76` |
+//! | `altitude_m` | m | required | [−20 000, 1e7], at least 0.001 m above `ground_altitude_m`; ≤ 1e6 with `Us76` |
 //! | `range_m` | m | 0 | [−1e9, 1e9] |
 //! | `speed_m_s` | m/s | required | [0, 30 000] (0: a drop from rest) |
 //! | `flight_path_angle_deg` | deg | 0 | [−90, 90], above the horizontal |

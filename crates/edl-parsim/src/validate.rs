@@ -37,6 +37,9 @@ pub(crate) const SPEED_OF_SOUND: Bounds = Bounds::closed(1.0, 1e4, "m/s");
 pub(crate) const GROUND_ALTITUDE: Bounds = Bounds::closed(-2e4, 1e5, "m");
 /// `initial.altitude_m` and trigger altitudes.
 pub(crate) const ALTITUDE: Bounds = Bounds::closed(-2e4, 1e7, "m");
+/// The smallest height of the release above the ground \[m\]: a start closer to the ground
+/// than that is a landing, not a case (the ground crossing could not be located from it).
+const MIN_HEIGHT_ABOVE_GROUND_M: f64 = 1e-3;
 /// The top of US76 \[m\]: `initial.altitude_m` with `atmosphere: Us76`.
 const US76_TOP_M: f64 = 1e6;
 /// The bottom of US76 \[m\]: `ground_altitude_m` with `atmosphere: Model(Us76)`.
@@ -268,12 +271,13 @@ fn initial(case: &ParSimCase) -> R {
     let i = &case.initial;
     within("ground_altitude_m", case.ground_altitude_m, GROUND_ALTITUDE)?;
     within("initial.altitude_m", i.altitude_m, ALTITUDE)?;
-    if i.altitude_m <= case.ground_altitude_m {
+    if i.altitude_m < case.ground_altitude_m + MIN_HEIGHT_ABOVE_GROUND_M {
         return Err(CaseError::invalid(
             "initial.altitude_m",
             i.altitude_m,
             &format!(
-                "must lie above the ground (ground_altitude_m = {})",
+                "must lie at least {} m above the ground (ground_altitude_m = {})",
+                format_number(MIN_HEIGHT_ABOVE_GROUND_M),
                 format_number(case.ground_altitude_m)
             ),
         ));

@@ -427,3 +427,18 @@ fn validate_in_reads_the_sounding_relative_to_the_case_folder() {
         }
     }
 }
+
+/// A release 1e-300 m above the ground is not a case: from there the ground crossing could not
+/// be located and the run fell through the ground until its time limit.
+#[test]
+fn a_release_on_the_ground_is_rejected() {
+    for v in ["1e-300", "1e-12", "0.0009"] {
+        let text = stratos3_with("altitude_m: 100000.0", &format!("altitude_m: {v}"));
+        rejected(
+            &text,
+            "initial.altitude_m",
+            v,
+            "must lie at least 0.001 m above the ground (ground_altitude_m = 0)",
+        );
+    }
+}
