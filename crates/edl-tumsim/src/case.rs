@@ -621,6 +621,21 @@ impl TumSimCase {
                 ),
             ));
         }
+        // A start on the ground is a launch (NESC case 9) only when climbing.
+        if i.altitude_m < s.ground_altitude_m + MIN_HEIGHT_ABOVE_GROUND_M
+            && i.velocity_down_m_s >= 0.0
+        {
+            return Err(invalid(
+                "initial.altitude_m",
+                i.altitude_m,
+                &format!(
+                    "must lie at least {} m above the ground (stop.ground_altitude_m = {}) unless \
+                     the body climbs (velocity_down_m_s < 0)",
+                    format_number(MIN_HEIGHT_ABOVE_GROUND_M),
+                    format_number(s.ground_altitude_m)
+                ),
+            ));
+        }
         if let Some(h) = s.stop_altitude_m {
             within("stop.stop_altitude_m", h, ALTITUDE)?;
         }
@@ -808,6 +823,10 @@ pub mod limits {
     pub const US76_TOP_M: f64 = 1e6;
     /// The bottom of US76 \[m\] (`stop.ground_altitude_m` with `atmosphere: Us76`).
     pub const US76_BOTTOM_M: f64 = -5e3;
+    /// The smallest start height above the ground \[m\] of a body that does not climb: such a
+    /// start on the ground is not a case (the impact could not be located from it and the body
+    /// fell through the ground).
+    pub const MIN_HEIGHT_ABOVE_GROUND_M: f64 = 1e-3;
     /// `stop.ground_altitude_m`.
     pub const GROUND_ALTITUDE: Bounds = Bounds::closed(-2e4, 1e5, "m");
     /// Each initial velocity component.

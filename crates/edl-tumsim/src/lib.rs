@@ -54,7 +54,7 @@
 //! | `initial.latitude_deg` | deg | required | [−90, 90] |
 //! | `initial.longitude_deg`, `yaw_deg`, `roll_deg` | deg | required, 0, 0 | [−360, 360] |
 //! | `initial.pitch_deg` | deg | 0 | [−90, 90] |
-//! | `initial.altitude_m` | m | required | [−20 000, 1e7], at or above `stop.ground_altitude_m`; ≤ 1e6 with `Flat` or `Us76` |
+//! | `initial.altitude_m` | m | required | [−20 000, 1e7], at or above `stop.ground_altitude_m`, at least 0.001 m above it unless climbing (`velocity_down_m_s` < 0); ≤ 1e6 with `Flat` or `Us76` |
 //! | `initial.velocity_north_m_s`, `_east_`, `_down_` | m/s | 0 | [−30 000, 30 000] each, speed ≤ 30 000 |
 //! | `initial.p_deg_s`, `q_deg_s`, `r_deg_s` | deg/s | 0 | [−1e5, 1e5] |
 //! | `stop.end_time_s` | s | required | [0.001, 1e6] |

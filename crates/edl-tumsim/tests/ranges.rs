@@ -373,3 +373,28 @@ fn validate_in_reads_the_sounding_relative_to_the_case_folder() {
         }
     }
 }
+
+/// A start on the ground without climbing is not a case: from there the impact was not located
+/// and the body fell 4.4 km through the ground until the end time, with exit 0.
+#[test]
+fn a_start_on_the_ground_is_rejected() {
+    for v in ["0.0", "1e-300"] {
+        let text = with(
+            "validation/cases/nesc_02.ron",
+            "altitude_m: 9144.0",
+            &format!("altitude_m: {v}"),
+        );
+        let value = if v == "0.0" { "0" } else { v };
+        rejected(
+            &text,
+            "initial.altitude_m",
+            value,
+            "must lie at least 0.001 m above the ground (stop.ground_altitude_m = 0) unless the \
+             body climbs",
+        );
+    }
+    // A launch from the ground (NESC case 9 starts at 0 m climbing) stays valid.
+    let case = TumSimCase::from_path(&root().join("validation/cases/nesc_09.ron"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(case.initial.altitude_m, 0.0);
+}
