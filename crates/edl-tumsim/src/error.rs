@@ -26,7 +26,7 @@ pub enum CaseError {
         message: String,
     },
     /// A value that parses but is impossible (found by `validate`).
-    #[error("field `{field}` = {value} {reason}")]
+    #[error("field `{field}` = {value}: {reason}")]
     Invalid {
         /// Path of the field, e.g. `body.inertia_kg_m2.izz`.
         field: String,
@@ -36,7 +36,7 @@ pub enum CaseError {
         reason: String,
     },
     /// A validation error located in its file.
-    #[error("{file}:{line}:{column}: field `{field}` = {value} {reason}")]
+    #[error("{file}:{line}:{column}: field `{field}` = {value}: {reason}")]
     InvalidAt {
         /// File name.
         file: String,
