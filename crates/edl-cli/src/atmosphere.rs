@@ -101,7 +101,7 @@ pub fn run(args: &AtmosphereArgs) -> ExitCode {
     let altitudes = match altitudes_m(args) {
         Ok(a) => a,
         Err(message) => {
-            eprintln!("error: {message}");
+            crate::cases::warn(&format!("error: {message}"));
             return ExitCode::from(2);
         }
     };
@@ -122,13 +122,13 @@ pub fn run(args: &AtmosphereArgs) -> ExitCode {
     match write() {
         Ok(Ok(())) => ExitCode::SUCCESS,
         Ok(Err(message)) => {
-            eprintln!("error: {message}");
+            crate::cases::warn(&format!("error: {message}"));
             ExitCode::from(1)
         }
         // A closed pipe (`edl atmosphere | head`) is not an error of ours.
         Err(e) if e.kind() == ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: cannot write to stdout: {e}");
+            crate::cases::warn(&format!("error: cannot write to stdout: {e}"));
             ExitCode::from(1)
         }
     }

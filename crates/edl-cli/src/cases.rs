@@ -1,10 +1,36 @@
 //! `edl run`, `edl check`, `edl study` and `edl study merge`.
+//!
+//! Everything printed on stdout goes through [`say`]: a closed pipe (`edl run … | head`) ends
+//! the program quietly with exit code 0 instead of a panic. Errors go to stderr with the file
+//! name, and exit code 2 for bad input (arguments, files), 1 for a run that failed after it
+//! started or an output that could not be written.
 
-use std::io::IsTerminal;
+use std::io::{ErrorKind, IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use edl_study::{RunOptions, StudyError};
+use edl_core::limits::format_number;
+use edl_study::{Overrides, RunOptions, StudyError};
+
+/// Budget overrides shared by `edl run` and `edl study`.
+#[derive(Debug, clap::Args)]
+pub struct BudgetArgs {
+    /// Step budget of each run: overrides the case's `budget.max_steps` (1 ... 1e9).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<u64>,
+    /// Wall-clock budget of each run [s]: overrides `budget.max_wall_time_s` (0.001 ... 86400).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub max_wall_time_s: Option<f64>,
+}
+
+impl BudgetArgs {
+    fn overrides(&self) -> Overrides {
+        Overrides {
+            max_steps: self.max_steps,
+            max_wall_time_s: self.max_wall_time_s,
+        }
+    }
+}
 
 /// Arguments of `edl run`.
 #[derive(Debug, clap::Args)]
@@ -14,6 +40,8 @@ pub struct RunArgs {
     /// Output directory (created if needed).
     #[arg(long)]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
 }
 
 /// Arguments of `edl check`.
@@ -37,12 +65,14 @@ pub struct StudyArgs {
     /// Output directory (created if needed).
     #[arg(long, required = true)]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: one per core).
+    /// Worker threads (default: one per core; at most 1024).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Compute only runs A..B (B exclusive) and write a shard for `edl study merge`.
     #[arg(long, value_name = "A..B")]
     pub runs: Option<String>,
+    #[command(flatten)]
+    pub budget: BudgetArgs,
 }
 
 /// Subcommands of `edl study`.
@@ -59,27 +89,52 @@ pub enum StudyCommand {
     },
 }
 
+/// Prints a line on stdout; a closed pipe ends the program quietly (exit 0: the reader has
+/// what it wanted), another write error with exit code 1.
+pub fn say(line: &str) {
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{line}").and_then(|()| out.flush()) {
+        if e.kind() == ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        let _ = writeln!(std::io::stderr(), "error: cannot write to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// Prints a line on stderr, ignoring a closed stderr.
+pub fn warn(line: &str) {
+    let _ = writeln!(std::io::stderr(), "{line}");
+}
+
 fn fail(error: &StudyError) -> ExitCode {
     let report = miette::miette!("{error}");
-    eprintln!("{report:?}");
+    warn(&format!("{report:?}"));
     ExitCode::from(if error.is_input_error() { 2 } else { 1 })
 }
 
 fn usage(message: &str) -> ExitCode {
     let report = miette::miette!("{message}");
-    eprintln!("{report:?}");
+    warn(&format!("{report:?}"));
     ExitCode::from(2)
+}
+
+fn print_warnings(file: &std::path::Path, warnings: &[edl_core::warning::Warning]) {
+    for w in warnings {
+        warn(&format!("{}: {w}", file.display()));
+    }
 }
 
 /// `edl run`.
 pub fn run(args: &RunArgs) -> ExitCode {
-    match edl_study::run_case(&args.case, &args.out) {
-        Ok(report) => {
-            println!("{report}");
-            println!(
+    match edl_study::run_case(&args.case, &args.out, &args.budget.overrides()) {
+        Ok(run) => {
+            say(&run.report);
+            say(&format!(
                 "wrote trajectory.csv, events.csv, summary.json and plots to {}",
                 args.out.display()
-            );
+            ));
+            print_warnings(&args.case, &run.warnings);
             ExitCode::SUCCESS
         }
         Err(e) => fail(&e),
@@ -90,17 +145,31 @@ fn is_study(path: &std::path::Path) -> bool {
     std::fs::read_to_string(path).is_ok_and(|t| edl_study::load::first_item_name(&t) == "Study")
 }
 
-/// `edl check`.
+/// `edl check`: everything `edl run` / `edl study` would reject for input reasons, without
+/// running (a study's nominal case is run once, to check its metric names).
 pub fn check(args: &CheckArgs) -> ExitCode {
     for file in &args.files {
         let result = if is_study(file) {
-            edl_study::load_study(file)
-                .map(|s| format!("study of {} runs ({})", s.len(), s.simulator_name()))
+            edl_study::check_study(file, &Overrides::default()).map(|(s, nominal)| {
+                let mut what = format!("study of {} runs ({})", s.len(), s.simulator_name());
+                if let edl_study::study::Outcome::Failed(f) = &nominal.outcome {
+                    what.push_str(&format!(
+                        "; the nominal run {}: {}",
+                        f.status(),
+                        f.message()
+                    ));
+                }
+                (what, Vec::new())
+            })
         } else {
-            edl_study::check_case(file).map(|k| format!("{k:?} case"))
+            edl_study::check_case(file, &Overrides::default())
+                .map(|c| (format!("{:?} case", c.kind), c.warnings))
         };
         match result {
-            Ok(what) => println!("{}: ok ({what})", file.display()),
+            Ok((what, warnings)) => {
+                say(&format!("{}: ok ({what})", file.display()));
+                print_warnings(file, &warnings);
+            }
             Err(e) => return fail(&e),
         }
     }
@@ -112,13 +181,14 @@ pub fn study(args: &StudyArgs) -> ExitCode {
     if let Some(StudyCommand::Merge { shards, out }) = &args.command {
         return match edl_study::merge(shards, out) {
             Ok(a) => {
-                println!(
-                    "merged {} shards: {} runs, {} failed; wrote {}",
+                say(&format!(
+                    "merged {} shards: {} runs, {} failed, {} with warnings; wrote {}",
                     shards.len(),
                     a.failures.1,
                     a.failures.0,
+                    a.warnings.0,
                     out.join("summary.md").display()
-                );
+                ));
                 ExitCode::SUCCESS
             }
             Err(e) => fail(&e),
@@ -131,14 +201,18 @@ pub fn study(args: &StudyArgs) -> ExitCode {
         Ok(r) => r,
         Err(m) => return usage(&format!("--runs: {m}")),
     };
-    if args.threads == Some(0) {
-        return usage("--threads must be at least 1");
-    }
-    let study = match edl_study::load_study(path) {
+    let study = match edl_study::load_study_with(path, &args.budget.overrides()) {
         Ok(s) => s,
         Err(e) => return fail(&e),
     };
-    let count = runs.as_ref().map_or(study.len(), |r| r.len()) as u64;
+    let options = RunOptions {
+        threads: args.threads,
+        runs,
+    };
+    if let Err(e) = options.check(&study) {
+        return fail(&e);
+    }
+    let count = options.runs.as_ref().map_or(study.len(), |r| r.len()) as u64;
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(count);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -153,47 +227,45 @@ pub fn study(args: &StudyArgs) -> ExitCode {
             b.inc(1);
         }
     };
-    let options = RunOptions {
-        threads: args.threads,
-        runs,
-    };
     let result = edl_study::run_study(&study, out, &options, Some(&tick));
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     match result {
         Ok(outcome) => {
-            let failed = outcome.table.rows.iter().filter(|r| !r.is_ok()).count();
+            let rows = &outcome.table.rows;
+            let failed = rows.iter().filter(|r| !r.is_ok()).count();
+            let warned = rows.iter().filter(|r| r.warnings > 0).count();
             let what = if options.runs.is_some() {
                 "shard"
             } else {
                 "study"
             };
-            println!(
-                "{what}: {} runs, {failed} failed; outputs in {}",
-                outcome.table.rows.len(),
+            say(&format!(
+                "{what}: {} runs, {failed} failed, {warned} with warnings; outputs in {}",
+                rows.len(),
                 out.display()
-            );
+            ));
             if let Some(a) = &outcome.analysis {
                 if study.is_grid() {
-                    println!(
+                    say(&format!(
                         "feasible: {} of {} grid points",
                         a.feasible.len(),
-                        outcome.table.rows.len()
-                    );
+                        rows.len()
+                    ));
                     if let Some(i) = a.optimum {
-                        let row = &outcome.table.rows[i];
+                        let row = &rows[i];
                         let inputs: Vec<String> = outcome
                             .table
                             .parameters
                             .iter()
                             .zip(&row.inputs)
-                            .map(|(p, x)| format!("{p} = {x}"))
+                            .map(|(p, x)| format!("{p} = {}", format_number(*x)))
                             .collect();
-                        println!("optimum: run {}: {}", row.index, inputs.join(", "));
+                        say(&format!("optimum: run {}: {}", row.index, inputs.join(", ")));
                     }
                 }
-                println!("report: {}", out.join("summary.md").display());
+                say(&format!("report: {}", out.join("summary.md").display()));
             }
             ExitCode::SUCCESS
         }

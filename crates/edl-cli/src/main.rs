@@ -39,6 +39,12 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Ctrl-C: remove the staging directories of unfinished outputs, leave `--out` as it was.
+    let _ = ctrlc::set_handler(|| {
+        edl_study::staging::remove_temporaries();
+        cases::warn("interrupted: no outputs written");
+        std::process::exit(130);
+    });
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(error) if error.use_stderr() => {
@@ -49,7 +55,7 @@ fn main() -> ExitCode {
                 .lines()
                 .next()
                 .unwrap_or("error: invalid arguments");
-            eprintln!("{first_line} (see `edl --help`)");
+            cases::warn(&format!("{first_line} (see `edl --help`)"));
             return ExitCode::from(2);
         }
         Err(help_or_version) => {

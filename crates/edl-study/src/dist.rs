@@ -23,7 +23,17 @@
 //! on Φ, which brings it to about 1e-15. Both are pure functions of their argument, so the
 //! samples are bit-identical wherever the same binary runs.
 
+use edl_core::limits::Bounds;
 use serde::{Deserialize, Serialize};
+
+/// Largest magnitude of a distribution's location parameters (mean, low, high, mode), of its
+/// scales (std, median), and of any value a dispersion can give its parameter: sums and
+/// squares of up to a million such values stay finite in the statistics.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+/// Largest `sigma_ln` of a `LogNormal` (e^(10 · 37.5) is still finite).
+pub const MAX_SIGMA_LN: f64 = 10.0;
+const LOCATION: Bounds = Bounds::closed(-MAX_MAGNITUDE, MAX_MAGNITUDE, "");
+const SCALE: Bounds = Bounds::above(0.0, MAX_MAGNITUDE, "");
 
 /// Standard normal cumulative distribution function Φ(z) = ½ erfc(−z/√2).
 pub fn normal_cdf(z: f64) -> f64 {
@@ -184,35 +194,33 @@ impl Mode {
 }
 
 impl Distribution {
-    /// Checks the parameters; the error says which and why.
-    pub fn validate(&self) -> Result<(), String> {
-        let finite = |name: &str, x: f64| {
-            if x.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{name} = {x} is not finite"))
-            }
+    /// Checks the parameters; the error names the parameter (`std`, `high`, ...) and says
+    /// why, with the allowed range. Locations and means lie in ±[`MAX_MAGNITUDE`], scales in
+    /// (0, [`MAX_MAGNITUDE`]], `sigma_ln` in (0, [`MAX_SIGMA_LN`]]: every draw is then finite.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        use edl_core::limits::format_number as f;
+        let within = |name: &'static str, x: f64, bounds: Bounds| {
+            bounds
+                .check(x)
+                .map_err(|reason| (name, format!("{name} = {} {reason}", f(x))))
         };
-        let positive = |name: &str, x: f64| {
-            if x.is_finite() && x > 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{name} = {x} must be > 0"))
-            }
-        };
+        let location = |name: &'static str, x: f64| within(name, x, LOCATION);
         let ordered = |low: f64, high: f64| {
-            finite("low", low)?;
-            finite("high", high)?;
+            location("low", low)?;
+            location("high", high)?;
             if high > low {
                 Ok(())
             } else {
-                Err(format!("high = {high} must be greater than low = {low}"))
+                Err((
+                    "high",
+                    format!("high = {} must be greater than low = {}", f(high), f(low)),
+                ))
             }
         };
         match *self {
             Distribution::Normal { mean, std } => {
-                finite("mean", mean)?;
-                positive("std", std)
+                location("mean", mean)?;
+                within("std", std, SCALE)
             }
             Distribution::TruncatedNormal {
                 mean,
@@ -220,13 +228,20 @@ impl Distribution {
                 low,
                 high,
             } => {
-                finite("mean", mean)?;
-                positive("std", std)?;
+                location("mean", mean)?;
+                within("std", std, SCALE)?;
                 ordered(low, high)?;
                 let (a, b) = ((low - mean) / std, (high - mean) / std);
                 if normal_cdf(b) - normal_cdf(a) <= 1e-300 {
-                    return Err(format!(
-                        "[{low}, {high}] holds no probability of the normal ({mean}, {std})"
+                    return Err((
+                        "low",
+                        format!(
+                            "[{}, {}] holds no probability of the normal ({}, {})",
+                            f(low),
+                            f(high),
+                            f(mean),
+                            f(std)
+                        ),
                     ));
                 }
                 Ok(())
@@ -234,18 +249,32 @@ impl Distribution {
             Distribution::Uniform { low, high } => ordered(low, high),
             Distribution::Triangular { low, mode, high } => {
                 ordered(low, high)?;
-                finite("mode", mode)?;
+                location("mode", mode)?;
                 if (low..=high).contains(&mode) {
                     Ok(())
                 } else {
-                    Err(format!("mode = {mode} lies outside [{low}, {high}]"))
+                    Err((
+                        "mode",
+                        format!("mode = {} lies outside [{}, {}]", f(mode), f(low), f(high)),
+                    ))
                 }
             }
             Distribution::LogNormal { median, sigma_ln } => {
-                positive("median", median)?;
-                positive("sigma_ln", sigma_ln)
+                within("median", median, SCALE)?;
+                within("sigma_ln", sigma_ln, Bounds::above(0.0, MAX_SIGMA_LN, ""))
             }
         }
+    }
+
+    /// The smallest and largest value a draw can take: the quantile at the ends of the
+    /// uniforms a run can feed it (`unit_open` gives [2⁻⁵³, 1 − 2⁻⁵³]; a correlated
+    /// parameter's copula can reach [`f64::MIN_POSITIVE`, 1 − ε/2], the wider range used here).
+    /// Every quantile function is monotone, so these bound every draw.
+    pub fn extremes(&self) -> (f64, f64) {
+        (
+            self.quantile(f64::MIN_POSITIVE),
+            self.quantile(1.0 - f64::EPSILON / 2.0),
+        )
     }
 
     /// The quantile function F⁻¹(u), u in (0, 1).
@@ -325,24 +354,31 @@ impl Distribution {
 /// Errors if the matrix is not symmetric, has a non-unit diagonal (for correlations), or is not
 /// positive definite.
 pub fn cholesky_correlation(matrix: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
+    use edl_core::limits::format_number as fmt;
     let n = matrix.len();
+    // Every row's length first: the symmetry check below reads the transposed entries.
+    if let Some((i, row)) = matrix.iter().enumerate().find(|(_, r)| r.len() != n) {
+        return Err(format!("row {i} has {} entries, expected {n}", row.len()));
+    }
     for (i, row) in matrix.iter().enumerate() {
-        if row.len() != n {
-            return Err(format!("row {i} has {} entries, expected {n}", row.len()));
-        }
         if (row[i] - 1.0).abs() > 1e-12 {
-            return Err(format!("diagonal entry [{i}][{i}] = {} must be 1", row[i]));
+            return Err(format!(
+                "diagonal entry [{i}][{i}] = {} must be 1",
+                fmt(row[i])
+            ));
         }
         for (j, &c) in row.iter().enumerate() {
             if !c.is_finite() || c.abs() > 1.0 {
                 return Err(format!(
-                    "entry [{i}][{j}] = {c} is not a correlation in [-1, 1]"
+                    "entry [{i}][{j}] = {} is not a correlation in [-1, 1]",
+                    fmt(c)
                 ));
             }
             if (c - matrix[j][i]).abs() > 1e-12 {
                 return Err(format!(
-                    "not symmetric: [{i}][{j}] = {c} but [{j}][{i}] = {}",
-                    matrix[j][i]
+                    "not symmetric: [{i}][{j}] = {} but [{j}][{i}] = {}",
+                    fmt(c),
+                    fmt(matrix[j][i])
                 ));
             }
         }
@@ -354,7 +390,7 @@ pub fn cholesky_correlation(matrix: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String
             if i == j {
                 let d = matrix[i][i] - s;
                 if d <= 1e-12 {
-                    return Err(format!("not positive definite (pivot {i} is {d:e})"));
+                    return Err(format!("not positive definite (pivot {i} is {})", fmt(d)));
                 }
                 l[i][i] = d.sqrt();
             } else {
@@ -460,6 +496,29 @@ mod tests {
             .validate()
             .is_err()
         );
+        // Parameters that would make a draw or the statistics overflow are refused by name.
+        let (field, message) = Distribution::Uniform {
+            low: -0.1,
+            high: 1e308,
+        }
+        .validate()
+        .unwrap_err();
+        assert_eq!(field, "high");
+        assert_eq!(message, "high = 1e308 must lie in [-1e100, 1e100]");
+        let (field, _) = Distribution::LogNormal {
+            median: 1.0,
+            sigma_ln: 50.0,
+        }
+        .validate()
+        .unwrap_err();
+        assert_eq!(field, "sigma_ln");
+        // The extreme draws of a standard normal: Φ⁻¹ at the ends of the copula's range.
+        let (lo, hi) = Distribution::Normal {
+            mean: 0.0,
+            std: 1.0,
+        }
+        .extremes();
+        assert!((-38.5..-37.0).contains(&lo) && (8.0..8.6).contains(&hi), "{lo} {hi}");
     }
 
     #[test]
@@ -468,6 +527,12 @@ mod tests {
         assert_relative_eq!(l[1][0], 0.6, epsilon = 1e-15);
         assert_relative_eq!(l[1][1], 0.8, epsilon = 1e-15);
         assert!(cholesky_correlation(&[vec![1.0, 1.0], vec![1.0, 1.0]]).is_err());
+        // A short last row is reported, not read past its end.
+        let ragged = [vec![1.0, 0.5, 0.2], vec![0.5, 1.0, 0.1], vec![0.2]];
+        assert_eq!(
+            cholesky_correlation(&ragged).unwrap_err(),
+            "row 2 has 1 entries, expected 3"
+        );
         assert!(cholesky_correlation(&[vec![1.0, 0.5], vec![0.4, 1.0]]).is_err());
         assert!(
             cholesky_correlation(&[

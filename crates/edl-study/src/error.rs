@@ -68,9 +68,20 @@ pub enum StudyError {
         /// Extra advice (e.g. the simulator was compiled out).
         hint: String,
     },
+    /// A command-line argument out of range (`--threads`, `--max-steps`, ...).
+    #[error("`{argument}`: {message}")]
+    Argument {
+        /// The argument, e.g. `--threads`.
+        argument: String,
+        /// What is wrong, with the value and the allowed range.
+        message: String,
+    },
     /// Shards that cannot be merged.
     #[error("cannot merge: {0}")]
     Merge(String),
+    /// An output that would hold a non-finite number (NaN, ±inf): refused, never written.
+    #[error("{0}")]
+    NonFinite(String),
     /// A single case run that failed after it started (the simulator's message).
     #[error("the run failed: {0}")]
     Run(String),
@@ -88,7 +99,10 @@ impl StudyError {
     /// True for bad input (files, arguments): the CLI exits with 2; false for failures after a
     /// run started or while writing (exit 1).
     pub fn is_input_error(&self) -> bool {
-        !matches!(self, StudyError::Run(_) | StudyError::Io { .. })
+        !matches!(
+            self,
+            StudyError::Run(_) | StudyError::Io { .. } | StudyError::NonFinite(_)
+        )
     }
 
     pub(crate) fn read(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
@@ -106,11 +120,96 @@ impl StudyError {
     }
 }
 
-/// 1-based (line, column) of the first occurrence of `needle` in `text`.
-pub(crate) fn locate(text: &str, needle: &str) -> Option<(usize, usize)> {
-    let at = text.find(needle)?;
-    let before = &text[..at];
+/// 1-based (line, column) of byte offset `at` in `text` (columns count characters).
+pub(crate) fn line_col(text: &str, at: usize) -> (usize, usize) {
+    let before = &text[..at.min(text.len())];
     let line = before.matches('\n').count() + 1;
-    let column = before.rfind('\n').map_or(at, |nl| at - nl - 1) + 1;
-    Some((line, column))
+    let start = before.rfind('\n').map_or(0, |nl| nl + 1);
+    (line, before[start..].chars().count() + 1)
+}
+
+/// `text` with every RON comment (`// …` and nested `/* … */`) replaced by spaces of the same
+/// byte length (newlines kept), so that a search for a field never lands in a comment and byte
+/// offsets, lines and columns stay those of the original text. String literals are kept.
+pub(crate) fn mask_comments(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = b.to_vec();
+    let mut i = 0;
+    let blank = |out: &mut Vec<u8>, from: usize, to: usize| {
+        for c in &mut out[from..to] {
+            if *c != b'\n' {
+                *c = b' ';
+            }
+        }
+    };
+    while i < b.len() {
+        if b[i] == b'"' {
+            i += 1;
+            while i < b.len() && b[i] != b'"' {
+                i += if b[i] == b'\\' { 2 } else { 1 };
+            }
+            i += 1;
+        } else if b[i..].starts_with(b"//") {
+            let start = i;
+            while i < b.len() && b[i] != b'\n' {
+                i += 1;
+            }
+            blank(&mut out, start, i);
+        } else if b[i..].starts_with(b"/*") {
+            let start = i;
+            let mut depth = 0usize;
+            while i < b.len() {
+                if b[i..].starts_with(b"/*") {
+                    depth += 1;
+                    i += 2;
+                } else if b[i..].starts_with(b"*/") {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    i += 1;
+                }
+            }
+            blank(&mut out, start, i.min(b.len()));
+        } else {
+            i += 1;
+        }
+    }
+    // Only ASCII bytes outside string literals were replaced by ASCII spaces, and multi-byte
+    // characters in comments were blanked byte by byte: the result is valid UTF-8 either way.
+    String::from_utf8(out).unwrap_or_else(|_| text.to_string())
+}
+
+/// 1-based (line, column) of the last needle of `path`, each needle searched (outside
+/// comments) after the previous one's position: `["method", "axes", "\"body.mass_kg\"",
+/// "count"]` finds the `count` of the axis of `body.mass_kg`. Where a needle is not found,
+/// the position of the last one found is returned (None if not even the first is found).
+pub(crate) fn locate_path(text: &str, path: &[&str]) -> Option<(usize, usize)> {
+    let masked = mask_comments(text);
+    let mut at: Option<usize> = None;
+    for needle in path {
+        let from = at.unwrap_or(0);
+        match masked[from..].find(needle) {
+            Some(k) => at = Some(from + k),
+            None => break,
+        }
+    }
+    at.map(|a| line_col(text, a))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locations_skip_comments() {
+        let text = "// runs: 5 in a comment\n/* nested /* runs: */ */ Study(\n  runs: 7, name: \"a // b\", count: 1)";
+        assert_eq!(locate_path(text, &["runs:"]), Some((3, 3)));
+        assert_eq!(locate_path(text, &["name", "count"]), Some((3, 28)));
+        assert_eq!(locate_path(text, &["name", "nowhere"]), Some((3, 12)));
+        assert_eq!(locate_path(text, &["nowhere"]), None);
+        assert_eq!(mask_comments(text).len(), text.len());
+    }
 }

@@ -8,6 +8,8 @@
 //!   (seed, i)); [`load`]: reading files, running a study into a directory, shards.
 //! - [`table`], [`stats`], [`output`], [`plots`]: results, statistics, sensitivity, report.
 //! - [`sim`]: the small trait over the simulators (ParSim, TumSim, and a toy for tests).
+//! - [`staging`]: outputs written into a temporary directory and moved into place, stale
+//!   files of earlier runs removed; [`finite`]: JSON that refuses non-finite numbers.
 //!
 //! The data flow of a study (DESIGN.md §3): study.ron → base case (serialised to a JSON value)
 //! and sampler → for run i: override the parameters of the base value by path, deserialise and
@@ -17,6 +19,7 @@
 
 pub mod dist;
 pub mod error;
+pub mod finite;
 pub mod hash;
 pub mod load;
 pub mod metrics;
@@ -27,16 +30,18 @@ pub mod provenance;
 pub mod sim;
 pub mod single;
 pub mod spec;
+pub mod staging;
 pub mod stats;
 pub mod study;
 pub mod table;
 
 pub use error::StudyError;
 pub use load::{
-    CaseKind, RunOptions, StudyOutcome, detect_case_kind, load_study, parse_range, run_study,
+    CaseKind, Overrides, RunOptions, StudyOutcome, check_study, detect_case_kind, load_study,
+    load_study_with, parse_range, run_study,
 };
 pub use output::merge;
 /// The JSON crate of [`sim::Simulator`]'s values, re-exported for implementers.
 pub use serde_json;
-pub use single::{check_case, run_case};
+pub use single::{CaseCheck, CaseRun, check_case, run_case};
 pub use study::Study;

@@ -1,15 +1,29 @@
 //! Reading case and study files, and running a study into a directory.
+//!
+//! [`check_study`] is what `edl check` does with a study and [`run_study`] what `edl study`
+//! does before its first indexed run: load and validate the study and its base case (sizes,
+//! paths, distributions, correlations: [`Study::new`]), run the nominal case once and check
+//! the metric names of the constraints, the objective and the key metrics against it. So a
+//! study that passes `check` is not rejected by `study` for input reasons.
+//!
+//! [`Overrides`] (`--max-steps`, `--max-wall-time-s`) replace the run budget of the case
+//! (`budget.max_steps`, `budget.max_wall_time_s`) by parameter path, in every run of a study.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use edl_core::budget::{MAX_STEPS_BOUNDS, MAX_WALL_TIME_BOUNDS};
+use edl_core::limits::format_number;
+use serde_json::Value;
+
 use crate::error::StudyError;
+use crate::path::ParamPath;
 use crate::output::{self, Analysis, Context};
 use crate::provenance::Provenance;
 use crate::sim::Simulator;
 use crate::spec::{Base, StudyFile};
-use crate::study::Study;
+use crate::study::{RunRecord, Study};
 use crate::table::ResultTable;
 
 /// Which simulator a case file is for.
@@ -79,7 +93,7 @@ pub fn detect_case_kind(text: &str, file: &str) -> Result<CaseKind, StudyError> 
         .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
         .collect();
     let after = rest[ident.len()..].trim_start();
-    let (line, column) = crate::error::locate(text, rest).unwrap_or((1, 1));
+    let (line, column) = crate::error::line_col(text, at);
     match (ident.as_str(), after.starts_with('(')) {
         ("ParSimCase", true) => Ok(CaseKind::ParSim),
         ("TumSimCase", true) => Ok(CaseKind::TumSim),
@@ -145,25 +159,108 @@ pub fn load_case_value(path: &Path) -> Result<(Arc<dyn Simulator>, serde_json::V
     }
 }
 
+/// Command-line overrides of the case of a run, or of every run of a study: the run budget.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// `--max-steps`: replaces `budget.max_steps`.
+    pub max_steps: Option<u64>,
+    /// `--max-wall-time-s`: replaces `budget.max_wall_time_s`.
+    pub max_wall_time_s: Option<f64>,
+}
+
+impl Overrides {
+    /// (argument, case path, JSON value, value as a number, allowed range) of each override.
+    fn entries(&self) -> Vec<(&'static str, &'static str, Value, f64, edl_core::limits::Bounds)> {
+        let mut out = Vec::new();
+        if let Some(n) = self.max_steps {
+            out.push((
+                "--max-steps",
+                "budget.max_steps",
+                Value::from(n),
+                n as f64,
+                MAX_STEPS_BOUNDS,
+            ));
+        }
+        if let Some(t) = self.max_wall_time_s {
+            let json = serde_json::Number::from_f64(t).map_or(Value::Null, Value::Number);
+            out.push((
+                "--max-wall-time-s",
+                "budget.max_wall_time_s",
+                json,
+                t,
+                MAX_WALL_TIME_BOUNDS,
+            ));
+        }
+        out
+    }
+
+    /// Checks each value against its allowed range.
+    pub fn check(&self) -> Result<(), StudyError> {
+        for (argument, _, _, x, bounds) in self.entries() {
+            bounds.check(x).map_err(|reason| StudyError::Argument {
+                argument: argument.into(),
+                message: format!("{} {reason}", format_number(x)),
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Writes the overrides into a case (its JSON value), by parameter path.
+    pub fn apply(&self, case: &mut Value) -> Result<(), StudyError> {
+        self.check()?;
+        for (argument, path, json, _, _) in self.entries() {
+            ParamPath::parse(path)
+                .and_then(|p| p.set_json(case, json))
+                .map_err(|e| StudyError::Argument {
+                    argument: argument.into(),
+                    message: format!("the case has no `{path}`: {e}"),
+                })?;
+        }
+        Ok(())
+    }
+
+    /// `path=value` labels for shard.json and the report (values exactly as given).
+    pub fn labels(&self) -> Vec<String> {
+        self.entries()
+            .into_iter()
+            .map(|(_, path, json, _, _)| format!("{path}={json}"))
+            .collect()
+    }
+}
+
 /// Loads and validates a study file (its base case too).
 pub fn load_study(path: &Path) -> Result<Study, StudyError> {
+    load_study_with(path, &Overrides::default())
+}
+
+/// Loads and validates a study file with command-line overrides of every run's case.
+pub fn load_study_with(path: &Path, overrides: &Overrides) -> Result<Study, StudyError> {
+    overrides.check()?;
     let text = read(path)?;
     let file = path.display().to_string();
     let spec = parse_study_text(&text, &file)?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let (sim, base): (Arc<dyn Simulator>, serde_json::Value) = match &spec.base {
+    let (sim, mut base): (Arc<dyn Simulator>, serde_json::Value) = match &spec.base {
         Base::File(rel) => {
             let case_path = dir.join(rel);
-            if !case_path.is_file() {
+            let problem = if case_path.is_dir() {
+                Some("is a directory, not a case file")
+            } else if !case_path.exists() {
+                Some("does not exist")
+            } else {
+                None
+            };
+            if let Some(problem) = problem {
                 let (line, column) =
-                    crate::error::locate(&text, &format!("\"{rel}\"")).unwrap_or((1, 1));
+                    crate::error::locate_path(&text, &["base", &format!("\"{rel}\"")])
+                        .unwrap_or((1, 1));
                 return Err(StudyError::Invalid {
                     file,
                     line: Some(line),
                     column: Some(column),
                     field: "base".into(),
                     message: format!(
-                        "the base case file {} does not exist (paths are relative to the study file)",
+                        "the base case {} {problem} (paths are relative to the study file)",
                         case_path.display()
                     ),
                 });
@@ -192,7 +289,18 @@ pub fn load_study(path: &Path) -> Result<Study, StudyError> {
             )
         }
     };
-    Study::new(spec, text, file, sim, base)
+    overrides.apply(&mut base)?;
+    let mut study = Study::new(spec, text, file, sim, base)?;
+    study.overrides = overrides.labels();
+    Ok(study)
+}
+
+/// What `edl check` does with a study file: load and validate it, run the nominal case and
+/// check the metric names against it. Returns the study and the nominal run.
+pub fn check_study(path: &Path, overrides: &Overrides) -> Result<(Study, RunRecord), StudyError> {
+    let study = load_study_with(path, overrides)?;
+    let nominal = study.run_nominal_checked()?;
+    Ok((study, nominal))
 }
 
 /// How to run a study.
@@ -234,6 +342,36 @@ pub fn parse_range(text: &str) -> Result<Range<usize>, String> {
     Ok(a..b)
 }
 
+/// Most worker threads of one study.
+pub const MAX_THREADS: usize = 1024;
+
+impl RunOptions {
+    /// Checks the thread count (1 ..= [`MAX_THREADS`]) and the run range against the study.
+    pub fn check(&self, study: &Study) -> Result<(), StudyError> {
+        if let Some(n) = self.threads {
+            if n == 0 || n > MAX_THREADS {
+                return Err(StudyError::Argument {
+                    argument: "--threads".into(),
+                    message: format!("{n} must lie in [1, {MAX_THREADS}]"),
+                });
+            }
+        }
+        let total = study.len();
+        if let Some(r) = &self.runs {
+            if r.end > total || r.start >= r.end {
+                return Err(StudyError::Argument {
+                    argument: "--runs".into(),
+                    message: format!(
+                        "the range {}..{} is empty or goes past the {total} runs of {}",
+                        r.start, r.end, study.file
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Runs `f` on a rayon pool of `threads` workers (or the global pool).
 pub fn with_threads<T: Send>(
     threads: Option<usize>,
@@ -243,14 +381,11 @@ pub fn with_threads<T: Send>(
         None => Ok(f()),
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(n.max(1))
+                .num_threads(n.clamp(1, MAX_THREADS))
                 .build()
-                .map_err(|e| StudyError::Invalid {
-                    file: String::new(),
-                    line: None,
-                    column: None,
-                    field: "--threads".into(),
-                    message: e.to_string(),
+                .map_err(|e| StudyError::Argument {
+                    argument: "--threads".into(),
+                    message: format!("cannot start {n} threads: {e}"),
                 })?;
             Ok(pool.install(f))
         }
@@ -259,32 +394,19 @@ pub fn with_threads<T: Send>(
 
 /// Runs a loaded study (or one shard of it) and writes its outputs into `dir`.
 /// The nominal run comes first: if the constraint, objective or key-metric names are not among
-/// its metrics, that is an input error and nothing is written.
+/// its metrics, that is an input error and nothing is written. The outputs are staged beside
+/// `dir` and moved into place when complete ([`crate::staging`]).
 pub fn run_study(
     study: &Study,
     dir: &Path,
     options: &RunOptions,
     progress: Option<&(dyn Fn() + Sync)>,
 ) -> Result<StudyOutcome, StudyError> {
+    options.check(study)?;
     let total = study.len();
     let range = options.runs.clone().unwrap_or(0..total);
-    if range.end > total {
-        return Err(StudyError::Invalid {
-            file: study.file.clone(),
-            line: None,
-            column: None,
-            field: "--runs".into(),
-            message: format!(
-                "the range {}..{} goes past the study's {total} runs",
-                range.start, range.end
-            ),
-        });
-    }
-    let nominal = study.run_nominal();
-    if let crate::study::Outcome::Ok(metrics) = &nominal.outcome {
-        let names: Vec<String> = metrics.iter().map(|m| m.name.clone()).collect();
-        study.check_metric_names(&names)?;
-    }
+    let nominal = study.run_nominal_checked()?;
+    let staging = crate::staging::Staging::begin(dir)?;
     let records = with_threads(options.threads, || study.execute(range.clone(), progress))?;
     let parameters: Vec<String> = study
         .parameters()
@@ -299,13 +421,15 @@ pub fn run_study(
         text: &study.text,
         provenance: &provenance,
         simulator: study.simulator_name(),
+        overrides: &study.overrides,
     };
     let analysis = if options.runs.is_some() {
-        output::write_shard(dir, &ctx, &table, total, [range.start, range.end])?;
+        output::write_shard(staging.dir(), &ctx, &table, total, [range.start, range.end])?;
         None
     } else {
-        Some(output::write_full(dir, &ctx, &table)?)
+        Some(output::write_full(staging.dir(), &ctx, &table)?)
     };
+    staging.commit()?;
     Ok(StudyOutcome {
         table,
         analysis,

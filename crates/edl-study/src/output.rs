@@ -15,10 +15,21 @@
 //! A shard directory (`--runs A..B`) holds `runs.csv` (its rows only), `nominal.csv`,
 //! `shard.json` and `study.ron`; [`merge`] joins shards into the full directory, byte for byte
 //! what a single machine writes. Every file carries the provenance (a `#` comment line in CSV,
-//! an XML comment in SVG, a section in summary.md, a key in JSON). Every file is written to a
-//! temporary name in the same directory and renamed, so an interrupted study leaves only
-//! complete files.
+//! an XML comment in SVG, a section in summary.md, a key in JSON). The writers fill a staging
+//! directory ([`crate::staging`]) that is moved into `--out` when complete.
+//!
+//! Merge trusts nothing it is given. shard.json records the FNV-1a 64 checksum of each of the
+//! shard's files (runs.csv, nominal.csv, study.ron) when written, and merge verifies them (an
+//! accidental edit or a copied file is caught; a deliberate forger who also rewrites
+//! shard.json is caught by the content checks where the edit breaks them). Further: every
+//! shard's study.ron hashes to the study hash, and so does the `input_hash` in the header of
+//! its runs.csv and nominal.csv (with the same seed); every row is in the shard's range and in
+//! order, every cell parses, holds a finite number and a valid status
+//! ([`crate::table::read_rows_csv`]); the shards were run with the same budget overrides; an
+//! `--out` that is or lies inside an input shard is refused; and the result (provenance
+//! included) does not depend on the order the shards are named in.
 
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -30,6 +41,7 @@ use crate::error::StudyError;
 use crate::provenance::Provenance;
 use crate::spec::{Constraint, Method, Objective, StudyFile};
 use crate::stats::{self, QUANTILES};
+use crate::study::RunRecord;
 use crate::table::{ResultTable, Row, num, read_rows_csv, write_rows_csv};
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
@@ -66,6 +78,8 @@ pub struct Context<'a> {
     pub provenance: &'a Provenance,
     /// Simulator name.
     pub simulator: &'a str,
+    /// Command-line overrides of the case (`budget.max_steps=50000`), listed in the report.
+    pub overrides: &'a [String],
 }
 
 /// Shard metadata (shard.json).
@@ -84,12 +98,18 @@ pub struct ShardInfo {
     pub range: [usize; 2],
     /// The metrics of this shard that are pass/fail checks.
     pub checks: Vec<String>,
+    /// Command-line overrides of the case the runs used (`budget.max_steps=50000`, ...).
+    pub overrides: Vec<String>,
+    /// FNV-1a 64 checksum (16 hex digits) of each file of the shard, by file name.
+    pub files: BTreeMap<String, String>,
 }
 
-const SHARD_FORMAT: &str = "edl-study-shard-1";
+const SHARD_FORMAT: &str = "edl-study-shard-2";
+/// The files of a shard that shard.json holds checksums of.
+const SHARD_FILES: [&str; 3] = ["runs.csv", "nominal.csv", "study.ron"];
 
-fn csv_err(path: &Path, e: csv::Error) -> StudyError {
-    StudyError::io(path, std::io::Error::other(e.to_string()))
+fn non_finite(path: &Path, message: String) -> StudyError {
+    StudyError::NonFinite(format!("{}: {message}", path.display()))
 }
 
 fn check_names(table: &ResultTable) -> Vec<String> {
@@ -112,6 +132,13 @@ pub fn write_shard(
 ) -> Result<(), StudyError> {
     create_dir(dir)?;
     write_csvs(dir, ctx, table)?;
+    write_atomic(&dir.join("study.ron"), ctx.text.as_bytes())?;
+    let mut files = BTreeMap::new();
+    for name in SHARD_FILES {
+        let path = dir.join(name);
+        let bytes = fs::read(&path).map_err(|e| StudyError::io(&path, e))?;
+        files.insert(name.to_string(), crate::hash::fnv1a64_hex(&bytes));
+    }
     let info = ShardInfo {
         format: SHARD_FORMAT.to_string(),
         provenance: ctx.provenance.clone(),
@@ -119,10 +146,12 @@ pub fn write_shard(
         total_runs,
         range,
         checks: check_names(table),
+        overrides: ctx.overrides.to_vec(),
+        files,
     };
-    let json = serde_json::to_string_pretty(&info).unwrap_or_default();
-    write_atomic(&dir.join("shard.json"), json.as_bytes())?;
-    write_atomic(&dir.join("study.ron"), ctx.text.as_bytes())
+    let path = dir.join("shard.json");
+    let json = crate::finite::to_string_pretty(&info).map_err(|e| non_finite(&path, e.0))?;
+    write_atomic(&path, json.as_bytes())
 }
 
 fn write_csvs(dir: &Path, ctx: &Context<'_>, table: &ResultTable) -> Result<(), StudyError> {
@@ -130,7 +159,7 @@ fn write_csvs(dir: &Path, ctx: &Context<'_>, table: &ResultTable) -> Result<(), 
     let rows: Vec<&Row> = table.rows.iter().collect();
     let runs = dir.join("runs.csv");
     let bytes = write_rows_csv(&line, &table.parameters, &table.metrics, &rows, None)
-        .map_err(|e| csv_err(&runs, e))?;
+        .map_err(|e| non_finite(&runs, e))?;
     write_atomic(&runs, &bytes)?;
     let nominal = dir.join("nominal.csv");
     let bytes = write_rows_csv(
@@ -140,7 +169,7 @@ fn write_csvs(dir: &Path, ctx: &Context<'_>, table: &ResultTable) -> Result<(), 
         &[&table.nominal],
         Some("nominal"),
     )
-    .map_err(|e| csv_err(&nominal, e))?;
+    .map_err(|e| non_finite(&nominal, e))?;
     write_atomic(&nominal, &bytes)
 }
 
@@ -162,6 +191,11 @@ pub struct Analysis {
     pub optimum: Option<usize>,
     /// (metric, input, src, spearman, r²), ranked within each metric by |src|.
     pub sensitivity: Vec<SensitivityEntry>,
+    /// Runs with at least one warning, and the warnings of all runs together.
+    pub warnings: (usize, usize),
+    /// What was left out and why (statistics or a fit that would not be finite, a plot whose
+    /// axis range is not finite), for the report.
+    pub notes: Vec<String>,
 }
 
 /// A constraint with its metric resolved to a column.
@@ -200,9 +234,28 @@ fn satisfies(row: &Row, c: &Resolved) -> bool {
 
 /// Computes statistics, violations, feasibility, optimum and sensitivity.
 pub fn analyse(spec: &StudyFile, table: &ResultTable) -> Analysis {
+    let mut notes = Vec::new();
     let statistics: Vec<Option<stats::Summary>> = (0..table.metrics.len())
         .into_par_iter()
         .map(|k| stats::summarize(&table.metric_values(k)))
+        .collect();
+    // The values are finite; their sums need not be (values near 1e308). Such statistics are
+    // left out, with a note, rather than written as inf.
+    let statistics = statistics
+        .into_iter()
+        .enumerate()
+        .map(|(k, st)| match st {
+            Some(st) if !st.is_finite() => {
+                notes.push(format!(
+                    "statistics of `{}` left out: they are not finite (values from {} to {})",
+                    table.metrics[k],
+                    edl_core::limits::format_number(st.min),
+                    edl_core::limits::format_number(st.max)
+                ));
+                None
+            }
+            other => other,
+        })
         .collect();
     let ok_rows: Vec<&Row> = table.rows.iter().filter(|r| r.is_ok()).collect();
     let mut violations = Vec::new();
@@ -242,13 +295,31 @@ pub fn analyse(spec: &StudyFile, table: &ResultTable) -> Analysis {
         }
         best.map(|(i, _)| i)
     });
+    let mut sensitivity = sensitivity(table);
+    let mut dropped: Vec<usize> = sensitivity
+        .iter()
+        .filter(|e| !(e.2.is_finite() && e.3.is_finite() && e.4.is_finite()))
+        .map(|e| e.0)
+        .collect();
+    dropped.dedup();
+    for &k in &dropped {
+        notes.push(format!(
+            "sensitivity of `{}` left out: the fit is not finite",
+            table.metrics[k]
+        ));
+    }
+    sensitivity.retain(|e| !dropped.contains(&e.0));
+    let with_warnings = table.rows.iter().filter(|r| r.warnings > 0).count();
+    let all_warnings = table.rows.iter().map(|r| r.warnings).sum();
     Analysis {
         statistics,
         violations,
         failures,
         feasible,
         optimum,
-        sensitivity: sensitivity(table),
+        sensitivity,
+        warnings: (with_warnings, all_warnings),
+        notes,
     }
 }
 
@@ -438,11 +509,13 @@ pub fn write_full(
         let rows: Vec<&Row> = analysis.feasible.iter().map(|&i| &table.rows[i]).collect();
         let path = dir.join("feasible.csv");
         let bytes = write_rows_csv(&line, &table.parameters, &table.metrics, &rows, None)
-            .map_err(|e| csv_err(&path, e))?;
+            .map_err(|e| non_finite(&path, e))?;
         write_atomic(&path, &bytes)?;
     }
-    let plots =
+    let mut analysis = analysis;
+    let (plots, skipped) =
         crate::plots::write_plots(dir, ctx, table, &key_metrics(ctx.spec, table), &analysis)?;
+    analysis.notes.extend(skipped);
     write_atomic(
         &dir.join("summary.md"),
         report(ctx, table, &analysis, &plots).as_bytes(),
@@ -511,6 +584,24 @@ fn report(ctx: &Context<'_>, table: &ResultTable, a: &Analysis, plots: &[String]
         "Method: {method}. Completed runs: {} of {all}; failed: {failed}.\n",
         all - failed
     );
+    let (with_warnings, warnings) = a.warnings;
+    let _ = writeln!(
+        s,
+        "Runs with warnings: {with_warnings} of {all} ({warnings} warnings in all; the `warnings` column of \
+         runs.csv counts them per run; the nominal run has {}).\n",
+        table.nominal.warnings
+    );
+    if !ctx.overrides.is_empty() {
+        let _ = writeln!(
+            s,
+            "Case overrides from the command line, in every run: {}.\n",
+            ctx.overrides
+                .iter()
+                .map(|o| format!("`{o}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     let _ = writeln!(s, "## Parameters\n\n| parameter | nominal |\n|---|---|");
     for (name, x) in table.parameters.iter().zip(&table.nominal.inputs) {
         let _ = writeln!(s, "| `{name}` | {} |", fmt_sig(*x));
@@ -665,6 +756,13 @@ fn report(ctx: &Context<'_>, table: &ResultTable, a: &Analysis, plots: &[String]
         }
         let _ = writeln!(s);
     }
+    if !a.notes.is_empty() {
+        let _ = writeln!(s, "## Left out\n");
+        for n in &a.notes {
+            let _ = writeln!(s, "- {n}");
+        }
+        let _ = writeln!(s);
+    }
     let _ = writeln!(s, "## Plots\n");
     for p in plots {
         let _ = writeln!(s, "- [{p}]({p})");
@@ -676,49 +774,138 @@ fn read(path: &Path) -> Result<String, StudyError> {
     fs::read_to_string(path).map_err(|e| StudyError::read(path, e))
 }
 
+/// The absolute, symlink-free form of `path`, also for a path that does not exist yet (its
+/// longest existing ancestor resolved, the rest appended).
+fn resolved(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut rest = Vec::new();
+    let mut at = absolute.as_path();
+    loop {
+        if let Ok(real) = fs::canonicalize(at) {
+            return rest.iter().rev().fold(real, |p, name| p.join(name));
+        }
+        match (at.parent(), at.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                at = parent;
+            }
+            _ => return absolute,
+        }
+    }
+}
+
+/// Verifies a shard's file against the checksum recorded in its shard.json.
+fn verify_checksum(dir: &Path, info: &ShardInfo, name: &str) -> Result<Vec<u8>, StudyError> {
+    let path = dir.join(name);
+    let bytes = fs::read(&path).map_err(|e| StudyError::read(&path, e))?;
+    let recorded = info.files.get(name).ok_or_else(|| {
+        StudyError::Merge(format!(
+            "{}: shard.json records no checksum of {name}",
+            dir.display()
+        ))
+    })?;
+    let actual = crate::hash::fnv1a64_hex(&bytes);
+    if *recorded != actual {
+        return Err(StudyError::Merge(format!(
+            "{}: {name} has checksum {actual}, but shard.json recorded {recorded} when the shard \
+             was written: the file was changed or replaced",
+            path.display()
+        )));
+    }
+    Ok(bytes)
+}
+
+/// Checks the `input_hash` and `seed` in the first line of a shard's CSV file.
+fn verify_csv_provenance(path: &Path, bytes: &[u8], p: &Provenance) -> Result<(), StudyError> {
+    let text = String::from_utf8_lossy(bytes);
+    let pairs = crate::table::provenance_pairs(&text);
+    let get = |key: &str| pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let seed = p.seed.to_string();
+    match (get("input_hash"), get("seed")) {
+        (Some(h), Some(s)) if h == p.input_hash && s == seed => Ok(()),
+        (h, s) => Err(StudyError::Merge(format!(
+            "{}: its header says input_hash={} seed={}, but the study has input_hash={} seed={}: \
+             the file comes from another study",
+            path.display(),
+            h.unwrap_or("(none)"),
+            s.unwrap_or("(none)"),
+            p.input_hash,
+            seed
+        ))),
+    }
+}
+
 /// Merges shard directories into `out`, writing exactly what one machine would have written.
 /// The shards must come from the same study file (same hash), cover `0..total` without
-/// overlap, and agree on the nominal run.
+/// overlap, agree on the nominal run and pass every content check of the module docs. The
+/// result does not depend on the order the shards are named in.
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
     if shards.is_empty() {
         return Err(StudyError::Merge("no shard directories given".into()));
     }
+    let out_real = resolved(out);
     let mut infos = Vec::new();
     for dir in shards {
+        let real = resolved(dir);
+        if out_real == real || out_real.starts_with(&real) {
+            return Err(StudyError::Merge(format!(
+                "--out {} is or lies inside the input shard {}: merging would overwrite it",
+                out.display(),
+                dir.display()
+            )));
+        }
         let path = dir.join("shard.json");
         let info: ShardInfo = serde_json::from_str(&read(&path)?).map_err(|e| {
             StudyError::Merge(format!("{}: not a shard description: {e}", path.display()))
         })?;
         if info.format != SHARD_FORMAT {
             return Err(StudyError::Merge(format!(
-                "{}: unknown format `{}`",
+                "{}: unknown format `{}` (expected `{SHARD_FORMAT}`: rerun the shard with this edl)",
                 path.display(),
                 info.format
             )));
         }
         infos.push((dir.clone(), info));
     }
+    // Range order, whatever the order on the command line: everything taken from "the first"
+    // shard (provenance, error wording) is then the same for any naming order.
+    infos.sort_by(|a, b| a.1.range.cmp(&b.1.range).then_with(|| a.0.cmp(&b.0)));
     let first = infos[0].1.clone();
     for (dir, info) in &infos {
         if info.provenance.input_hash != first.provenance.input_hash
+            || info.provenance.seed != first.provenance.seed
             || info.total_runs != first.total_runs
         {
             return Err(StudyError::Merge(format!(
-                "{} comes from another study (hash {}, {} runs) than {} (hash {}, {} runs)",
+                "{} comes from another study (hash {}, seed {}, {} runs) than {} (hash {}, seed {}, {} runs)",
                 dir.display(),
                 info.provenance.input_hash,
+                info.provenance.seed,
                 info.total_runs,
                 infos[0].0.display(),
                 first.provenance.input_hash,
+                first.provenance.seed,
                 first.total_runs
             )));
         }
+        if info.overrides != first.overrides || info.simulator != first.simulator {
+            return Err(StudyError::Merge(format!(
+                "{} was run with other settings ({}, overrides [{}]) than {} ({}, overrides [{}])",
+                dir.display(),
+                info.simulator,
+                info.overrides.join(", "),
+                infos[0].0.display(),
+                first.simulator,
+                first.overrides.join(", ")
+            )));
+        }
     }
-    infos.sort_by_key(|(_, i)| i.range);
     let mut next = 0;
     for (dir, info) in &infos {
-        if info.range[0] != next {
-            let what = if info.range[0] < next {
+        if info.range[0] != next || info.range[1] <= info.range[0] {
+            let what = if info.range[1] <= info.range[0] {
+                "is empty"
+            } else if info.range[0] < next {
                 "overlaps the previous shard"
             } else {
                 "leaves a gap before it"
@@ -740,12 +927,21 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
             first.total_runs
         )));
     }
-    let text = read(&infos[0].0.join("study.ron"))?;
-    if crate::hash::fnv1a64_hex(text.as_bytes()) != first.provenance.input_hash {
-        return Err(StudyError::Merge(format!(
-            "{}: study.ron does not match its hash",
-            infos[0].0.display()
-        )));
+    let mut text = String::new();
+    for (k, (dir, info)) in infos.iter().enumerate() {
+        let bytes = verify_checksum(dir, info, "study.ron")?;
+        if crate::hash::fnv1a64_hex(&bytes) != first.provenance.input_hash {
+            return Err(StudyError::Merge(format!(
+                "{}: study.ron does not match the study hash {}",
+                dir.display(),
+                first.provenance.input_hash
+            )));
+        }
+        if k == 0 {
+            text = String::from_utf8(bytes).map_err(|_| {
+                StudyError::Merge(format!("{}: study.ron is not UTF-8", dir.display()))
+            })?;
+        }
     }
     let spec = crate::load::parse_study_text(&text, "study.ron")?;
     let parameters: Vec<String> = match &spec.method {
@@ -763,32 +959,54 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
     let mut nominal = None;
     let mut records = Vec::new();
     for (dir, info) in &infos {
+        for name in ["nominal.csv", "runs.csv"] {
+            let bytes = verify_checksum(dir, info, name)?;
+            verify_csv_provenance(&dir.join(name), &bytes, &first.provenance)?;
+        }
         let nom = read_rows_csv(&dir.join("nominal.csv"), &parameters, &checks)?;
-        let nom = nom
-            .into_iter()
-            .next()
-            .ok_or_else(|| StudyError::Merge(format!("{}: nominal.csv is empty", dir.display())))?;
+        let nom = match <[RunRecord; 1]>::try_from(nom) {
+            Ok([n]) => n,
+            Err(v) => {
+                return Err(StudyError::Merge(format!(
+                    "{}: nominal.csv holds {} rows, expected 1",
+                    dir.display(),
+                    v.len()
+                )));
+            }
+        };
         match &nominal {
             None => nominal = Some(nom),
             Some(n) if *n == nom => {}
             Some(_) => {
                 return Err(StudyError::Merge(format!(
-                    "{}: the nominal run differs from the first shard's",
-                    dir.display()
+                    "{}: the nominal run differs from that of {}",
+                    dir.display(),
+                    infos[0].0.display()
                 )));
             }
         }
         let rows = read_rows_csv(&dir.join("runs.csv"), &parameters, &checks)?;
         let expected = info.range[1] - info.range[0];
-        if rows.len() != expected
-            || rows
-                .iter()
-                .enumerate()
-                .any(|(k, r)| r.index != info.range[0] + k)
+        if let Some((k, r)) = rows
+            .iter()
+            .enumerate()
+            .find(|(k, r)| r.index != info.range[0] + k)
         {
             return Err(StudyError::Merge(format!(
-                "{}: runs.csv does not hold runs {}..{} in order",
+                "{}: runs.csv row {} holds run {}, expected run {} (the shard holds runs {}..{} in order)",
                 dir.display(),
+                k + 1,
+                r.index,
+                info.range[0] + k,
+                info.range[0],
+                info.range[1]
+            )));
+        }
+        if rows.len() != expected {
+            return Err(StudyError::Merge(format!(
+                "{}: runs.csv holds {} runs, expected {expected} (runs {}..{})",
+                dir.display(),
+                rows.len(),
                 info.range[0],
                 info.range[1]
             )));
@@ -802,6 +1020,10 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
         text: &text,
         provenance: &first.provenance,
         simulator: &first.simulator,
+        overrides: &first.overrides,
     };
-    write_full(out, &ctx, &table)
+    let staging = crate::staging::Staging::begin(out)?;
+    let analysis = write_full(staging.dir(), &ctx, &table)?;
+    staging.commit()?;
+    Ok(analysis)
 }

@@ -234,7 +234,10 @@ impl ParamPath {
         let mut v = root;
         let non_finite = |x: f64| PathError::NotNumeric {
             path: self.text.clone(),
-            found: format!("being set to the non-finite value {x}"),
+            found: format!(
+                "being set to the non-finite value {}",
+                edl_core::limits::format_number(x)
+            ),
             suggestions: Vec::new(),
         };
         if self.is_scale() {
@@ -255,25 +258,34 @@ impl ParamPath {
             }
             return Ok(());
         }
-        for seg in &self.segments {
-            v = match step_mut(v, seg) {
-                Some(next) => next,
-                None => {
-                    return Err(PathError::Unknown {
-                        path: self.text.clone(),
-                        missing: String::new(),
-                        suggestions: Vec::new(),
-                    });
-                }
-            };
-        }
-        *v = serde_json::Number::from_f64(x)
+        let number = serde_json::Number::from_f64(x)
             .map(Value::Number)
-            .ok_or_else(|| PathError::NotNumeric {
-                path: self.text.clone(),
-                found: format!("being set to the non-finite value {x}"),
-                suggestions: Vec::new(),
-            })?;
+            .ok_or_else(|| non_finite(x))?;
+        self.write_at(v, number)
+    }
+
+    /// Replaces the number at this path (not a `[*]` path) by `value`, any JSON number
+    /// (an integer for an integer field such as `budget.max_steps`).
+    pub fn set_json(&self, root: &mut Value, value: Value) -> Result<(), PathError> {
+        self.get(root)?;
+        self.write_at(root, value)
+    }
+
+    /// Writes `value` at this (resolved, not `[*]`) path.
+    fn write_at(&self, root: &mut Value, value: Value) -> Result<(), PathError> {
+        let missing = || PathError::Unknown {
+            path: self.text.clone(),
+            missing: String::new(),
+            suggestions: Vec::new(),
+        };
+        if self.is_scale() {
+            return Err(missing());
+        }
+        let mut v = root;
+        for seg in &self.segments {
+            v = step_mut(v, seg).ok_or_else(missing)?;
+        }
+        *v = value;
         Ok(())
     }
 
@@ -314,7 +326,10 @@ impl ParamPath {
                 .map(Value::Number)
                 .ok_or_else(|| PathError::NotNumeric {
                     path: self.text.clone(),
-                    found: format!("being set to the non-finite value {y}"),
+                    found: format!(
+                        "being set to the non-finite value {}",
+                        edl_core::limits::format_number(y)
+                    ),
                     suggestions: Vec::new(),
                 })?;
         }

@@ -46,7 +46,13 @@ pub fn stamp(svg: String, provenance_line: &str) -> String {
     }
 }
 
-fn range_of<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
+/// The largest magnitude of an axis end: beyond it, plotters' tick search can overflow.
+const MAX_AXIS: f64 = 1e300;
+
+/// The padded axis range of the finite `values` (non-finite ones are not drawn), or why there
+/// is none that can be drawn: the span or the padded ends are not finite, or lie beyond
+/// ±[`MAX_AXIS`]. plotters loops for ever on an infinite range, so every axis goes through here.
+fn range_of<'a>(values: impl Iterator<Item = &'a f64>) -> Result<(f64, f64), String> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for &v in values {
         if v.is_finite() {
@@ -55,14 +61,25 @@ fn range_of<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
         }
     }
     if !lo.is_finite() {
-        return (0.0, 1.0);
+        return Ok((0.0, 1.0));
     }
-    if hi - lo <= 1e-12 * lo.abs().max(1.0) {
+    let (a, b) = if hi - lo <= 1e-12 * lo.abs().max(1.0) {
         let pad = 0.5 * lo.abs().max(1.0) * 1e-3 + 1e-9;
-        return (lo - pad, hi + pad);
+        (lo - pad, hi + pad)
+    } else {
+        let pad = 0.03 * (hi - lo);
+        (lo - pad, hi + pad)
+    };
+    let drawable = |x: f64| x.is_finite() && x.abs() <= MAX_AXIS;
+    if drawable(a) && drawable(b) && (b - a).is_finite() && b > a {
+        Ok((a, b))
+    } else {
+        Err(format!(
+            "the values span {} to {}: no finite axis range holds them",
+            edl_core::limits::format_number(lo),
+            edl_core::limits::format_number(hi)
+        ))
     }
-    let pad = 0.03 * (hi - lo);
-    (lo - pad, hi + pad)
 }
 
 /// A time-history plot: one or more series against a common x. Returns the SVG text.
@@ -77,8 +94,8 @@ pub fn line_plot(
     let result: PlotResult = (|| {
         let root = SVGBackend::with_string(&mut svg, (900, 540)).into_drawing_area();
         root.fill(&WHITE)?;
-        let (x0, x1) = range_of(x.iter());
-        let (y0, y1) = range_of(series.iter().flat_map(|(_, v)| v.iter()));
+        let (x0, x1) = range_of(x.iter())?;
+        let (y0, y1) = range_of(series.iter().flat_map(|(_, v)| v.iter()))?;
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 22))
             .margin(12)
@@ -137,7 +154,7 @@ pub fn histogram(
     let mut svg = String::new();
     let n = values.len().max(1);
     let bins = ((2.0 * (n as f64).cbrt()).ceil() as usize).clamp(1, 60);
-    let (lo, hi) = range_of(values.iter());
+    let (lo, hi) = range_of(values.iter())?;
     let width = (hi - lo) / bins as f64;
     let mut counts = vec![0usize; bins];
     for &v in values {
@@ -204,9 +221,9 @@ pub fn scatter_panels(
             .into_drawing_area();
         root.fill(&WHITE)?;
         let root = root.titled(&format!("{metric} against the inputs"), ("sans-serif", 22))?;
-        let (y0, y1) = range_of(y.iter());
+        let (y0, y1) = range_of(y.iter())?;
         for (area, (name, x)) in root.split_evenly((rows, cols)).into_iter().zip(inputs) {
-            let (x0, x1) = range_of(x.iter());
+            let (x0, x1) = range_of(x.iter())?;
             let mut chart = ChartBuilder::on(&area)
                 .margin(10)
                 .x_label_area_size(35)
@@ -241,39 +258,59 @@ pub fn file_stem(metric: &str) -> String {
         .to_string()
 }
 
-fn save(dir: &Path, name: &str, svg: Result<String, String>, line: &str) -> Result<(), StudyError> {
-    let svg = svg.map_err(|e| StudyError::io(dir.join(name), std::io::Error::other(e)))?;
-    write_atomic(&dir.join(name), stamp(svg, line).as_bytes())
+/// Written plot names, and notes on the plots left out.
+#[derive(Debug, Default)]
+struct Written {
+    names: Vec<String>,
+    notes: Vec<String>,
 }
 
-/// Writes the study plots; returns the file names written.
+impl Written {
+    /// Writes the SVG, or notes why there is none (a plot that cannot be drawn is left out of
+    /// the report with its reason; it does not fail the study).
+    fn save(
+        &mut self,
+        dir: &Path,
+        name: String,
+        svg: Result<String, String>,
+        line: &str,
+    ) -> Result<(), StudyError> {
+        match svg {
+            Ok(svg) => {
+                write_atomic(&dir.join(&name), stamp(svg, line).as_bytes())?;
+                self.names.push(name);
+            }
+            Err(reason) => self.notes.push(format!("plot {name} left out: {reason}")),
+        }
+        Ok(())
+    }
+}
+
+/// Writes the study plots; returns the file names written and notes on those left out.
 pub fn write_plots(
     dir: &Path,
     ctx: &Context<'_>,
     table: &ResultTable,
     key: &[usize],
     analysis: &crate::output::Analysis,
-) -> Result<Vec<String>, StudyError> {
+) -> Result<(Vec<String>, Vec<String>), StudyError> {
     let line = ctx.provenance.line();
-    let mut names = Vec::new();
     let ok: Vec<&crate::table::Row> = table.rows.iter().filter(|r| r.is_ok()).collect();
-    let per_metric: Vec<Result<Vec<String>, StudyError>> = key
+    let per_metric: Vec<Result<Written, StudyError>> = key
         .par_iter()
         .map(|&k| {
-            let mut names = Vec::new();
+            let mut written = Written::default();
             let values = table.metric_values(k);
             if values.is_empty() {
-                return Ok(names);
+                return Ok(written);
             }
             let metric = &table.metrics[k];
-            let name = format!("hist_{}.svg", file_stem(metric));
-            save(
+            written.save(
                 dir,
-                &name,
+                format!("hist_{}.svg", file_stem(metric)),
                 histogram(&format!("Distribution of {metric}"), metric, &values, &[]),
                 &line,
             )?;
-            names.push(name);
             let pts: Vec<&&crate::table::Row> = ok
                 .iter()
                 .filter(|r| r.values[k].is_some())
@@ -300,14 +337,20 @@ pub fn write_plots(
                     )
                 })
                 .collect();
-            let name = format!("scatter_{}.svg", file_stem(metric));
-            save(dir, &name, scatter_panels(metric, &inputs, &y), &line)?;
-            names.push(name);
-            Ok(names)
+            written.save(
+                dir,
+                format!("scatter_{}.svg", file_stem(metric)),
+                scatter_panels(metric, &inputs, &y),
+                &line,
+            )?;
+            Ok(written)
         })
         .collect();
+    let mut all = Written::default();
     for r in per_metric {
-        names.extend(r?);
+        let w = r?;
+        all.names.extend(w.names);
+        all.notes.extend(w.notes);
     }
     if let Some(k) = table.metric_index("landing.range_m") {
         let values = table.metric_values(k);
@@ -318,24 +361,34 @@ pub fn write_plots(
                 [("p5", 0.05), ("p50", 0.5), ("p95", 0.95), ("p99", 0.99)]
                     .iter()
                     .map(|(l, p)| {
-                        (
-                            format!(
-                                "{l} = {:.0} m",
-                                crate::stats::percentile_sorted(&sorted, *p)
-                            ),
-                            crate::stats::percentile_sorted(&sorted, *p),
-                        )
+                        let x = crate::stats::percentile_sorted(&sorted, *p);
+                        (format!("{l} = {x:.0} m"), x)
                     })
                     .collect();
-            let name = "landing_range.svg".to_string();
-            save(
+            all.save(
                 dir,
-                &name,
+                "landing_range.svg".to_string(),
                 histogram("Landing range", "landing range [m]", &values, &markers),
                 &line,
             )?;
-            names.push(name);
         }
     }
-    Ok(names)
+    Ok((all.names, all.notes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn infinite_ranges_are_refused_not_drawn() {
+        // plotters loops for ever on an infinite axis range: such plots must be refused.
+        assert!(range_of([-1.7e308, 1.7e308].iter()).is_err());
+        assert!(histogram("h", "x", &[-1.7e308, 1.7e308], &[]).is_err());
+        assert!(line_plot("t", "x", "y", &[0.0, 1.0], &[("y".into(), vec![0.0, 1e308])]).is_err());
+        // Non-finite values are skipped; finite ranges still draw.
+        assert_eq!(range_of([f64::NAN, 1.0, 1.0].iter()).ok().map(|r| r.0 < 1.0), Some(true));
+        let svg = histogram("h", "x", &[1.0, 2.0, 3.0], &[]).unwrap_or_default();
+        assert!(svg.contains("<svg"));
+    }
 }

@@ -6,7 +6,8 @@
 //! returns the serialised summary (the content of summary.json). One dynamic call per run.
 //! Relative file paths in a case (a sounding file) are resolved against the simulator's base
 //! folder ([`TypedSim::with_base_dir`]): the case file's folder, or the study file's for an
-//! inline base case.
+//! inline base case. A summary holding a non-finite number fails its run, naming the key
+//! ([`crate::finite`]), instead of turning into a `null`.
 
 use std::fmt;
 use std::marker::PhantomData;
@@ -169,8 +170,7 @@ pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
         |c| c.validate().map_err(|e| e.to_string()),
         |c, dir| {
             let summary = edl_parsim::run_summary_in(c, dir).map_err(|e| e.to_string())?;
-            serde_json::to_value(&summary)
-                .map_err(|e| format!("the summary does not serialise: {e}"))
+            crate::finite::to_value(&summary).map_err(|e| format!("the summary: {e}"))
         },
     )
 }
@@ -183,8 +183,7 @@ pub fn tumsim() -> TypedSim<edl_tumsim::TumSimCase> {
         |c| c.validate().map_err(|e| e.to_string()),
         |c, dir| {
             let out = edl_tumsim::run_in(c, dir).map_err(|e| e.to_string())?;
-            serde_json::to_value(out.summary())
-                .map_err(|e| format!("the summary does not serialise: {e}"))
+            crate::finite::to_value(out.summary()).map_err(|e| format!("the summary: {e}"))
         },
     )
 }

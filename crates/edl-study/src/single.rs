@@ -8,38 +8,127 @@
 //!   body, stage and total forces over time, like the paper's Figs. 11–13); TumSim:
 //!   `altitude.svg`, `speed.svg`, `euler_angles.svg`, `body_rates.svg` (Figs. 17–20).
 //!
-//! The case is read and validated before anything is created; every file goes through a
-//! temporary name and a rename.
+//! The case is read and validated (with the command-line [`Overrides`] of its budget applied)
+//! before anything is created; the outputs are staged beside `dir` and moved into place when
+//! complete ([`crate::staging`]), so a failed run leaves the previous results as they were.
+//! summary.json never holds a non-finite number ([`crate::finite`]): the run fails instead.
 
 use std::path::Path;
 
-use crate::error::StudyError;
-use crate::load::{CaseKind, detect_case_kind};
-use crate::output::{create_dir, write_atomic};
-use crate::provenance::Provenance;
+use edl_core::warning::Warning;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 
-/// Validates a case file without running it; returns its kind.
-pub fn check_case(path: &Path) -> Result<CaseKind, StudyError> {
-    let text = std::fs::read_to_string(path).map_err(|e| StudyError::read(path, e))?;
-    let file = path.display().to_string();
-    let kind = detect_case_kind(&text, &file)?;
-    crate::load::load_case_value(path)?;
-    Ok(kind)
+use crate::error::StudyError;
+use crate::load::{CaseKind, Overrides, detect_case_kind};
+use crate::output::write_atomic;
+use crate::provenance::Provenance;
+use crate::staging::Staging;
+
+/// What `edl check` found in a case file.
+#[derive(Debug, Clone)]
+pub struct CaseCheck {
+    /// The simulator of the case.
+    pub kind: CaseKind,
+    /// Static warnings: legal but suspicious features seen without running.
+    pub warnings: Vec<Warning>,
 }
 
-/// Runs a case file and writes its outputs into `dir`; returns the simulator's short report.
-pub fn run_case(path: &Path, dir: &Path) -> Result<String, StudyError> {
+/// What `edl run` produced, besides the files.
+#[derive(Debug, Clone)]
+pub struct CaseRun {
+    /// The simulator's short report.
+    pub report: String,
+    /// The warnings of the run (also in summary.json under `warnings`).
+    pub warnings: Vec<Warning>,
+}
+
+fn read_text(path: &Path) -> Result<(String, String), StudyError> {
     let text = std::fs::read_to_string(path).map_err(|e| StudyError::read(path, e))?;
-    let file = path.display().to_string();
+    Ok((text, path.display().to_string()))
+}
+
+/// The typed case with the overrides written in by parameter path, then validated.
+fn prepared<C: Serialize + DeserializeOwned>(
+    case: C,
+    file: &str,
+    overrides: &Overrides,
+    validate: impl Fn(&C) -> Result<(), String>,
+) -> Result<C, StudyError> {
+    let case = if *overrides == Overrides::default() {
+        case
+    } else {
+        let mut value =
+            serde_json::to_value(&case).map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
+        overrides.apply(&mut value)?;
+        C::deserialize(&value).map_err(|e| StudyError::Case(format!("{file}: {e}")))?
+    };
+    validate(&case).map_err(StudyError::Case)?;
+    Ok(case)
+}
+
+fn parsim_case(
+    text: &str,
+    file: &str,
+    overrides: &Overrides,
+) -> Result<edl_parsim::ParSimCase, StudyError> {
+    let case = edl_parsim::ParSimCase::from_ron_str(text, file)
+        .map_err(|e| StudyError::Case(e.to_string()))?;
+    prepared(case, file, overrides, |c| {
+        c.validate().map_err(|e| e.to_string())
+    })
+}
+
+fn tumsim_case(
+    text: &str,
+    file: &str,
+    overrides: &Overrides,
+) -> Result<edl_tumsim::TumSimCase, StudyError> {
+    let case = edl_tumsim::TumSimCase::from_ron_str(text, file)
+        .map_err(|e| StudyError::Case(e.to_string()))?;
+    prepared(case, file, overrides, |c| {
+        c.validate().map_err(|e| e.to_string())
+    })
+}
+
+/// Validates a case file without running it (with the overrides applied, as `edl run`
+/// would); returns its kind and its static warnings.
+pub fn check_case(path: &Path, overrides: &Overrides) -> Result<CaseCheck, StudyError> {
+    let (text, file) = read_text(path)?;
+    let kind = detect_case_kind(&text, &file)?;
+    let warnings = match kind {
+        CaseKind::ParSim => {
+            let _case = parsim_case(&text, &file, overrides)?;
+            // The static warnings of a ParSim case: `edl_parsim::case_warnings(&_case)`.
+            Vec::new()
+        }
+        CaseKind::TumSim => {
+            tumsim_case(&text, &file, overrides)?;
+            Vec::new()
+        }
+    };
+    Ok(CaseCheck { kind, warnings })
+}
+
+/// Runs a case file and writes its outputs into `dir`; returns the simulator's short report
+/// and the run's warnings.
+pub fn run_case(path: &Path, dir: &Path, overrides: &Overrides) -> Result<CaseRun, StudyError> {
+    let (text, file) = read_text(path)?;
     let provenance = Provenance::new(text.as_bytes(), 0, path.parent());
     match detect_case_kind(&text, &file)? {
-        CaseKind::ParSim => run_parsim(&text, &file, path.parent(), dir, &provenance),
-        CaseKind::TumSim => run_tumsim(&text, &file, path.parent(), dir, &provenance),
+        CaseKind::ParSim => {
+            let case = parsim_case(&text, &file, overrides)?;
+            run_parsim(&case, path.parent(), dir, &provenance)
+        }
+        CaseKind::TumSim => {
+            let case = tumsim_case(&text, &file, overrides)?;
+            run_tumsim(&case, path.parent(), dir, &provenance)
+        }
     }
 }
 
 fn write_outputs<W1, W2>(
-    dir: &Path,
+    out: &Path,
     provenance: &Provenance,
     summary: serde_json::Value,
     trajectory: W1,
@@ -50,30 +139,43 @@ where
     W1: FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
     W2: FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
 {
-    create_dir(dir)?;
+    let staging = Staging::begin(out)?;
+    let dir = staging.dir();
     let mut buf = Vec::new();
-    trajectory(&mut buf).map_err(|e| StudyError::io(dir.join("trajectory.csv"), e))?;
+    trajectory(&mut buf).map_err(|e| StudyError::io(out.join("trajectory.csv"), e))?;
     write_atomic(&dir.join("trajectory.csv"), &buf)?;
     let mut buf = Vec::new();
-    events(&mut buf).map_err(|e| StudyError::io(dir.join("events.csv"), e))?;
+    events(&mut buf).map_err(|e| StudyError::io(out.join("events.csv"), e))?;
     write_atomic(&dir.join("events.csv"), &buf)?;
     let mut summary = summary;
     if let serde_json::Value::Object(map) = &mut summary {
         map.insert(
             "provenance".into(),
-            serde_json::to_value(provenance).unwrap_or_default(),
+            crate::finite::to_value(provenance).map_err(|e| StudyError::NonFinite(e.0))?,
         );
     }
-    let json = serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n";
+    let json = crate::finite::to_string_pretty(&summary).map_err(|e| {
+        StudyError::NonFinite(format!("{}: {e}", out.join("summary.json").display()))
+    })?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     for (name, svg) in plots {
-        let svg = svg.map_err(|e| StudyError::io(dir.join(&name), std::io::Error::other(e)))?;
+        let svg = svg.map_err(|e| StudyError::io(out.join(&name), std::io::Error::other(e)))?;
         write_atomic(
             &dir.join(&name),
             crate::plots::stamp(svg, &provenance.line()).as_bytes(),
         )?;
     }
-    Ok(())
+    staging.commit()
+}
+
+/// summary.json's content: the typed summary, refused if it holds a non-finite number.
+fn summary_value<S: Serialize>(summary: &S, out: &Path) -> Result<serde_json::Value, StudyError> {
+    crate::finite::to_value(summary).map_err(|e| {
+        StudyError::NonFinite(format!(
+            "{}: the run produced a non-finite result: {e}",
+            out.join("summary.json").display()
+        ))
+    })
 }
 
 fn series_plot(
@@ -98,19 +200,14 @@ fn series_plot(
 }
 
 fn run_parsim(
-    text: &str,
-    file: &str,
+    case: &edl_parsim::ParSimCase,
     case_dir: Option<&Path>,
     dir: &Path,
     provenance: &Provenance,
-) -> Result<String, StudyError> {
-    let case = edl_parsim::ParSimCase::from_ron_str(text, file)
-        .map_err(|e| StudyError::Case(e.to_string()))?;
-    case.validate()
-        .map_err(|e| StudyError::Case(e.to_string()))?;
-    let out = edl_parsim::run_in(&case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
-    let summary =
-        serde_json::to_value(out.summary()).map_err(|e| StudyError::Run(e.to_string()))?;
+) -> Result<CaseRun, StudyError> {
+    let out = edl_parsim::run_in(case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
+    let summary = summary_value(out.summary(), dir)?;
+    let warnings = out.summary().warnings.clone();
     let series = |c: &str| out.series(c);
     let force_columns: Vec<String> = out
         .trajectory_columns()
@@ -146,23 +243,21 @@ fn run_parsim(
         |w| out.write_events_csv(w),
         plots,
     )?;
-    Ok(out.print_report())
+    Ok(CaseRun {
+        report: out.print_report(),
+        warnings,
+    })
 }
 
 fn run_tumsim(
-    text: &str,
-    file: &str,
+    case: &edl_tumsim::TumSimCase,
     case_dir: Option<&Path>,
     dir: &Path,
     provenance: &Provenance,
-) -> Result<String, StudyError> {
-    let case = edl_tumsim::TumSimCase::from_ron_str(text, file)
-        .map_err(|e| StudyError::Case(e.to_string()))?;
-    case.validate()
-        .map_err(|e| StudyError::Case(e.to_string()))?;
-    let out = edl_tumsim::run_in(&case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
-    let summary =
-        serde_json::to_value(out.summary()).map_err(|e| StudyError::Run(e.to_string()))?;
+) -> Result<CaseRun, StudyError> {
+    let out = edl_tumsim::run_in(case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
+    let summary = summary_value(out.summary(), dir)?;
+    let warnings = out.summary().warnings.clone();
     let series = |c: &str| out.series(c);
     let plots: Vec<_> = [
         series_plot(
@@ -199,5 +294,8 @@ fn run_tumsim(
         |w| out.write_events_csv(w),
         plots,
     )?;
-    Ok(out.print_report())
+    Ok(CaseRun {
+        report: out.print_report(),
+        warnings,
+    })
 }

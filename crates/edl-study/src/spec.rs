@@ -25,6 +25,12 @@
 //! the parameter's own units, not as exponents). `count = 1` gives `start`. The grid is the full
 //! factorial of the axes, the last axis varying fastest.
 //!
+//! Size budget (checked by `edl check` and `edl study` alike, before anything is allocated):
+//! a grid has at most [`MAX_GRID_POINTS`] points (the product of the axis sizes, computed with
+//! checked arithmetic; each `count` at most that too), a Monte Carlo at most [`MAX_RUNS`] runs.
+//! Axis values must be finite, and so must the spacing: `Linspace` needs `end − start` finite,
+//! `Logspace` needs `end / start` finite and non-zero.
+//!
 //! Dispersion modes and distributions: see [`crate::dist`].
 //!
 //! Constraints: `Envelopes` (every envelope check of the summary, i.e. every boolean metric,
@@ -34,6 +40,25 @@
 use serde::{Deserialize, Serialize};
 
 use crate::dist::{Distribution, Mode};
+
+/// Most grid points of one study (the product of the axis sizes).
+pub const MAX_GRID_POINTS: usize = 1_000_000;
+/// Most dispersed runs of one Monte Carlo study.
+pub const MAX_RUNS: usize = 1_000_000;
+
+/// Why a grid axis has no values: the sub-field at fault (`count`, `start`, `end`, or empty
+/// for the axis as a whole) and the reason.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValuesError {
+    /// The field inside `values` (`count`, `start`, `end`), or empty.
+    pub field: &'static str,
+    /// What is wrong, with the value and the allowed range.
+    pub message: String,
+}
+
+fn values_error(field: &'static str, message: String) -> ValuesError {
+    ValuesError { field, message }
+}
 
 /// A study file (written `Study(..)` in RON).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -128,48 +153,115 @@ pub enum Values {
 }
 
 impl Values {
-    /// The values, or why there are none.
-    pub fn expand(&self) -> Result<Vec<f64>, String> {
-        let fraction = |k: usize, count: usize| {
+    /// The number of values, checked against the budget and the finiteness of the spacing
+    /// before anything is allocated.
+    pub fn count(&self) -> Result<usize, ValuesError> {
+        use edl_core::limits::format_number as f;
+        let (start, end, count) = match *self {
+            Values::List(ref v) => {
+                if v.is_empty() {
+                    return Err(values_error("", "the list of values is empty".into()));
+                }
+                if let Some((k, bad)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                    return Err(values_error(
+                        "",
+                        format!("value {k} is {}, not a finite number", f(*bad)),
+                    ));
+                }
+                return Ok(v.len());
+            }
+            Values::Linspace { start, end, count } | Values::Logspace { start, end, count } => {
+                (start, end, count)
+            }
+        };
+        if count == 0 || count > MAX_GRID_POINTS {
+            return Err(values_error(
+                "count",
+                format!("{count} must lie in [1, {}]", f(MAX_GRID_POINTS as f64)),
+            ));
+        }
+        for (name, x) in [("start", start), ("end", end)] {
+            if !x.is_finite() {
+                return Err(values_error(name, format!("{} is not a finite number", f(x))));
+            }
+        }
+        if let Values::Logspace { .. } = self {
+            if !(start > 0.0 && end > 0.0) {
+                return Err(values_error(
+                    if start > 0.0 { "end" } else { "start" },
+                    format!(
+                        "Logspace needs start > 0 and end > 0, got start = {}, end = {}",
+                        f(start),
+                        f(end)
+                    ),
+                ));
+            }
+            let ratio = end / start;
+            if !(ratio.is_finite() && ratio > 0.0) {
+                return Err(values_error(
+                    "end",
+                    format!(
+                        "the ratio end / start = {} / {} is not a finite positive number",
+                        f(end),
+                        f(start)
+                    ),
+                ));
+            }
+        } else if !(end - start).is_finite() {
+            return Err(values_error(
+                "end",
+                format!(
+                    "the span end − start = {} − ({}) overflows",
+                    f(end),
+                    f(start)
+                ),
+            ));
+        }
+        Ok(count)
+    }
+
+    /// The values, or why there are none ([`Values::count`] first, so nothing is allocated
+    /// beyond the budget).
+    pub fn expand(&self) -> Result<Vec<f64>, ValuesError> {
+        let count = self.count()?;
+        let fraction = |k: usize| {
             if count == 1 {
                 0.0
             } else {
                 k as f64 / (count - 1) as f64
             }
         };
-        let values = match *self {
+        let last = |k: usize| k + 1 == count && count > 1;
+        let values: Vec<f64> = match *self {
             Values::List(ref v) => v.clone(),
-            Values::Linspace { start, end, count } => (0..count)
+            Values::Linspace { start, end, .. } => (0..count)
                 .map(|k| {
-                    if k + 1 == count && count > 1 {
+                    if last(k) {
                         end
                     } else {
-                        start + fraction(k, count) * (end - start)
+                        start + fraction(k) * (end - start)
                     }
                 })
                 .collect(),
-            Values::Logspace { start, end, count } => {
-                if !(start > 0.0 && end > 0.0) {
-                    return Err(format!(
-                        "Logspace needs start > 0 and end > 0, got start = {start}, end = {end}"
-                    ));
-                }
-                (0..count)
-                    .map(|k| {
-                        if k + 1 == count && count > 1 {
-                            end
-                        } else {
-                            start * (end / start).powf(fraction(k, count))
-                        }
-                    })
-                    .collect()
-            }
+            Values::Logspace { start, end, .. } => (0..count)
+                .map(|k| {
+                    if last(k) {
+                        end
+                    } else {
+                        start * (end / start).powf(fraction(k))
+                    }
+                })
+                .collect(),
         };
-        if values.is_empty() {
-            return Err("the axis has no values".to_string());
-        }
+        // With finite ends and a finite span every value is finite; keep the guarantee local.
         if let Some(bad) = values.iter().find(|x| !x.is_finite()) {
-            return Err(format!("the axis has the non-finite value {bad}"));
+            return Err(values_error(
+                "",
+                format!(
+                    "the axis has the non-finite value {}",
+                    edl_core::limits::format_number(*bad)
+                ),
+            ));
         }
         Ok(values)
     }
@@ -303,5 +395,45 @@ mod tests {
             .is_err()
         );
         assert!(Values::List(vec![1.0, f64::NAN]).expand().is_err());
+        // Sizes are checked before anything is allocated.
+        for count in [usize::MAX, 10_000_000_000, MAX_GRID_POINTS + 1] {
+            let e = Values::Linspace {
+                start: 1.0,
+                end: 2.0,
+                count,
+            }
+            .count()
+            .unwrap_err();
+            assert_eq!(e.field, "count");
+            assert!(e.message.contains("[1, 1e6]"), "{}", e.message);
+        }
+        let e = Values::Linspace {
+            start: f64::INFINITY,
+            end: 2.0,
+            count: 3,
+        }
+        .expand()
+        .unwrap_err();
+        assert_eq!(
+            (e.field, e.message.as_str()),
+            ("start", "inf is not a finite number")
+        );
+        let e = Values::Linspace {
+            start: -1e308,
+            end: 1e308,
+            count: 3,
+        }
+        .expand()
+        .unwrap_err();
+        assert_eq!(e.field, "end");
+        assert!(
+            Values::Logspace {
+                start: 1e-300,
+                end: 1e300,
+                count: 3
+            }
+            .expand()
+            .is_err()
+        );
     }
 }

@@ -41,6 +41,16 @@ pub struct Summary {
     pub max: f64,
 }
 
+impl Summary {
+    /// Whether every statistic is finite (sums of values near ±1e308 overflow).
+    pub fn is_finite(&self) -> bool {
+        [self.mean, self.std, self.min, self.max]
+            .iter()
+            .chain(&self.quantiles)
+            .all(|x| x.is_finite())
+    }
+}
+
 /// Statistics of `values` (non-empty, finite); `None` when empty.
 pub fn summarize(values: &[f64]) -> Option<Summary> {
     if values.is_empty() {
@@ -243,6 +253,9 @@ mod tests {
             (0.0, 3.0, 3.0)
         );
         assert!(summarize(&[]).is_none());
+        // Finite values whose sum overflows: the statistics say so instead of holding inf.
+        assert!(one.is_finite());
+        assert!(!summarize(&[1.7e308, 1.7e308]).unwrap().is_finite());
     }
 
     #[test]

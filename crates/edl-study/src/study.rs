@@ -16,14 +16,15 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::dist::{
-    Distribution, Mode, cholesky_correlation, normal_cdf, normal_quantile, unit_open,
+    Distribution, MAX_MAGNITUDE, Mode, cholesky_correlation, normal_cdf, normal_quantile,
+    unit_open,
 };
-use crate::error::{StudyError, locate};
+use crate::error::StudyError;
 use crate::hash::splitmix64;
 use crate::metrics::{Metric, flatten};
 use crate::path::ParamPath;
 use crate::sim::{RunFailure, Simulator};
-use crate::spec::{Constraint, Method, StudyFile};
+use crate::spec::{Constraint, MAX_GRID_POINTS, MAX_RUNS, Method, StudyFile};
 
 /// One varied parameter.
 #[derive(Clone, Debug)]
@@ -79,6 +80,8 @@ pub struct RunRecord {
     pub inputs: Vec<f64>,
     /// The result.
     pub outcome: Outcome,
+    /// Number of warnings of the run (the summary's `warnings`; 0 for a failed run).
+    pub warnings: usize,
 }
 
 /// A study ready to run.
@@ -90,6 +93,9 @@ pub struct Study {
     pub text: String,
     /// The study file's name, for messages.
     pub file: String,
+    /// Command-line overrides applied to the base case (`budget.max_steps=50000`), for the
+    /// report and shard.json (see [`crate::load::Overrides`]).
+    pub overrides: Vec<String>,
     sim: Arc<dyn Simulator>,
     base: Value,
     params: Vec<Parameter>,
@@ -100,11 +106,10 @@ fn invalid(
     study: &str,
     text: &str,
     field: String,
-    needle: Option<&str>,
+    path: &[&str],
     message: String,
 ) -> StudyError {
-    let (line, column) = needle
-        .and_then(|n| locate(text, n))
+    let (line, column) = crate::error::locate_path(text, path)
         .map_or((None, None), |(l, c)| (Some(l), Some(c)));
     StudyError::Invalid {
         file: study.to_string(),
@@ -115,10 +120,16 @@ fn invalid(
     }
 }
 
+/// `name` in double quotes, as it is written in the study file (the needle that locates it).
+fn quoted(name: &str) -> String {
+    format!("\"{name}\"")
+}
+
 impl Study {
     /// Builds a study from its parsed file, the base case as a JSON value and its simulator.
-    /// Every parameter path, distribution, axis and the correlation matrix are checked here;
-    /// errors name the study file, the line and column where known, and the field.
+    /// Every parameter path, distribution, axis, size and the correlation matrix are checked
+    /// here, before anything is allocated or run; errors name the study file, the line and
+    /// column, the field, the value and the allowed range.
     pub fn new(
         spec: StudyFile,
         text: String,
@@ -126,63 +137,44 @@ impl Study {
         sim: Arc<dyn Simulator>,
         base: Value,
     ) -> Result<Self, StudyError> {
-        let param_names: Vec<(String, String)> = match &spec.method {
-            Method::Grid { axes } => axes
-                .iter()
-                .enumerate()
-                .map(|(k, a)| (format!("method.axes[{k}].parameter"), a.parameter.clone()))
-                .collect(),
-            Method::MonteCarlo { dispersions, .. } => dispersions
-                .iter()
-                .enumerate()
-                .map(|(k, d)| {
-                    (
-                        format!("method.dispersions[{k}].parameter"),
-                        d.parameter.clone(),
-                    )
-                })
-                .collect(),
+        use edl_core::limits::format_number as fnum;
+        let fail = |field: String, path: &[&str], message: String| {
+            invalid(&file, &text, field, path, message)
+        };
+        let (list, param_names): (&str, Vec<String>) = match &spec.method {
+            Method::Grid { axes } => ("axes", axes.iter().map(|a| a.parameter.clone()).collect()),
+            Method::MonteCarlo { dispersions, .. } => (
+                "dispersions",
+                dispersions.iter().map(|d| d.parameter.clone()).collect(),
+            ),
         };
         if param_names.is_empty() {
-            let field = match spec.method {
-                Method::Grid { .. } => "method.axes",
-                Method::MonteCarlo { .. } => "method.dispersions",
-            };
-            return Err(invalid(
-                &file,
-                &text,
-                field.into(),
-                None,
+            return Err(fail(
+                format!("method.{list}"),
+                &["method", list],
                 "at least one parameter must be varied".into(),
             ));
         }
         let mut params = Vec::new();
-        for (field, name) in &param_names {
-            let quoted = format!("\"{name}\"");
-            let path = ParamPath::parse(name)
-                .map_err(|e| invalid(&file, &text, field.clone(), Some(&quoted), e.to_string()))?;
+        for (k, name) in param_names.iter().enumerate() {
+            let field = format!("method.{list}[{k}].parameter");
+            let q = quoted(name);
+            let at = ["method", list, q.as_str()];
+            let path = ParamPath::parse(name).map_err(|e| fail(field.clone(), &at, e.to_string()))?;
             let nominal = path
                 .get(&base)
-                .map_err(|e| invalid(&file, &text, field.clone(), Some(&quoted), e.to_string()))?;
+                .map_err(|e| fail(field.clone(), &at, e.to_string()))?;
             if params.iter().any(|p: &Parameter| p.path.as_str() == name) {
-                return Err(invalid(
-                    &file,
-                    &text,
-                    field.clone(),
-                    Some(&quoted),
-                    format!("`{name}` is varied twice"),
-                ));
+                return Err(fail(field, &at, format!("`{name}` is varied twice")));
             }
             // Setting the nominal value back must give a valid case (catches integer fields).
             let mut probe = base.clone();
             path.set(&mut probe, nominal)
-                .map_err(|e| invalid(&file, &text, field.clone(), Some(&quoted), e.to_string()))?;
+                .map_err(|e| fail(field.clone(), &at, e.to_string()))?;
             sim.check(&probe).map_err(|e| {
-                invalid(
-                    &file,
-                    &text,
+                fail(
                     field.clone(),
-                    Some(&quoted),
+                    &at,
                     format!("`{name}` cannot be set to a number: {}", e.message()),
                 )
             })?;
@@ -195,24 +187,47 @@ impl Study {
         }
         let sampler = match &spec.method {
             Method::Grid { axes } => {
-                let mut values = Vec::new();
-                let mut total: usize = 1;
+                // Sizes first, with checked arithmetic: nothing is allocated past the budget.
+                let mut total: Option<usize> = Some(1);
+                let mut sizes = Vec::new();
                 for (k, axis) in axes.iter().enumerate() {
-                    let v = axis.values.expand().map_err(|m| {
-                        invalid(&file, &text, format!("method.axes[{k}].values"), None, m)
+                    let n = axis.values.count().map_err(|e| {
+                        let q = quoted(&axis.parameter);
+                        let sub = if e.field.is_empty() {
+                            format!("method.axes[{k}].values")
+                        } else {
+                            format!("method.axes[{k}].values.{}", e.field)
+                        };
+                        fail(
+                            sub,
+                            &["method", "axes", q.as_str(), "values", e.field],
+                            e.message,
+                        )
                     })?;
-                    total = total
-                        .checked_mul(v.len())
-                        .filter(|&t| t <= 100_000_000)
-                        .ok_or_else(|| {
-                            invalid(
-                                &file,
-                                &text,
-                                "method.axes".into(),
-                                None,
-                                "the grid has more than 10⁸ points".into(),
-                            )
-                        })?;
+                    total = total.and_then(|t| t.checked_mul(n));
+                    sizes.push(fnum(n as f64));
+                }
+                if total.is_none_or(|t| t > MAX_GRID_POINTS) {
+                    return Err(fail(
+                        "method.axes".into(),
+                        &["method", "axes"],
+                        format!(
+                            "the grid has {} points, more than the budget of {} (the product of the axis sizes)",
+                            sizes.join(" × "),
+                            fnum(MAX_GRID_POINTS as f64)
+                        ),
+                    ));
+                }
+                let mut values = Vec::new();
+                for (k, axis) in axes.iter().enumerate() {
+                    let v = axis.values.expand().map_err(|e| {
+                        let q = quoted(&axis.parameter);
+                        fail(
+                            format!("method.axes[{k}].values"),
+                            &["method", "axes", q.as_str(), "values", e.field],
+                            e.message,
+                        )
+                    })?;
                     values.push(v);
                 }
                 Sampler::Grid { values }
@@ -223,23 +238,31 @@ impl Study {
                 dispersions,
                 correlation,
             } => {
-                if *runs == 0 || *runs > 100_000_000 {
-                    return Err(invalid(
-                        &file,
-                        &text,
+                if *runs == 0 || *runs > MAX_RUNS {
+                    return Err(fail(
                         "method.runs".into(),
-                        Some("runs:"),
-                        format!("runs = {runs} must be in 1..=10⁸"),
+                        &["method", "runs"],
+                        format!(
+                            "{} must lie in [1, {}] (the budget of runs of one study)",
+                            fnum(*runs as f64),
+                            fnum(MAX_RUNS as f64)
+                        ),
                     ));
                 }
                 let mut draws = Vec::new();
-                for (k, d) in dispersions.iter().enumerate() {
-                    d.distribution.validate().map_err(|m| {
-                        invalid(
-                            &file,
-                            &text,
+                for (k, (d, p)) in dispersions.iter().zip(&params).enumerate() {
+                    let q = quoted(&d.parameter);
+                    d.distribution.validate().map_err(|(sub, m)| {
+                        fail(
+                            format!("method.dispersions[{k}].distribution.{sub}"),
+                            &["method", "dispersions", q.as_str(), "distribution", sub],
+                            m,
+                        )
+                    })?;
+                    check_draws(p, d.mode, &d.distribution).map_err(|m| {
+                        fail(
                             format!("method.dispersions[{k}].distribution"),
-                            Some(&format!("\"{}\"", d.parameter)),
+                            &["method", "dispersions", q.as_str(), "distribution"],
                             m,
                         )
                     })?;
@@ -251,47 +274,33 @@ impl Study {
                         let mut idx = Vec::new();
                         for (k, name) in c.parameters.iter().enumerate() {
                             let field = format!("method.correlation.parameters[{k}]");
+                            let q = quoted(name);
+                            let at = ["method", "correlation", "parameters", q.as_str()];
                             let i = params
                                 .iter()
                                 .position(|p| p.path.as_str() == name)
                                 .ok_or_else(|| {
-                                    invalid(
-                                        &file,
-                                        &text,
+                                    fail(
                                         field.clone(),
-                                        None,
+                                        &at,
                                         format!("`{name}` is not one of the dispersed parameters"),
                                     )
                                 })?;
                             if idx.contains(&i) {
-                                return Err(invalid(
-                                    &file,
-                                    &text,
-                                    field,
-                                    None,
-                                    format!("`{name}` is listed twice"),
-                                ));
+                                return Err(fail(field, &at, format!("`{name}` is listed twice")));
                             }
                             idx.push(i);
                         }
+                        let at = ["method", "correlation", "matrix"];
                         if c.matrix.len() != idx.len() {
-                            return Err(invalid(
-                                &file,
-                                &text,
+                            return Err(fail(
                                 "method.correlation.matrix".into(),
-                                Some("matrix"),
+                                &at,
                                 format!("{} rows for {} parameters", c.matrix.len(), idx.len()),
                             ));
                         }
-                        let l = cholesky_correlation(&c.matrix).map_err(|m| {
-                            invalid(
-                                &file,
-                                &text,
-                                "method.correlation.matrix".into(),
-                                Some("matrix"),
-                                m,
-                            )
-                        })?;
+                        let l = cholesky_correlation(&c.matrix)
+                            .map_err(|m| fail("method.correlation.matrix".into(), &at, m))?;
                         (idx, l)
                     }
                 };
@@ -305,14 +314,14 @@ impl Study {
             }
         };
         for (k, c) in spec.constraints.iter().enumerate() {
-            if let Constraint::AtMost { value, .. } | Constraint::AtLeast { value, .. } = c {
+            if let Constraint::AtMost { metric, value } | Constraint::AtLeast { metric, value } = c
+            {
                 if !value.is_finite() {
-                    return Err(invalid(
-                        &file,
-                        &text,
+                    let q = quoted(metric);
+                    return Err(fail(
                         format!("constraints[{k}].value"),
-                        None,
-                        format!("{value} is not finite"),
+                        &["constraints", q.as_str(), "value"],
+                        format!("{} is not a finite number", fnum(*value)),
                     ));
                 }
             }
@@ -321,6 +330,7 @@ impl Study {
             spec,
             text,
             file,
+            overrides: Vec::new(),
             sim,
             base,
             params,
@@ -415,29 +425,33 @@ impl Study {
 
     /// Runs the case with the given parameter values.
     pub fn run_with(&self, index: usize, inputs: Vec<f64>) -> RunRecord {
-        let outcome = self.evaluate(&inputs);
+        let (outcome, warnings) = self.evaluate_in(&mut self.base.clone(), &inputs);
         RunRecord {
             index,
             inputs,
             outcome,
+            warnings,
         }
-    }
-
-    fn evaluate(&self, inputs: &[f64]) -> Outcome {
-        self.evaluate_in(&mut self.base.clone(), inputs)
     }
 
     /// Runs with the parameters written into `case`, a working copy of the base case (reused
     /// between runs: every parameter is rewritten each time).
-    fn evaluate_in(&self, case: &mut Value, inputs: &[f64]) -> Outcome {
+    /// Returns the outcome and the number of warnings in the summary.
+    fn evaluate_in(&self, case: &mut Value, inputs: &[f64]) -> (Outcome, usize) {
         for (p, &x) in self.params.iter().zip(inputs) {
             if let Err(e) = p.apply(case, x) {
-                return Outcome::Failed(RunFailure::Invalid(e.to_string()));
+                return (Outcome::Failed(RunFailure::Invalid(e.to_string())), 0);
             }
         }
         match self.sim.run(case) {
-            Ok(summary) => Outcome::Ok(flatten(&summary)),
-            Err(f) => Outcome::Failed(f),
+            Ok(summary) => {
+                let warnings = summary
+                    .get("warnings")
+                    .and_then(Value::as_array)
+                    .map_or(0, Vec::len);
+                (Outcome::Ok(flatten(&summary)), warnings)
+            }
+            Err(f) => (Outcome::Failed(f), 0),
         }
     }
 
@@ -459,7 +473,7 @@ impl Study {
                 || self.base.clone(),
                 |case, i| {
                     let inputs = self.inputs(i);
-                    let outcome = self.evaluate_in(case, &inputs);
+                    let (outcome, warnings) = self.evaluate_in(case, &inputs);
                     if let Some(p) = progress {
                         p();
                     }
@@ -467,10 +481,24 @@ impl Study {
                         index: i,
                         inputs,
                         outcome,
+                        warnings,
                     }
                 },
             )
             .collect()
+    }
+
+    /// Runs the nominal case and checks the constraint, objective and key-metric names against
+    /// its metrics: what `edl check` and `edl study` both do before any indexed run. A nominal
+    /// run that fails is returned as it is (its failure is reported; the names cannot be
+    /// checked against a run that produced none).
+    pub fn run_nominal_checked(&self) -> Result<RunRecord, StudyError> {
+        let nominal = self.run_nominal();
+        if let Outcome::Ok(metrics) = &nominal.outcome {
+            let names: Vec<String> = metrics.iter().map(|m| m.name.clone()).collect();
+            self.check_metric_names(&names)?;
+        }
+        Ok(nominal)
     }
 
     /// Checks that the constraint, objective and key-metric names exist among `metrics`
@@ -491,11 +519,13 @@ impl Study {
         for (field, name) in named {
             if !metrics.iter().any(|m| m == name) {
                 let near = crate::path::nearest(name, metrics, 5);
+                let q = quoted(name);
+                let top = field.split(['[', '.']).next().unwrap_or_default();
                 return Err(invalid(
                     &self.file,
                     &self.text,
-                    field,
-                    Some(&format!("\"{name}\"")),
+                    field.clone(),
+                    &[top, q.as_str()],
                     format!(
                         "unknown metric `{name}`; nearest metrics of the nominal run: {}",
                         near.join(", ")
@@ -505,6 +535,33 @@ impl Study {
         }
         Ok(())
     }
+}
+
+/// Checks that every value a dispersion can give its parameter is finite and within
+/// ±[`MAX_MAGNITUDE`] (for a `[*]` scale factor: every element of the scaled list), from the
+/// extreme draws of the distribution ([`Distribution::extremes`]) through the mode.
+fn check_draws(p: &Parameter, mode: Mode, dist: &Distribution) -> Result<(), String> {
+    use edl_core::limits::format_number as fnum;
+    let (lo, hi) = dist.extremes();
+    let largest_base = p
+        .base_list
+        .as_ref()
+        .map_or(1.0, |l| l.iter().fold(0.0_f64, |m, b| m.max(b.abs())));
+    for delta in [lo, hi] {
+        let x = mode.apply(p.nominal, delta);
+        let reach = x.abs() * largest_base;
+        if !(reach.is_finite() && reach <= MAX_MAGNITUDE) {
+            return Err(format!(
+                "a draw can give `{}` the value {} (nominal {}, variate {}): every value must lie in [-{m}, {m}]",
+                p.path.as_str(),
+                fnum(x * largest_base),
+                fnum(p.nominal),
+                fnum(delta),
+                m = fnum(MAX_MAGNITUDE)
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Run `index`'s generator: PCG-64 with state and stream from SplitMix64 over (seed, index).

@@ -1,12 +1,15 @@
 //! The result table of a study (one row per run) and its lossless CSV form.
 //!
 //! runs.csv: a comment line `# edl_version=… git_revision=… seed=… input_hash=…`, then the
-//! header `index, <parameters…>, <metrics…>, status, error` and one row per run in index order.
+//! header `index, <parameters…>, <metrics…>, warnings, status, error` and one row per run in
+//! index order (`warnings`: the number of warnings of the run's summary).
 //! Numbers are written in the shortest form that reads back to the same bits (Ryū, e.g.
 //! `14.62`, `1e-7`, `31000.0`), so that reading the file back gives the same bits: this is what makes `edl study merge` exact. An absent metric
 //! (a failed run, or a value the summary left null) is an empty cell. `status` is `ok`,
 //! `invalid` (the overridden case did not validate) or `failed` (the simulation failed);
-//! `error` holds the message.
+//! `error` holds the message. No cell ever holds a non-finite number: writing one is an error
+//! ([`write_rows_csv`]), and so is reading one back ([`read_rows_csv`], which also checks the
+//! index, the statuses and that only `ok` rows hold metric values).
 //!
 //! Metric columns: the nominal run's metrics in summary order, then any metric that only other
 //! runs produced, sorted by name (a pure function of the set of names, so shards agree).
@@ -29,6 +32,8 @@ pub struct Row {
     pub inputs: Vec<f64>,
     /// Metric values (None: absent).
     pub values: Vec<Option<f64>>,
+    /// Number of warnings of the run.
+    pub warnings: usize,
     /// `ok`, `invalid` or `failed`.
     pub status: String,
     /// Error message (empty when ok).
@@ -57,7 +62,8 @@ pub struct ResultTable {
     pub rows: Vec<Row>,
 }
 
-/// Formats a number in shortest round-trip form (Ryū; non-finite values as Rust prints them).
+/// Formats a number in shortest round-trip form (Ryū; non-finite values as Rust prints them:
+/// the writers refuse them before they get here).
 pub fn num(x: f64) -> String {
     fmt_num(&mut ryu::Buffer::new(), x).to_string()
 }
@@ -96,6 +102,7 @@ fn to_row(record: &RunRecord, names: &[String], column: &HashMap<&str, usize>) -
         index: record.index,
         inputs: record.inputs.clone(),
         values,
+        warnings: record.warnings,
         status,
         error,
     }
@@ -169,14 +176,15 @@ impl ResultTable {
     }
 }
 
-/// Writes rows as CSV (header: index, parameters, metrics, status, error).
+/// Writes rows as CSV (header: index, parameters, metrics, warnings, status, error). A
+/// non-finite input or metric is refused with an error naming the run and the column.
 pub fn write_rows_csv(
     provenance_line: &str,
     parameters: &[String],
     metrics: &[String],
     rows: &[&Row],
     index_label: Option<&str>,
-) -> Result<Vec<u8>, csv::Error> {
+) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
     out.extend_from_slice(format!("# {provenance_line}\n").as_bytes());
     {
@@ -184,9 +192,11 @@ pub fn write_rows_csv(
         let mut header = vec!["index".to_string()];
         header.extend(parameters.iter().cloned());
         header.extend(metrics.iter().cloned());
+        header.push("warnings".into());
         header.push("status".into());
         header.push("error".into());
-        w.write_record(&header)?;
+        let e = |e: csv::Error| e.to_string();
+        w.write_record(&header).map_err(e)?;
         let mut buf = String::new();
         let mut number = ryu::Buffer::new();
         for r in rows {
@@ -197,27 +207,54 @@ pub fn write_rows_csv(
                     let _ = write!(buf, "{}", r.index);
                 }
             }
-            w.write_field(&buf)?;
-            for &x in &r.inputs {
-                w.write_field(fmt_num(&mut number, x))?;
-            }
-            for v in &r.values {
+            w.write_field(&buf).map_err(e)?;
+            let cells = r.inputs.iter().map(Some).chain(r.values.iter().map(Option::as_ref));
+            for (c, v) in cells.enumerate() {
                 match v {
-                    Some(x) => w.write_field(fmt_num(&mut number, *x))?,
-                    None => w.write_field("")?,
+                    Some(&x) if !x.is_finite() => {
+                        return Err(format!(
+                            "run {}: `{}` is {}: a non-finite number is never written",
+                            r.index,
+                            header[c + 1],
+                            edl_core::limits::format_number(x)
+                        ));
+                    }
+                    Some(&x) => w.write_field(number.format_finite(x)).map_err(e)?,
+                    None => w.write_field("").map_err(e)?,
                 }
             }
-            w.write_field(&r.status)?;
-            w.write_field(&r.error)?;
-            w.write_record(std::iter::empty::<&[u8]>())?;
+            buf.clear();
+            let _ = write!(buf, "{}", r.warnings);
+            w.write_field(&buf).map_err(e)?;
+            w.write_field(&r.status).map_err(e)?;
+            w.write_field(&r.error).map_err(e)?;
+            w.write_record(std::iter::empty::<&[u8]>()).map_err(e)?;
         }
-        w.flush()?;
+        w.flush().map_err(|e| e.to_string())?;
     }
     Ok(out)
 }
 
+/// The `key=value` pairs of a CSV file's first line (`# edl_version=… input_hash=…`), or an
+/// empty list if it has no such line.
+pub fn provenance_pairs(text: &str) -> Vec<(String, String)> {
+    text.lines()
+        .next()
+        .and_then(|l| l.strip_prefix('#'))
+        .map(|l| {
+            l.split_whitespace()
+                .filter_map(|kv| kv.split_once('='))
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
 /// Reads a runs.csv (or nominal.csv) back into run records. `parameters` are the parameter
 /// columns expected after `index`; `checks` names the metrics that are pass/fail checks.
+/// Every cell is verified: the index is a run number (`nominal` in nominal.csv), numbers parse
+/// and are finite, `warnings` is a count, the status is `ok`, `invalid` or `failed`, and only
+/// an `ok` row holds metric values (a failed run with values has been edited).
 pub fn read_rows_csv(
     path: &Path,
     parameters: &[String],
@@ -235,54 +272,77 @@ pub fn read_rows_csv(
         .map(str::to_string)
         .collect();
     let p = parameters.len();
-    if header.len() < p + 3
+    let n = header.len();
+    if n < p + 4
         || header[0] != "index"
         || header[1..=p] != *parameters
-        || header[header.len() - 2] != "status"
+        || header[n - 3] != "warnings"
+        || header[n - 2] != "status"
+        || header[n - 1] != "error"
     {
         return Err(bad(format!(
-            "unexpected header (expected index, {}, metrics…, status, error)",
+            "unexpected header (expected index, {}, metrics…, warnings, status, error)",
             parameters.join(", ")
         )));
     }
-    let metric_names = &header[p + 1..header.len() - 2];
+    let metric_names = &header[p + 1..n - 3];
     let mut records = Vec::new();
-    for rec in reader.records() {
+    for (line, rec) in reader.records().enumerate() {
         let rec = rec.map_err(|e| bad(e.to_string()))?;
+        let row = |m: String| bad(format!("data row {}: {m}", line + 1));
+        if rec.len() != n {
+            return Err(row(format!("{} cells, expected {n}", rec.len())));
+        }
         let field = |i: usize| rec.get(i).unwrap_or("");
-        let parse = |s: &str| {
-            s.parse::<f64>()
-                .map_err(|_| bad(format!("`{s}` is not a number")))
-        };
-        let index = field(0).parse::<usize>().unwrap_or(0);
-        let inputs = (1..=p)
-            .map(|i| parse(field(i)))
-            .collect::<Result<Vec<_>, _>>()?;
-        let status = field(header.len() - 2);
-        let error = field(header.len() - 1).to_string();
-        let outcome = match status {
-            "ok" => {
-                let mut metrics = Vec::new();
-                for (k, name) in metric_names.iter().enumerate() {
-                    let cell = field(p + 1 + k);
-                    if !cell.is_empty() {
-                        metrics.push(Metric {
-                            name: name.clone(),
-                            value: parse(cell)?,
-                            is_check: checks.contains(name),
-                        });
-                    }
-                }
-                Outcome::Ok(metrics)
+        let parse = |c: usize| {
+            let s = field(c);
+            match s.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                Ok(_) => Err(row(format!("`{}` holds `{s}`, not a finite number", header[c]))),
+                Err(_) => Err(row(format!("`{}` holds `{s}`, not a number", header[c]))),
             }
+        };
+        let index = match field(0) {
+            "nominal" => 0,
+            s => s
+                .parse::<usize>()
+                .map_err(|_| row(format!("the index `{s}` is not a run number")))?,
+        };
+        let inputs = (1..=p).map(parse).collect::<Result<Vec<_>, _>>()?;
+        let warnings = field(n - 3)
+            .parse::<usize>()
+            .map_err(|_| row(format!("`warnings` holds `{}`, not a count", field(n - 3))))?;
+        let status = field(n - 2);
+        let error = field(n - 1).to_string();
+        let mut metrics = Vec::new();
+        for (k, name) in metric_names.iter().enumerate() {
+            if !field(p + 1 + k).is_empty() {
+                metrics.push(Metric {
+                    name: name.clone(),
+                    value: parse(p + 1 + k)?,
+                    is_check: checks.contains(name),
+                });
+            }
+        }
+        if status != "ok" && !metrics.is_empty() {
+            return Err(row(format!(
+                "a run with status `{status}` holds metric values (an `ok` row edited?)"
+            )));
+        }
+        if status == "ok" && !error.is_empty() {
+            return Err(row("an `ok` run holds an error message".into()));
+        }
+        let outcome = match status {
+            "ok" => Outcome::Ok(metrics),
             "invalid" => Outcome::Failed(RunFailure::Invalid(error)),
             "failed" => Outcome::Failed(RunFailure::Failed(error)),
-            other => return Err(bad(format!("unknown status `{other}`"))),
+            other => return Err(row(format!("unknown status `{other}`"))),
         };
         records.push(RunRecord {
             index,
             inputs,
             outcome,
+            warnings,
         });
     }
     Ok(records)
