@@ -111,14 +111,14 @@ fn run_writes_outputs_or_nothing() {
         summary["provenance"]["edl_version"],
         env!("CARGO_PKG_VERSION")
     );
-    // No temporary files are left behind.
-    assert!(
-        std::fs::read_dir(&out).unwrap().all(|e| !e
-            .unwrap()
-            .file_name()
-            .to_string_lossy()
-            .starts_with('.'))
-    );
+    // No temporary files are left behind (`.edl-outputs` is the list of the files written),
+    // neither in the output directory nor beside it (the staging directory).
+    for d in [&out, &dir] {
+        for e in std::fs::read_dir(d).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!name.starts_with('.') || name == ".edl-outputs", "{name}");
+        }
+    }
 
     let bad = case_with(&dir.join("bad"), "area_m2: 2.0", "area_m2: 0.0");
     let out_bad = dir.join("out_bad");
