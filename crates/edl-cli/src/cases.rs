@@ -262,7 +262,11 @@ pub fn study(args: &StudyArgs) -> ExitCode {
                             .zip(&row.inputs)
                             .map(|(p, x)| format!("{p} = {}", format_number(*x)))
                             .collect();
-                        say(&format!("optimum: run {}: {}", row.index, inputs.join(", ")));
+                        say(&format!(
+                            "optimum: run {}: {}",
+                            row.index,
+                            inputs.join(", ")
+                        ));
                     }
                 }
                 say(&format!("report: {}", out.join("summary.md").display()));

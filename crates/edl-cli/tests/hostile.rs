@@ -51,7 +51,10 @@ fn read(p: &Path) -> String {
 /// `line:col` (1-based) of the first `needle` in `text` at or after the first `after`.
 fn loc(text: &str, after: &str, needle: &str) -> String {
     let from = text.find(after).unwrap_or_else(|| panic!("no `{after}`"));
-    let at = from + text[from..].find(needle).unwrap_or_else(|| panic!("no `{needle}`"));
+    let at = from
+        + text[from..]
+            .find(needle)
+            .unwrap_or_else(|| panic!("no `{needle}`"));
     let before = &text[..at];
     let line = before.matches('\n').count() + 1;
     let col = at - before.rfind('\n').map_or(0, |n| n + 1) + 1;
@@ -438,7 +441,10 @@ fn merge_verifies_shard_content() {
     // another git revision: the merged outputs take the provenance of the shard of run 0).
     let info = read(&b.join("shard.json"));
     let rev: serde_json::Value = serde_json::from_str(&info).unwrap();
-    let rev = rev["provenance"]["git_revision"].as_str().unwrap().to_string();
+    let rev = rev["provenance"]["git_revision"]
+        .as_str()
+        .unwrap()
+        .to_string();
     std::fs::write(
         b.join("shard.json"),
         info.replacen(
@@ -494,7 +500,11 @@ fn outputs_hold_no_stale_or_temporary_files() {
     let before = listing(&run_out);
     let summary = read(&run_out.join("summary.json"));
     let bad = dir.join("bad.ron");
-    std::fs::write(&bad, read(&case).replacen("mass_kg: 16.0", "mass_kg: -1.0", 1)).unwrap();
+    std::fs::write(
+        &bad,
+        read(&case).replacen("mass_kg: 16.0", "mass_kg: -1.0", 1),
+    )
+    .unwrap();
     let o = edl(&["run", s(&bad), "--out", s(&run_out)]);
     assert_eq!(code(&o), 2);
     assert_eq!(listing(&run_out), before);

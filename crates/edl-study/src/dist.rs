@@ -518,7 +518,10 @@ mod tests {
             std: 1.0,
         }
         .extremes();
-        assert!((-38.5..-37.0).contains(&lo) && (8.0..8.6).contains(&hi), "{lo} {hi}");
+        assert!(
+            (-38.5..-37.0).contains(&lo) && (8.0..8.6).contains(&hi),
+            "{lo} {hi}"
+        );
     }
 
     #[test]

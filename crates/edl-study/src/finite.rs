@@ -52,7 +52,11 @@ impl Checker {
         if x.is_finite() {
             Ok(())
         } else {
-            let key = if self.0.is_empty() { "(the value)" } else { &self.0 };
+            let key = if self.0.is_empty() {
+                "(the value)"
+            } else {
+                &self.0
+            };
             Err(NonFinite(format!(
                 "`{key}` is {}: a non-finite number cannot be written to JSON",
                 edl_core::limits::format_number(x)
@@ -474,6 +478,11 @@ mod tests {
         let mut s = summary();
         s.extra.insert("b".into(), f32::NEG_INFINITY);
         assert!(to_value(&s).unwrap_err().0.starts_with("`extra.b` is -inf"));
-        assert!(to_value(&f64::NAN).unwrap_err().0.starts_with("`(the value)`"));
+        assert!(
+            to_value(&f64::NAN)
+                .unwrap_err()
+                .0
+                .starts_with("`(the value)`")
+        );
     }
 }

@@ -18,8 +18,8 @@ use edl_core::limits::format_number;
 use serde_json::Value;
 
 use crate::error::StudyError;
-use crate::path::ParamPath;
 use crate::output::{self, Analysis, Context};
+use crate::path::ParamPath;
 use crate::provenance::Provenance;
 use crate::sim::Simulator;
 use crate::spec::{Base, StudyFile};
@@ -170,7 +170,15 @@ pub struct Overrides {
 
 impl Overrides {
     /// (argument, case path, JSON value, value as a number, allowed range) of each override.
-    fn entries(&self) -> Vec<(&'static str, &'static str, Value, f64, edl_core::limits::Bounds)> {
+    fn entries(
+        &self,
+    ) -> Vec<(
+        &'static str,
+        &'static str,
+        Value,
+        f64,
+        edl_core::limits::Bounds,
+    )> {
         let mut out = Vec::new();
         if let Some(n) = self.max_steps {
             out.push((

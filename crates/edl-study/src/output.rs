@@ -819,7 +819,12 @@ fn verify_checksum(dir: &Path, info: &ShardInfo, name: &str) -> Result<Vec<u8>, 
 fn verify_csv_provenance(path: &Path, bytes: &[u8], p: &Provenance) -> Result<(), StudyError> {
     let text = String::from_utf8_lossy(bytes);
     let pairs = crate::table::provenance_pairs(&text);
-    let get = |key: &str| pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str());
+    let get = |key: &str| {
+        pairs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    };
     let seed = p.seed.to_string();
     match (get("input_hash"), get("seed")) {
         (Some(h), Some(s)) if h == p.input_hash && s == seed => Ok(()),

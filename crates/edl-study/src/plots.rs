@@ -385,9 +385,23 @@ mod tests {
         // plotters loops for ever on an infinite axis range: such plots must be refused.
         assert!(range_of([-1.7e308, 1.7e308].iter()).is_err());
         assert!(histogram("h", "x", &[-1.7e308, 1.7e308], &[]).is_err());
-        assert!(line_plot("t", "x", "y", &[0.0, 1.0], &[("y".into(), vec![0.0, 1e308])]).is_err());
+        assert!(
+            line_plot(
+                "t",
+                "x",
+                "y",
+                &[0.0, 1.0],
+                &[("y".into(), vec![0.0, 1e308])]
+            )
+            .is_err()
+        );
         // Non-finite values are skipped; finite ranges still draw.
-        assert_eq!(range_of([f64::NAN, 1.0, 1.0].iter()).ok().map(|r| r.0 < 1.0), Some(true));
+        assert_eq!(
+            range_of([f64::NAN, 1.0, 1.0].iter())
+                .ok()
+                .map(|r| r.0 < 1.0),
+            Some(true)
+        );
         let svg = histogram("h", "x", &[1.0, 2.0, 3.0], &[]).unwrap_or_default();
         assert!(svg.contains("<svg"));
     }

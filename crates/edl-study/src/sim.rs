@@ -195,7 +195,8 @@ pub mod toy {
     //! Steady descent under a canopy: terminal speed v = √(2 m g / (ρ C_D S)), with ρ = 1.225
     //! kg/m³ and g = 9.80665 m/s²; landing time h / v; drift = wind · time; opening force
     //! ½ ρ v_open² C_D S with v_open = `opening_speed_m_s`; an envelope check v ≤ `max_speed_m_s`.
-    //! A mass below `fail_below_kg` fails the run (to exercise failure recording).
+    //! A mass below `fail_below_kg` fails the run (to exercise failure recording); a landing
+    //! faster than `max_speed_m_s` also gives a warning (to exercise warning counts).
 
     use serde::{Deserialize, Serialize};
     use serde_json::{Value, json};
@@ -267,9 +268,16 @@ pub mod toy {
         let v = (2.0 * c.mass_kg * 9.806_65 / (rho * c.cd * c.area_m2)).sqrt();
         let t = c.altitude_m / v;
         let force = 0.5 * rho * c.opening_speed_m_s.powi(2) * c.cd * c.area_m2;
+        let warnings: Vec<Value> = if v > c.max_speed_m_s {
+            vec![json!({"code": "landing_fast", "field": "max_speed_m_s",
+                "message": format!("lands at {v} m/s, above {} m/s", c.max_speed_m_s)})]
+        } else {
+            Vec::new()
+        };
         Ok(json!({
             "landing": {"speed_m_s": v, "time_s": t, "range_m": c.wind_m_s * t},
             "stages": [{"name": "main", "peak_force": {"force_N": force}, "envelope": {"pass": v <= c.max_speed_m_s}}],
+            "warnings": warnings,
         }))
     }
 

@@ -182,7 +182,10 @@ impl Values {
         }
         for (name, x) in [("start", start), ("end", end)] {
             if !x.is_finite() {
-                return Err(values_error(name, format!("{} is not a finite number", f(x))));
+                return Err(values_error(
+                    name,
+                    format!("{} is not a finite number", f(x)),
+                ));
             }
         }
         if let Values::Logspace { .. } = self {

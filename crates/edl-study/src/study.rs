@@ -16,8 +16,7 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::dist::{
-    Distribution, MAX_MAGNITUDE, Mode, cholesky_correlation, normal_cdf, normal_quantile,
-    unit_open,
+    Distribution, MAX_MAGNITUDE, Mode, cholesky_correlation, normal_cdf, normal_quantile, unit_open,
 };
 use crate::error::StudyError;
 use crate::hash::splitmix64;
@@ -102,15 +101,9 @@ pub struct Study {
     sampler: Sampler,
 }
 
-fn invalid(
-    study: &str,
-    text: &str,
-    field: String,
-    path: &[&str],
-    message: String,
-) -> StudyError {
-    let (line, column) = crate::error::locate_path(text, path)
-        .map_or((None, None), |(l, c)| (Some(l), Some(c)));
+fn invalid(study: &str, text: &str, field: String, path: &[&str], message: String) -> StudyError {
+    let (line, column) =
+        crate::error::locate_path(text, path).map_or((None, None), |(l, c)| (Some(l), Some(c)));
     StudyError::Invalid {
         file: study.to_string(),
         line,
@@ -160,7 +153,8 @@ impl Study {
             let field = format!("method.{list}[{k}].parameter");
             let q = quoted(name);
             let at = ["method", list, q.as_str()];
-            let path = ParamPath::parse(name).map_err(|e| fail(field.clone(), &at, e.to_string()))?;
+            let path =
+                ParamPath::parse(name).map_err(|e| fail(field.clone(), &at, e.to_string()))?;
             let nominal = path
                 .get(&base)
                 .map_err(|e| fail(field.clone(), &at, e.to_string()))?;

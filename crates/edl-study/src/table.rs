@@ -208,7 +208,11 @@ pub fn write_rows_csv(
                 }
             }
             w.write_field(&buf).map_err(e)?;
-            let cells = r.inputs.iter().map(Some).chain(r.values.iter().map(Option::as_ref));
+            let cells = r
+                .inputs
+                .iter()
+                .map(Some)
+                .chain(r.values.iter().map(Option::as_ref));
             for (c, v) in cells.enumerate() {
                 match v {
                     Some(&x) if !x.is_finite() => {
@@ -298,7 +302,10 @@ pub fn read_rows_csv(
             let s = field(c);
             match s.parse::<f64>() {
                 Ok(x) if x.is_finite() => Ok(x),
-                Ok(_) => Err(row(format!("`{}` holds `{s}`, not a finite number", header[c]))),
+                Ok(_) => Err(row(format!(
+                    "`{}` holds `{s}`, not a finite number",
+                    header[c]
+                ))),
                 Err(_) => Err(row(format!("`{}` holds `{s}`, not a number", header[c]))),
             }
         };

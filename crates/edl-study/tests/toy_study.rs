@@ -410,7 +410,39 @@ fn violation_probability_and_provenance() {
     )
     .unwrap();
     let dir = temp_dir("viol");
-    run_study(&study, &dir, &RunOptions::default(), None).unwrap();
+    let outcome = run_study(&study, &dir, &RunOptions::default(), None).unwrap();
+    // Every run landing faster than the envelope carries one warning: counted per run in
+    // runs.csv and in the report.
+    let table = &outcome.table;
+    let pass = table.metric_index("stages[main].envelope.pass").unwrap();
+    let fast = table
+        .rows
+        .iter()
+        .filter(|r| r.values[pass] == Some(0.0))
+        .count();
+    assert!(fast > 500, "{fast}");
+    for r in &table.rows {
+        assert_eq!(
+            r.warnings,
+            usize::from(r.values[pass] == Some(0.0)),
+            "run {}",
+            r.index
+        );
+    }
+    let report = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    assert!(
+        report.contains(&format!(
+            "Runs with warnings: {fast} of 4000 ({fast} warnings in all"
+        )),
+        "{report}"
+    );
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert!(
+        runs.lines()
+            .nth(1)
+            .unwrap()
+            .ends_with(",warnings,status,error")
+    );
     let v = std::fs::read_to_string(dir.join("violations.csv")).unwrap();
     let line = v
         .lines()
