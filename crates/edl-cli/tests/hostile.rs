@@ -148,11 +148,22 @@ fn grid_and_monte_carlo_sizes_are_checked_before_allocating() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// One mutation of an example: (example, from, to, locate after, locate needle, field,
+/// message parts).
+type Mutation = (
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static str,
+    &'static [&'static str],
+);
+
 #[test]
 fn check_covers_the_study_with_locations() {
     let dir = temp("check");
-    // (example, from, to, locate after, locate needle, field, message parts)
-    let cases: [(&str, &str, &str, &str, &str, &str, &[&str]); 8] = [
+    let cases: [Mutation; 8] = [
         (
             "stratos3_grid.ron",
             "Linspace(start: 0.1,",
