@@ -4,12 +4,17 @@
 //! codes. Exit code 0 on success, 2 on bad arguments or bad input files, 1 on a run that
 //! failed after it started (or an output that could not be written).
 //!
-//! - `edl run CASE.ron --out DIR`: one ParSim or TumSim case → trajectory.csv, events.csv,
-//!   summary.json, SVG plots, and a short report on stdout.
+//! - `edl run CASE.ron --out DIR [--max-steps N] [--max-wall-time-s S]`: one ParSim or TumSim
+//!   case → trajectory.csv, events.csv, summary.json, SVG plots, a short report on stdout and
+//!   the run's warnings on stderr. `--max-steps`/`--max-wall-time-s` override the case's
+//!   `budget` (also for every run of `edl study`).
 //! - `edl check FILE.ron...`: validate case or study files without running them.
 //! - `edl study STUDY.ron --out DIR [--threads N] [--runs A..B]`: a grid or Monte Carlo study;
 //!   with `--runs`, one shard of it.
 //! - `edl study merge SHARD_DIR... --out DIR`: join shards into the study's full outputs.
+//!
+//! Outputs are staged beside `--out` and moved into place when complete; Ctrl-C removes the
+//! staging directory and leaves `--out` as it was (edl_study::staging).
 
 mod atmosphere;
 mod cases;

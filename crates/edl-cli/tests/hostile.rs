@@ -614,3 +614,39 @@ fn a_closed_pipe_ends_quietly() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn ctrl_c_removes_the_staging_directory() {
+    let dir = temp("sigint");
+    let (study, _) = mutated(
+        &dir,
+        "stratos3_montecarlo.ron",
+        "runs: 10000,",
+        "runs: 200000,",
+    );
+    let out = dir.join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_edl"))
+        .args(["study", s(&study), "--out", s(&out), "--threads", "1"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the runs have started (the staging directory exists), then interrupt.
+    let started = std::time::Instant::now();
+    while !listing(&dir).iter().any(|n| n.contains("edl-tmp")) {
+        assert!(started.elapsed().as_secs() < 60, "no staging directory");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(code(&o), 130, "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+    let left = listing(&dir);
+    assert!(!left.iter().any(|n| n.contains("edl-tmp")), "{left:?}");
+    assert!(!out.exists());
+    let _ = std::fs::remove_dir_all(dir);
+}

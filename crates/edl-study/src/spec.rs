@@ -319,8 +319,12 @@ impl Constraint {
     pub fn label(&self) -> String {
         match self {
             Constraint::Envelopes => "all envelope checks pass".to_string(),
-            Constraint::AtMost { metric, value } => format!("{metric} <= {value}"),
-            Constraint::AtLeast { metric, value } => format!("{metric} >= {value}"),
+            Constraint::AtMost { metric, value } => {
+                format!("{metric} <= {}", edl_core::limits::format_number(*value))
+            }
+            Constraint::AtLeast { metric, value } => {
+                format!("{metric} >= {}", edl_core::limits::format_number(*value))
+            }
         }
     }
 }
