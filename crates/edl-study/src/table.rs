@@ -219,7 +219,7 @@ pub fn write_rows_csv(
                         return Err(format!(
                             "run {}: `{}` is {}: a non-finite number is never written",
                             r.index,
-                            header[c + 1],
+                            header.get(c + 1).map_or("?", String::as_str),
                             edl_core::limits::format_number(x)
                         ));
                     }
