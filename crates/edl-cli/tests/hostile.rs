@@ -367,11 +367,7 @@ fn forge_checksum(shard: &Path, file: &str) {
     let path = shard.join("shard.json");
     let mut info: serde_json::Value = serde_json::from_str(&read(&path)).unwrap();
     let bytes = std::fs::read(shard.join(file)).unwrap();
-    // FNV-1a 64, as edl-study::hash computes it.
-    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    });
-    info["files"][file] = serde_json::Value::String(format!("{h:016x}"));
+    info["files"][file] = serde_json::Value::String(edl_study::hash::fnv1a64_hex(&bytes));
     std::fs::write(&path, serde_json::to_string_pretty(&info).unwrap()).unwrap();
 }
 
