@@ -227,6 +227,7 @@ impl<const N: usize> Solver<N> for Bdf<N> {
         let mut jac = Self::jacobian(system, t, &y0, Some(&f0), &mut stats);
         let mut lu: Option<Lu<N>> = None;
         let mut nstep = 0usize;
+        let mut limits = opt.step_limits();
         let id = SMatrix::<f64, N, N>::identity();
 
         loop {
@@ -246,12 +247,8 @@ impl<const N: usize> Solver<N> for Bdf<N> {
             let mut current_jac = false;
             let mut last_nonfinite: Option<usize> = None;
             let (t_new, y_new, d_corr, h, safety, error_norm, scale) = loop {
-                if nstep >= opt.max_steps {
-                    return Err(OdeError::TooManySteps {
-                        t,
-                        h: h_abs * dir,
-                        max_steps: opt.max_steps,
-                    });
+                if limits.due(nstep) {
+                    limits.check(nstep, t, h_abs * dir)?;
                 }
                 if h_abs < min_step || h_abs == 0.0 {
                     if let Some(component) = last_nonfinite {

@@ -4,7 +4,7 @@ use nalgebra::SVector;
 
 use crate::dense::DenseStep;
 use crate::event::{EventHit, EventSet, EventTracker, StopReason};
-use crate::options::{Options, Tolerances, first_non_finite, validate_call};
+use crate::options::{Options, StepLimits, Tolerances, first_non_finite, validate_call};
 use crate::stats::{Solution, Stats};
 use crate::{OdeError, OdeSystem};
 
@@ -142,38 +142,45 @@ pub(crate) fn initial_step<const N: usize, S: OdeSystem<N>>(
     }
 }
 
-/// The checks at the top of every step of the explicit Runge–Kutta methods (Hairer): at most
-/// `max_steps` steps, and a step `h` neither below `h_min` nor lost in the rounding of `t`
-/// (`0.1·|h| ≤ UROUND·|t|`). The three tests are combined into one branch (never taken in a
-/// healthy run); which one failed is sorted out by [`step_error`].
+/// The checks at the top of every step of the explicit Runge–Kutta methods (Hairer): the step
+/// limits (at most `max_steps` steps, the wall-clock deadline; [`StepLimits`]), and a step `h`
+/// neither below `h_min` nor lost in the rounding of `t` (`0.1·|h| ≤ UROUND·|t|`). The tests are
+/// combined into one branch (taken in a healthy run only where the clock is read); which one
+/// fired is sorted out by [`step_error`].
 #[inline(always)]
 pub(crate) fn check_step<const N: usize>(
     opt: &Options<N>,
+    limits: &mut StepLimits,
     nstep: usize,
     t: f64,
     h: f64,
 ) -> Result<(), OdeError> {
     let failed =
-        (nstep >= opt.max_steps) | (0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min);
+        limits.due(nstep) | (0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min);
     if failed {
-        return Err(step_error(opt, nstep, t, h));
+        return step_error(opt, limits, nstep, t, h);
     }
     Ok(())
 }
 
-/// The error of a failed [`check_step`]: too many steps first, then the step size.
+/// The outcome of a fired [`check_step`]: too many steps first, then the step size, then the
+/// deadline (`Ok` when only the clock was due and the deadline has not passed).
 #[cold]
 #[inline(never)]
-fn step_error<const N: usize>(opt: &Options<N>, nstep: usize, t: f64, h: f64) -> OdeError {
-    if nstep >= opt.max_steps {
-        OdeError::TooManySteps {
-            t,
-            h,
-            max_steps: opt.max_steps,
-        }
-    } else {
-        OdeError::StepSizeUnderflow { t, h }
+fn step_error<const N: usize>(
+    opt: &Options<N>,
+    limits: &mut StepLimits,
+    nstep: usize,
+    t: f64,
+    h: f64,
+) -> Result<(), OdeError> {
+    if nstep < opt.max_steps && ((0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min)) {
+        return Err(OdeError::StepSizeUnderflow { t, h });
     }
+    if limits.due(nstep) {
+        limits.check(nstep, t, h)?;
+    }
+    Ok(())
 }
 
 /// The outcome of [`EventTracker::after_step`] for the step `[t, t + h]`: a non-finite event

@@ -193,9 +193,10 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
         let mut reject = false;
         let mut last = false;
         let mut nstep: usize = 0;
+        let mut limits = opt.step_limits();
 
         loop {
-            check_step(opt, nstep, t, h)?;
+            check_step(opt, &mut limits, nstep, t, h)?;
             if (t + 1.01 * h - t_end) * posneg > 0.0 {
                 // A call, so that this test stays a branch (see `step_to_end`).
                 h = step_to_end(t, t_end);

@@ -1,5 +1,8 @@
 //! Output grids.
 
+/// Most rounding corrections of the first and last grid index in [`grid_times_in`].
+const MAX_CORRECTIONS: u32 = 8;
+
 /// Output grid helper: the times `t0 + i·dt` (computed by multiplication, never accumulated) lying
 /// in `(a, b]`, and `t_end` always (when it lies in `(a, b]`).
 ///
@@ -21,15 +24,24 @@ pub fn grid_times_in(t0: f64, dt: f64, t_end: f64, a: f64, b: f64) -> impl Itera
     let se = dir * (t_end - t0);
     let (first, last) = if step.is_finite() && step > 0.0 && sb > sa {
         let last_s = sb.min(se - 1e-9 * step);
+        // The floor is off by at most an ulp or two: a few corrections suffice (bounded, so
+        // that a grid time lost in the rounding of huge indices cannot loop for ever; the
+        // final test then gives an empty range).
         let mut first = (sa / step).floor().max(0.0) as u64;
-        while first as f64 * step <= sa {
-            first += 1;
+        for _ in 0..MAX_CORRECTIONS {
+            if first as f64 * step > sa {
+                break;
+            }
+            first = first.saturating_add(1);
         }
         let mut last = (last_s / step).floor().max(0.0) as u64;
-        while last as f64 * step > last_s && last > 0 {
+        for _ in 0..MAX_CORRECTIONS {
+            if !(last as f64 * step > last_s && last > 0) {
+                break;
+            }
             last -= 1;
         }
-        if last as f64 * step > last_s || last < first {
+        if first as f64 * step <= sa || last as f64 * step > last_s || last < first {
             (1, 0)
         } else {
             (first, last)

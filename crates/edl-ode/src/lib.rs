@@ -40,7 +40,8 @@
 //! tests snapshot them, so that any change to a step-size controller shows.
 //!
 //! ## Errors
-//! Step size underflow, too many steps, and a non-finite state or derivative are typed errors
+//! Step size underflow, too many steps, a passed wall-clock deadline ([`Options::deadline`],
+//! read every [`DEADLINE_CHECK_INTERVAL`] steps between steps), and a non-finite state or derivative are typed errors
 //! ([`OdeError`]) carrying the time, the step size and (for non-finite values) the component. A
 //! NaN never reaches a result.
 //!
@@ -73,7 +74,9 @@ pub use dopri5::Dopri5;
 pub use error::OdeError;
 pub use event::{Direction, EventAction, EventHit, EventSet, NoEvents, StopReason};
 pub use grid::grid_times_in;
-pub use options::{DEFAULT_EVENT_TOLERANCE_S, OdeSystem, Options, Tolerances};
+pub use options::{
+    DEADLINE_CHECK_INTERVAL, DEFAULT_EVENT_TOLERANCE_S, OdeSystem, Options, Tolerances,
+};
 pub use rk4::Rk4;
 pub use stats::{Solution, Stats};
 

@@ -1,5 +1,7 @@
 //! The right-hand-side trait, tolerances and step-size options shared by the adaptive methods.
 
+use std::time::Instant;
+
 use nalgebra::{SMatrix, SVector};
 
 use crate::error::OdeError;
@@ -70,7 +72,7 @@ pub const DEFAULT_EVENT_TOLERANCE_S: f64 = 1e-10;
 ///
 /// Defaults (of [`Options::new`]): `h_max = ∞` (in effect `|t_end − t0|`, as in Hairer's codes),
 /// `h_min = 0`, `h_initial = None` (Hairer's initial step estimate `HINIT`), `max_steps = 100 000`,
-/// `event_tolerance_s = 1e-10`.
+/// `event_tolerance_s = 1e-10`, `deadline = None`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options<const N: usize> {
     /// Error tolerances.
@@ -88,7 +90,16 @@ pub struct Options<const N: usize> {
     /// Width of the final bracket of the event root finder \[s\] (default 1e-10, raised to
     /// `4·ε·|t|` where double precision cannot resolve it).
     pub event_tolerance_s: f64,
+    /// Wall-clock deadline (default none): an integration still running at this instant fails
+    /// with [`OdeError::DeadlineExceeded`]. The clock is read before the first step and then
+    /// every [`DEADLINE_CHECK_INTERVAL`] attempted steps, between steps (never inside the
+    /// right-hand side), so that a deadline costs nothing measurable and no clock is read at all
+    /// without one.
+    pub deadline: Option<Instant>,
 }
+
+/// Attempted steps between two readings of the clock when [`Options::deadline`] is set.
+pub const DEADLINE_CHECK_INTERVAL: usize = 64;
 
 impl<const N: usize> Options<N> {
     /// Scalar tolerances and every other option at its default.
@@ -105,6 +116,7 @@ impl<const N: usize> Options<N> {
             h_initial: None,
             max_steps: 100_000,
             event_tolerance_s: DEFAULT_EVENT_TOLERANCE_S,
+            deadline: None,
         }
     }
 
@@ -136,6 +148,17 @@ impl<const N: usize> Options<N> {
     pub fn with_event_tolerance(mut self, tol_s: f64) -> Self {
         self.event_tolerance_s = tol_s;
         self
+    }
+
+    /// Sets the wall-clock deadline.
+    pub fn with_deadline(mut self, deadline: Instant) -> Self {
+        self.deadline = Some(deadline);
+        self
+    }
+
+    /// The step limits of one integration (most steps, deadline).
+    pub(crate) fn step_limits(&self) -> StepLimits {
+        StepLimits::new(self.max_steps, self.deadline)
     }
 
     /// Rejects impossible options before any step is taken.
@@ -208,4 +231,54 @@ pub(crate) fn validate_call<const N: usize>(
 /// Index of the first NaN or infinite component, if any.
 pub(crate) fn first_non_finite<const N: usize>(v: &SVector<f64, N>) -> Option<usize> {
     v.iter().position(|x| !x.is_finite())
+}
+
+/// The two limits on the work of one integration, most attempted steps and a wall-clock
+/// deadline, tested by one comparison per step: `nstep >= checkpoint`, where `checkpoint` is
+/// `max_steps` without a deadline, and otherwise the next step at which the clock is read
+/// (0 first, then every [`DEADLINE_CHECK_INTERVAL`] steps, never beyond `max_steps`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StepLimits {
+    max_steps: usize,
+    deadline: Option<Instant>,
+    checkpoint: usize,
+}
+
+impl StepLimits {
+    pub(crate) fn new(max_steps: usize, deadline: Option<Instant>) -> Self {
+        StepLimits {
+            max_steps,
+            deadline,
+            checkpoint: if deadline.is_some() { 0 } else { max_steps },
+        }
+    }
+
+    /// Whether [`StepLimits::check`] must run before attempted step number `nstep` (0-based).
+    #[inline(always)]
+    pub(crate) fn due(&self, nstep: usize) -> bool {
+        nstep >= self.checkpoint
+    }
+
+    /// The limits at attempted step `nstep`, after [`StepLimits::due`]: too many steps, the
+    /// deadline passed, or `Ok` with the next checkpoint set. `t` and `h` go into the error.
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn check(&mut self, nstep: usize, t: f64, h: f64) -> Result<(), OdeError> {
+        if nstep >= self.max_steps {
+            return Err(OdeError::TooManySteps {
+                t,
+                h,
+                max_steps: self.max_steps,
+            });
+        }
+        if let Some(deadline) = self.deadline {
+            if Instant::now() >= deadline {
+                return Err(OdeError::DeadlineExceeded { t, h, steps: nstep });
+            }
+            self.checkpoint = self
+                .max_steps
+                .min(nstep.saturating_add(DEADLINE_CHECK_INTERVAL));
+        }
+        Ok(())
+    }
 }

@@ -8,13 +8,15 @@
 //! (3rd order); `f(t + h, y1)` is the next step's `k1`, so the cost stays 4 evaluations per
 //! step (plus one at the very end).
 
+use std::time::Instant;
+
 use nalgebra::SVector;
 
 use crate::common::{call_direction, find_non_finite, finish_step, first_derivative, reached_end};
 use crate::dense::{DenseStep, Interpolant};
 use crate::event::{EventSet, EventTracker};
 use crate::options::{
-    DEFAULT_EVENT_TOLERANCE_S, OdeSystem, first_non_finite, invalid, validate_event_tolerance,
+    DEFAULT_EVENT_TOLERANCE_S, OdeSystem, StepLimits, first_non_finite, invalid, validate_event_tolerance,
 };
 use crate::stats::{Solution, Stats};
 use crate::{OdeError, Solver, empty_solution};
@@ -25,6 +27,7 @@ pub struct Rk4 {
     step_s: f64,
     event_tolerance_s: f64,
     max_steps: usize,
+    deadline: Option<Instant>,
 }
 
 impl Rk4 {
@@ -34,6 +37,7 @@ impl Rk4 {
             step_s,
             event_tolerance_s: DEFAULT_EVENT_TOLERANCE_S,
             max_steps: usize::MAX,
+            deadline: None,
         }
     }
 
@@ -46,6 +50,12 @@ impl Rk4 {
     /// Sets the most steps per integration (default: unlimited).
     pub fn with_max_steps(mut self, n: usize) -> Self {
         self.max_steps = n;
+        self
+    }
+
+    /// Sets a wall-clock deadline (default none; read as for [`crate::Options::deadline`]).
+    pub fn with_deadline(mut self, deadline: Instant) -> Self {
+        self.deadline = Some(deadline);
         self
     }
 
@@ -83,13 +93,11 @@ impl<const N: usize> Solver<N> for Rk4 {
         let mut y = y0;
         let mut k1 = first_derivative(system, t, &y, &mut stats)?;
         let mut i: u64 = 0;
+        let mut limits = StepLimits::new(self.max_steps, self.deadline);
         loop {
-            if stats.accepted_steps as usize >= self.max_steps {
-                return Err(OdeError::TooManySteps {
-                    t,
-                    h: dir * hs,
-                    max_steps: self.max_steps,
-                });
+            let nstep = stats.accepted_steps as usize;
+            if limits.due(nstep) {
+                limits.check(nstep, t, dir * hs)?;
             }
             i += 1;
             let mut t_new = t0 + dir * hs * i as f64;
