@@ -47,6 +47,7 @@ pub mod aero;
 pub mod budget;
 pub mod constants;
 pub mod error;
+pub mod finite;
 pub mod geodesy;
 pub mod gravity;
 pub mod heating;
