@@ -270,6 +270,7 @@ pub mod opening;
 mod output;
 mod sim;
 mod validate;
+mod warnings;
 
 pub use case::{
     AlphaTable, AtmosphereChoice, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2, DEFAULT_EARTH_RADIUS_M,
@@ -278,9 +279,11 @@ pub use case::{
 };
 pub use error::{CaseError, Location, SimError, StateReached};
 pub use output::{
-    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MassVariant, MaxSpeed,
-    PeakForce, RangeCheck, RunOutput, RunStats, StageSummary, StateAt, Summary,
+    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_TRAJECTORY_SAMPLES,
+    MassVariant, MaxSpeed, PeakForce, RangeCheck, RunOutput, RunStats, StageSummary, StateAt,
+    Summary,
 };
+pub use warnings::case_warnings;
 
 /// Validates and runs a case: the nominal mass, and with `mass_margin` also (1 ± margin)·mass
 /// (their summaries in [`Summary::mass_variants`]; the trajectory is the nominal one).
@@ -316,7 +319,8 @@ pub fn run_summary_in(case: &ParSimCase, base_dir: Option<&Path>) -> Result<Summ
     run_with(case, base_dir, false).map(|(nominal, _)| nominal.summary)
 }
 
-/// Validates `case`, resolves its atmosphere and runs the nominal mass (keeping its output rows
+/// Validates `case`, resolves its atmosphere and runs the nominal mass (its summary's warnings:
+/// [`case_warnings`], then those of the run) (keeping its output rows
 /// if `keep_rows`) and the mass variants; returns the nominal run (its summary with the mass
 /// variants) and the atmosphere.
 fn run_with(
@@ -337,10 +341,14 @@ fn run_with(
                 speed_m_s: init.speed_m_s,
             },
         })?;
-    let mut nominal = sim::run_once(case, air.clone(), 1.0, keep_rows)?;
+    let mut budget = sim::Budget::start(&case.budget);
+    let mut nominal = sim::run_once(case, air.clone(), 1.0, keep_rows, &mut budget)?;
+    let mut warnings = case_warnings(case);
+    warnings.append(&mut nominal.summary.warnings);
+    nominal.summary.warnings = warnings;
     if let Some(m) = case.mass_margin {
         for factor in [1.0 - m, 1.0 + m] {
-            let v = sim::run_once(case, air.clone(), factor, false)?;
+            let v = sim::run_once(case, air.clone(), factor, false, &mut budget)?;
             nominal.summary.mass_variants.push(MassVariant {
                 mass_factor: factor,
                 mass_kg: case.body.mass_kg * factor,

@@ -5,6 +5,11 @@ use std::io::Write;
 
 use serde::Serialize;
 
+/// Most trajectory rows of one run (2 000 000, at most about 100 MB of recorded states): the
+/// recorder reserves at most 200 000 rows up front and a run that reaches the limit fails with
+/// [`crate::SimError::OutputTooLarge`] instead of growing further.
+pub const MAX_TRAJECTORY_SAMPLES: usize = 2_000_000;
+
 /// A state at a moment of interest.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct StateAt {

@@ -1,6 +1,22 @@
 //! The phase-by-phase driver: events, configuration switches, output recording and maxima.
+//!
+//! Bounded work (DESIGN.md §5): the run's step budget (`budget.max_steps`, over all phases and
+//! the mass variants) is each phase's `max_steps` less what earlier phases used, its wall-clock
+//! budget (`budget.max_wall_time_s`, from the start of the run) edl-ode's deadline, read between
+//! steps; the golden-section search ends on an iteration count as well as on its tolerance; the
+//! recorder never stores more than [`MAX_TRAJECTORY_SAMPLES`] rows (it reserves at most
+//! 200 000 up front and fails the run when the limit is reached). No output holds a
+//! non-finite number: every accepted step's end values (the maxima's candidates), every row's
+//! state, every event and the summary are checked, and the first non-finite one fails the run
+//! naming the quantity, the time and the phase ([`SimError::NonFinite`]).
 
-use edl_ode::{DenseStep, Direction, Dopri5, EventAction, EventSet, Options, Solver, StopReason};
+use std::time::{Duration, Instant};
+
+use edl_core::budget::RunBudget;
+use edl_core::finite::first_non_finite;
+use edl_ode::{
+    DenseStep, Direction, Dopri5, EventAction, EventSet, OdeError, Options, Solver, StopReason,
+};
 
 use crate::case::{EarthModel, Inflation, ParSimCase, Trigger};
 use crate::error::{SimError, StateReached};
@@ -11,8 +27,108 @@ use crate::model::{
 use crate::opening::AreaLaw;
 use crate::output::{
     At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MaxSpeed, PeakForce,
-    RangeCheck, Row, RunStats, StageSummary, StateAt, Summary,
+    MAX_TRAJECTORY_SAMPLES, RangeCheck, Row, RunStats, StageSummary, StateAt, Summary,
 };
+use crate::warnings::{RunFacts, run_warnings};
+
+/// Most iterations of the golden-section search: 0.618^100 ≈ 1e-21, far below its tolerance
+/// (1e-7 of the step, reached after 34), so the count ends only a search whose tolerance has
+/// underflowed (a step of 1e-300 s) or that rounding keeps from shrinking.
+const MAX_GOLDEN_ITERATIONS: u32 = 100;
+
+/// Names of the state components, for messages.
+const STATE_NAMES: [&str; 4] = ["x_m", "z_m", "vx_m_s", "vz_m_s"];
+
+/// The work budget of one run (nominal mass and mass variants together).
+pub(crate) struct Budget {
+    max_steps: u64,
+    used_steps: u64,
+    max_wall_time_s: f64,
+    deadline: Instant,
+}
+
+impl Budget {
+    /// The budget of a run starting now.
+    pub(crate) fn start(b: &RunBudget) -> Self {
+        let now = Instant::now();
+        // A wall time beyond what `Instant` can represent is no limit.
+        let deadline = Duration::try_from_secs_f64(b.max_wall_time_s)
+            .ok()
+            .and_then(|d| now.checked_add(d))
+            .unwrap_or(now + Duration::from_secs(86_400 * 365));
+        Budget {
+            max_steps: b.max_steps,
+            used_steps: 0,
+            max_wall_time_s: b.max_wall_time_s,
+            deadline,
+        }
+    }
+
+    fn remaining_steps(&self) -> u64 {
+        self.max_steps.saturating_sub(self.used_steps)
+    }
+
+    fn step_limit(&self) -> String {
+        format!("step budget (budget.max_steps = {})", self.max_steps)
+    }
+
+    fn wall_limit(&self) -> String {
+        format!(
+            "wall-clock budget (budget.max_wall_time_s = {} s)",
+            edl_core::limits::format_number(self.max_wall_time_s)
+        )
+    }
+}
+
+/// The name of maxima quantity `k` (its trajectory column).
+fn quantity_name(case: &ParSimCase, k: usize) -> String {
+    match k {
+        Q_SPEED => "speed_m_s".to_string(),
+        Q_MACH => "mach".to_string(),
+        Q_DYNP => "dynamic_pressure_Pa".to_string(),
+        Q_HEAT => "heat_flux_W_m2".to_string(),
+        Q_DECEL => "deceleration_g".to_string(),
+        Q_BODY => "body_drag_N".to_string(),
+        Q_TOTAL => "total_force_N".to_string(),
+        _ => case
+            .stages
+            .get(k - Q_STAGE0)
+            .map_or_else(|| format!("quantity {k}"), |s| format!("force_{}_N", s.name)),
+    }
+}
+
+/// Golden-section search for the maximum of `f` on `[a, b]`; `f(t)` gives (value, altitude).
+/// Ends when the bracket is below `1e-7·(b − a)` or after [`MAX_GOLDEN_ITERATIONS`]; returns
+/// (t, value, altitude) of the better inner point.
+fn golden_max(mut f: impl FnMut(f64) -> (f64, f64), a: f64, b: f64) -> (f64, f64, f64) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut lo, mut hi) = (a, b);
+    let mut x1 = hi - INV_PHI * (hi - lo);
+    let mut x2 = lo + INV_PHI * (hi - lo);
+    let (mut f1, mut h1) = f(x1);
+    let (mut f2, mut h2) = f(x2);
+    let tol = 1e-7 * (b - a);
+    let mut iterations = 0;
+    while hi - lo > tol && iterations < MAX_GOLDEN_ITERATIONS {
+        iterations += 1;
+        if f1 < f2 {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            h1 = h2;
+            x2 = lo + INV_PHI * (hi - lo);
+            (f2, h2) = f(x2);
+        } else {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            h2 = h1;
+            x1 = hi - INV_PHI * (hi - lo);
+            (f1, h1) = f(x1);
+        }
+    }
+    if f1 >= f2 { (x1, f1, h1) } else { (x2, f2, h2) }
+}
 
 /// Maxima bookkeeping: value, time, altitude.
 #[derive(Clone, Copy, Debug)]
@@ -20,6 +136,15 @@ struct Best {
     value: f64,
     t: f64,
     altitude: f64,
+}
+
+/// What became non-finite first.
+#[derive(Clone, Copy, Debug)]
+enum Bad {
+    /// Maxima quantity `k` (a trajectory column).
+    Quantity(usize),
+    /// State component `i` of a row.
+    State(usize),
 }
 
 /// Records rows, maxima (on the dense output) and the heat load.
@@ -46,6 +171,12 @@ struct Recorder {
     heat_slope: Option<f64>,
     rising: Vec<bool>,
     slope_known: bool,
+    /// The last accepted state (time, state): the "last good state" of error messages.
+    last: (f64, State),
+    /// The first non-finite value seen: (time, what, value).
+    bad: Option<(f64, Bad, f64)>,
+    /// The trajectory reached [`MAX_TRAJECTORY_SAMPLES`] rows.
+    overflow: bool,
 }
 
 impl Recorder {
@@ -79,6 +210,9 @@ impl Recorder {
             heat_slope: None,
             rising: vec![false; nq],
             slope_known: false,
+            last: (grid_t0, State::zeros()),
+            bad: None,
+            overflow: false,
         }
     }
 
@@ -96,6 +230,15 @@ impl Recorder {
     #[inline]
     fn push_row(&mut self, t: f64, y: &State) {
         if self.keep_rows {
+            if self.rows.len() >= MAX_TRAJECTORY_SAMPLES {
+                self.overflow = true;
+                return;
+            }
+            if self.bad.is_none() {
+                if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+                    self.bad = Some((t, Bad::State(i), y[i]));
+                }
+            }
             self.rows.push(RawRow {
                 t,
                 y: [y[0], y[1], y[2], y[3]],
@@ -113,6 +256,8 @@ impl Recorder {
         for (k, &v) in vals.iter().enumerate() {
             self.candidate(k, v, t, altitude);
         }
+        self.check_finite(t, &vals);
+        self.last = (t, *y);
         self.heat_at = Some((t, vals[Q_HEAT]));
         let g = model.planet.geometry(y);
         self.theta_ref = model.planet.unwrap(g.theta, self.theta_ref);
@@ -122,47 +267,30 @@ impl Recorder {
         self.slope_known = false;
     }
 
-    /// Golden-section search for the maximum of quantity `k` on [a, b] of the step's
-    /// interpolant.
+    /// The first non-finite value of `vals` at `t`, remembered for the error (cheap: a few
+    /// comparisons per accepted step; never inside the right-hand side).
+    #[inline]
+    fn check_finite(&mut self, t: f64, vals: &[f64]) {
+        if self.bad.is_none() && !vals.iter().all(|v| v.is_finite()) {
+            if let Some(k) = vals.iter().position(|v| !v.is_finite()) {
+                self.bad = Some((t, Bad::Quantity(k), vals[k]));
+            }
+        }
+    }
+
+    /// The maximum of quantity `k` on [a, b] of the step's interpolant ([`golden_max`]).
     fn golden(&mut self, model: &Model<'_>, step: &DenseStep<'_, 4>, k: usize, a: f64, b: f64) {
-        const INV_PHI: f64 = 0.618_033_988_749_894_8;
         let mut loads = std::mem::take(&mut self.tmp_loads);
         let mut vals = std::mem::take(&mut self.vg);
-        let mut f = |t: f64| -> (f64, f64) {
+        let f = |t: f64| -> (f64, f64) {
             let y = step.interpolate(t);
             let h = model.quantities(t, &y, &mut loads, &mut vals);
             (vals[k], h)
         };
-        let (mut lo, mut hi) = (a, b);
-        let mut x1 = hi - INV_PHI * (hi - lo);
-        let mut x2 = lo + INV_PHI * (hi - lo);
-        let (mut f1, mut h1) = f(x1);
-        let (mut f2, mut h2) = f(x2);
-        let tol = 1e-7 * (b - a);
-        while hi - lo > tol {
-            if f1 < f2 {
-                lo = x1;
-                x1 = x2;
-                f1 = f2;
-                h1 = h2;
-                x2 = lo + INV_PHI * (hi - lo);
-                (f2, h2) = f(x2);
-            } else {
-                hi = x2;
-                x2 = x1;
-                f2 = f1;
-                h2 = h1;
-                x1 = hi - INV_PHI * (hi - lo);
-                (f1, h1) = f(x1);
-            }
-        }
+        let (t, v, h) = golden_max(f, a, b);
         self.tmp_loads = loads;
         self.vg = vals;
-        if f1 >= f2 {
-            self.candidate(k, f1, x1, h1);
-        } else {
-            self.candidate(k, f2, x2, h2);
-        }
+        self.candidate(k, v, t, h);
     }
 
     /// One accepted step: maxima (endpoint values, and a golden-section search where the
@@ -204,6 +332,8 @@ impl Recorder {
         self.heat_at = Some((te, vc[Q_HEAT]));
         let g = model.planet.geometry(step.y_end());
         self.theta_ref = model.planet.unwrap(g.theta, self.theta_ref);
+        self.check_finite(te, &vc);
+        self.last = (te, *step.y_end());
         for k in 0..self.nq {
             if self.rising[k] && vc[k] < vb[k] {
                 self.golden(model, step, k, ts, te);
@@ -212,24 +342,31 @@ impl Recorder {
             self.rising[k] = vc[k] > vb[k];
         }
         // output samples on the grid t0 + i·dt inside (ts, te), and at te unless te ends the
-        // phase (the phase's event row follows)
-        let dt = self.grid_dt;
-        let mut i = ((ts - self.grid_t0) / dt).floor() as i64 + 1;
-        let last_ok = te < phase_end - 1e-9;
-        loop {
-            let t = self.grid_t0 + i as f64 * dt;
-            if t <= ts {
-                i += 1;
-                continue;
-            }
-            if t > te || (t >= te - 1e-12 && !last_ok) {
-                break;
-            }
-            if self.keep_rows {
+        // phase (the phase's event row follows); none without rows to keep. The index starts
+        // at most a rounding or two below the step: a few skips, bounded, and at most
+        // MAX_TRAJECTORY_SAMPLES rows in all.
+        if self.keep_rows {
+            let dt = self.grid_dt;
+            let mut i = ((ts - self.grid_t0) / dt).floor() as i64 + 1;
+            let last_ok = te < phase_end - 1e-9;
+            let mut skips = 0;
+            while !self.overflow {
+                let t = self.grid_t0 + i as f64 * dt;
+                if t <= ts {
+                    i = i.saturating_add(1);
+                    skips += 1;
+                    if skips > 8 {
+                        break;
+                    }
+                    continue;
+                }
+                if t > te || (t >= te - 1e-12 && !last_ok) {
+                    break;
+                }
                 let y = step.interpolate(t.min(te));
                 self.push_row(t, &y);
+                i = i.saturating_add(1);
             }
-            i += 1;
         }
         self.prev_vals.copy_from_slice(&vc);
         self.va = va;
@@ -316,6 +453,8 @@ struct Sim<'c> {
     events: Vec<Event>,
     phases: Vec<String>,
     theta_ref: f64,
+    /// Stages (k ≥ 1) whose altitude trigger was already true when they were armed.
+    armed_now: Vec<usize>,
 }
 
 impl<'c> Sim<'c> {
@@ -330,12 +469,13 @@ impl<'c> Sim<'c> {
         )
     }
 
-    fn reached(&self) -> StateReached {
+    /// The state reached for an error message: `(t, y)`, the last accepted state.
+    fn reached_at(&self, (t, y): (f64, State)) -> StateReached {
         let m = self.model();
         let mut loads = vec![0.0; self.canopies.len()];
-        let d = m.diag(self.t, &self.y, self.theta_ref, &mut loads);
+        let d = m.diag(t, &y, self.theta_ref, &mut loads);
         StateReached {
-            time_s: self.t,
+            time_s: t,
             altitude_m: d.altitude,
             range_m: self.planet.range(d.theta),
             speed_m_s: d.speed,
@@ -468,7 +608,12 @@ impl<'c> Sim<'c> {
             self.rt[k - 1].trigger.map_or(self.t, |s| s.time_s)
         };
         match self.arm_trigger(&self.case.stages[k].trigger, prev_time) {
-            Armed::Now => self.fire(k),
+            Armed::Now => {
+                if k > 0 && crate::warnings::has_altitude_condition(&self.case.stages[k].trigger) {
+                    self.armed_now.push(k);
+                }
+                self.fire(k)
+            }
             Armed::Later { times, conds } => {
                 for at in times {
                     self.timers.push((at, Timer::Trigger(k)));
@@ -637,7 +782,9 @@ pub(crate) fn run_once(
     air: Air,
     mass_factor: f64,
     keep_rows: bool,
+    budget: &mut Budget,
 ) -> Result<RunData, SimError> {
+    let ig = &case.integration;
     let planet = planet_of(case);
     let init = &case.initial;
     let y0 = planet.initial_state(
@@ -671,8 +818,8 @@ pub(crate) fn run_once(
         events: Vec::new(),
         phases: Vec::new(),
         theta_ref: theta0,
+        armed_now: Vec::new(),
     };
-    let ig = &case.integration;
     let mut rec = Recorder::new(n, keep_rows, init.time_s, ig.output_step_s, theta0);
     if keep_rows {
         let est = ((ig.max_time_s.min(3600.0)) / ig.output_step_s) as usize;
@@ -709,8 +856,19 @@ pub(crate) fn run_once(
         } else {
             ig.max_step_free_fall_s
         };
-        let mut options = Options::<4>::new(ig.rtol, ig.atol).with_h_max(h_max);
-        options.max_steps = 1_000_000;
+        let remaining = budget.remaining_steps();
+        if remaining == 0 {
+            return Err(SimError::BudgetExceeded {
+                limit: budget.step_limit(),
+                phase: sim.phases[rec.phase as usize].clone(),
+                time_s: rec.last.0,
+                reached: sim.reached_at(rec.last),
+            });
+        }
+        let mut options = Options::<4>::new(ig.rtol, ig.atol)
+            .with_h_max(h_max)
+            .with_max_steps(usize::try_from(remaining).unwrap_or(usize::MAX))
+            .with_deadline(budget.deadline);
         if let Some(h) = h_initial {
             options = options.with_h_initial(h.min(h_max).min(t_end - sim.t).max(1e-9));
         }
@@ -726,26 +884,81 @@ pub(crate) fn run_once(
             last_h = s.t_end() - s.t_start();
             rec.step(&model, s, t_end);
         });
-        if let Some(h) = model.air_error.get() {
-            let message = model.air_message.borrow().clone();
+        let air_error = model.air_error.get();
+        let air_message = model.air_message.borrow().clone();
+        drop(model);
+        let phase = || sim.phases[rec.phase as usize].clone();
+        if let Some((t, what, value)) = rec.bad {
+            return Err(SimError::NonFinite {
+                quantity: match what {
+                    Bad::Quantity(k) => quantity_name(case, k),
+                    Bad::State(i) => format!("state {}", STATE_NAMES[i]),
+                },
+                value,
+                phase: phase(),
+                time_s: t,
+                reached: sim.reached_at(rec.last),
+            });
+        }
+        if let Err(OdeError::NonFinite { t, component, .. }) = &result {
+            return Err(SimError::NonFinite {
+                quantity: format!(
+                    "state or derivative {}",
+                    STATE_NAMES.get(*component).copied().unwrap_or("component")
+                ),
+                value: f64::NAN,
+                phase: phase(),
+                time_s: *t,
+                reached: sim.reached_at(rec.last),
+            });
+        }
+        if let Some(h) = air_error {
+            if !h.is_finite() {
+                return Err(SimError::NonFinite {
+                    quantity: "altitude".to_string(),
+                    value: h,
+                    phase: phase(),
+                    time_s: rec.last.0,
+                    reached: sim.reached_at(rec.last),
+                });
+            }
             return Err(SimError::Atmosphere {
                 altitude_m: h,
-                message,
-                reached: sim.reached(),
+                message: air_message,
+                reached: sim.reached_at(rec.last),
+            });
+        }
+        if rec.overflow {
+            return Err(SimError::OutputTooLarge {
+                limit: MAX_TRAJECTORY_SAMPLES,
+                phase: phase(),
+                time_s: rec.rows.last().map_or(rec.last.0, |r| r.t),
             });
         }
         let sol = match result {
             Ok(s) => s,
             Err(e) => {
-                let phase = sim.phases[rec.phase as usize].clone();
-                return Err(SimError::Integration {
-                    phase,
-                    source: e,
-                    reached: sim.reached(),
+                let limit = match e {
+                    OdeError::TooManySteps { .. } => Some(budget.step_limit()),
+                    OdeError::DeadlineExceeded { .. } => Some(budget.wall_limit()),
+                    _ => None,
+                };
+                return Err(match limit {
+                    Some(limit) => SimError::BudgetExceeded {
+                        limit,
+                        phase: phase(),
+                        time_s: rec.last.0,
+                        reached: sim.reached_at(rec.last),
+                    },
+                    None => SimError::Integration {
+                        phase: phase(),
+                        source: e,
+                        reached: sim.reached_at(rec.last),
+                    },
                 });
             }
         };
-        drop(model);
+        budget.used_steps += sol.stats.steps();
         stats.rhs_evaluations += sol.stats.rhs_evaluations;
         stats.accepted_steps += sol.stats.accepted_steps;
         stats.rejected_steps += sol.stats.rejected_steps;
@@ -773,7 +986,7 @@ pub(crate) fn run_once(
                 if !due {
                     return Err(SimError::NoLanding {
                         max_time_s: ig.max_time_s,
-                        reached: sim.reached(),
+                        reached: sim.reached_at(rec.last),
                     });
                 }
                 sim.process_timers()?;
@@ -886,6 +1099,15 @@ pub(crate) fn run_once(
             },
         });
     }
+    let warnings = run_warnings(&RunFacts {
+        case,
+        air: &sim.air,
+        mass_kg: sim.mass,
+        landing_speed_m_s: landing.speed_m_s,
+        opened: sim.rt.iter().map(|r| r.full_open.is_some()).collect(),
+        deployed: sim.rt.iter().map(|r| r.trigger.is_some()).collect(),
+        armed_now: &sim.armed_now,
+    });
     let summary = Summary {
         case_name: case.name.clone(),
         initial: InitialSummary {
@@ -917,8 +1139,31 @@ pub(crate) fn run_once(
         envelope_pass: all_pass,
         stats,
         mass_variants: Vec::new(),
-        warnings: Vec::new(),
+        warnings,
     };
+    // Every number of the outputs finite: the events, then the summary (its maxima, margins,
+    // stage states).
+    let landed = || sim.phases.last().cloned().unwrap_or_default();
+    for e in &sim.events {
+        if let Some((path, value)) = first_non_finite(e) {
+            return Err(SimError::NonFinite {
+                quantity: format!("{path} of the `{}` event", e.kind),
+                value,
+                phase: landed(),
+                time_s: e.time_s,
+                reached: sim.reached_at(rec.last),
+            });
+        }
+    }
+    if let Some((path, value)) = first_non_finite(&summary) {
+        return Err(SimError::NonFinite {
+            quantity: format!("summary field {path}"),
+            value,
+            phase: landed(),
+            time_s: sim.t,
+            reached: sim.reached_at(rec.last),
+        });
+    }
     Ok(RunData {
         rows: rec.rows,
         configs: sim.configs,
