@@ -171,7 +171,8 @@ struct Recorder {
     heat_slope: Option<f64>,
     rising: Vec<bool>,
     slope_known: bool,
-    /// The last accepted state (time, state): the "last good state" of error messages.
+    /// The last accepted state (time, state) before any non-finite value: the "last good
+    /// state" of error messages.
     last: (f64, State),
     /// The first non-finite value seen: (time, what, value).
     bad: Option<(f64, Bad, f64)>,
@@ -257,7 +258,9 @@ impl Recorder {
             self.candidate(k, v, t, altitude);
         }
         self.check_finite(t, &vals);
-        self.last = (t, *y);
+        if self.bad.is_none() {
+            self.last = (t, *y);
+        }
         self.heat_at = Some((t, vals[Q_HEAT]));
         let g = model.planet.geometry(y);
         self.theta_ref = model.planet.unwrap(g.theta, self.theta_ref);
@@ -272,7 +275,12 @@ impl Recorder {
     #[inline]
     fn check_finite(&mut self, t: f64, vals: &[f64]) {
         if self.bad.is_none() && !vals.iter().all(|v| v.is_finite()) {
-            if let Some(k) = vals.iter().position(|v| !v.is_finite()) {
+            // Name the cause rather than what follows from it: the stage loads and the body
+            // drag before the total force and the deceleration they make up.
+            let order = (Q_STAGE0..vals.len()).chain([
+                Q_BODY, Q_SPEED, Q_MACH, Q_DYNP, Q_HEAT, Q_TOTAL, Q_DECEL,
+            ]);
+            if let Some(k) = order.into_iter().find(|&k| !vals[k].is_finite()) {
                 self.bad = Some((t, Bad::Quantity(k), vals[k]));
             }
         }
@@ -333,7 +341,9 @@ impl Recorder {
         let g = model.planet.geometry(step.y_end());
         self.theta_ref = model.planet.unwrap(g.theta, self.theta_ref);
         self.check_finite(te, &vc);
-        self.last = (te, *step.y_end());
+        if self.bad.is_none() {
+            self.last = (te, *step.y_end());
+        }
         for k in 0..self.nq {
             if self.rising[k] && vc[k] < vb[k] {
                 self.golden(model, step, k, ts, te);
@@ -1230,4 +1240,120 @@ fn canopies_of(case: &ParSimCase) -> Vec<CanopyAero<'_>> {
             mach_factor: s.cd_mach_factor.as_ref(),
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    //! Runs past validation: cases `validate` rejects must still end, and end cleanly.
+    use super::*;
+
+    fn stratos3() -> ParSimCase {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/stratos3_alpha0.ron");
+        match ParSimCase::from_path(&p) {
+            Ok(c) => c,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    fn run_unchecked(case: &ParSimCase) -> Result<RunData, SimError> {
+        let air = match Air::new(&case.atmosphere, None) {
+            Ok(a) => a,
+            Err(e) => panic!("{e}"),
+        };
+        run_once(case, air, 1.0, true, &mut Budget::start(&case.budget))
+    }
+
+    /// A bracket whose tolerance cannot be reached (two adjacent doubles: 1e-7 of their
+    /// distance is below their spacing) used to loop for ever.
+    #[test]
+    fn golden_search_ends_when_its_tolerance_underflows() {
+        let a = 1.0_f64;
+        let b = a.next_up();
+        let (t, v, _) = golden_max(|t| (-(t - a).powi(2), 0.0), a, b);
+        assert!(t == a || t == b);
+        assert!(v <= 0.0);
+        let (t, v, h) = golden_max(|t| (1.0 - (t - 0.3).powi(2), 7.0), 0.0, 1.0);
+        assert!((t - 0.3).abs() < 1e-7 && (v - 1.0).abs() < 1e-14 && h == 7.0);
+        // a zero-width bracket and a non-finite one end too
+        assert_eq!(golden_max(|_| (1.0, 0.0), 5.0, 5.0).1, 1.0);
+        let _ = golden_max(|t| (t, 0.0), 0.0, f64::INFINITY);
+    }
+
+    /// Issue 11's hang: `earth.radius_m: 1e-300`. The run must end (an error or a result)
+    /// within its wall-clock budget, not loop in the maxima search.
+    #[test]
+    fn a_planet_of_1e_300_m_ends() {
+        let mut case = stratos3();
+        case.earth.radius_m = 1e-300;
+        case.budget.max_wall_time_s = 5.0;
+        let t0 = Instant::now();
+        let r = run_unchecked(&case);
+        assert!(t0.elapsed().as_secs_f64() < 30.0);
+        if let Ok(d) = r {
+            assert!(first_non_finite(&d.summary).is_none());
+        }
+    }
+
+    /// Issue 11's `shock_load_factor: 1e308` on the main: the peak load overflows; the run
+    /// fails naming the load, in the main's inflation, instead of printing "peak inf kN".
+    #[test]
+    fn a_shock_factor_of_1e308_fails_naming_the_load() {
+        let mut case = stratos3();
+        let Inflation::Paper {
+            shock_load_factor, ..
+        } = &mut case.stages[1].inflation
+        else {
+            panic!("the example's main uses the paper model")
+        };
+        *shock_load_factor = 1e308;
+        match run_unchecked(&case) {
+            Err(SimError::NonFinite {
+                quantity,
+                phase,
+                time_s,
+                value,
+                reached,
+            }) => {
+                assert_eq!(quantity, "force_main_N");
+                assert_eq!(phase, "main_inflating");
+                assert!(value.is_infinite());
+                assert!(time_s > 200.0 && time_s < 400.0, "{time_s}");
+                assert!(reached.time_s <= time_s && reached.time_s > 200.0);
+            }
+            Err(e) => panic!("expected NonFinite, got {e}"),
+            Ok(_) => panic!("expected NonFinite, got a result"),
+        }
+    }
+
+    /// Issue 11's `mass_kg: 1e-308`: the state overflows on the first steps; the error says
+    /// so (not "atmosphere model failed at altitude inf m").
+    #[test]
+    fn a_mass_of_1e_308_kg_fails_as_non_finite() {
+        let mut case = stratos3();
+        case.body.mass_kg = 1e-308;
+        match run_unchecked(&case) {
+            Err(e @ SimError::NonFinite { .. }) => {
+                let msg = e.to_string();
+                assert!(msg.starts_with("non-finite "), "{msg}");
+                assert!(msg.contains("in phase `free_fall`"), "{msg}");
+            }
+            Err(e) => panic!("expected NonFinite, got {e}"),
+            Ok(_) => panic!("expected NonFinite, got a result"),
+        }
+    }
+
+    /// The row cap: a run that would record more rows fails when it reaches the limit.
+    #[test]
+    fn the_trajectory_stops_at_its_row_limit() {
+        let mut case = stratos3();
+        case.integration.output_step_s = 1e-4;
+        match run_unchecked(&case) {
+            Err(SimError::OutputTooLarge { limit, time_s, .. }) => {
+                assert_eq!(limit, MAX_TRAJECTORY_SAMPLES);
+                assert!((time_s - 200.0).abs() < 0.01, "{time_s}");
+            }
+            Err(e) => panic!("expected OutputTooLarge, got {e}"),
+            Ok(_) => panic!("expected OutputTooLarge, got a result"),
+        }
+    }
 }
