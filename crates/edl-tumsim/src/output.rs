@@ -89,12 +89,6 @@ fn wrap_360(a: f64) -> f64 {
     if w >= 360.0 { 0.0 } else { w }
 }
 
-/// Replaces a non-finite value by 0 (a NaN never reaches a result; the integrator already
-/// rejects non-finite states, this only guards derived quantities).
-fn clean(x: f64) -> f64 {
-    if x.is_finite() { x } else { 0.0 }
-}
-
 impl Model {
     /// The reported quantities of a state.
     pub(crate) fn sample(&self, t: f64, y: &State) -> Sample {
@@ -150,7 +144,7 @@ impl Model {
             v.y,
             v.z,
         ]
-        .map(clean);
+;
         Sample {
             values,
             q_eci_body: [q.w, q.i, q.j, q.k],

@@ -7,20 +7,45 @@
 //!
 //! The end time ends the integration otherwise. Samples are taken at t = i · `output_step_s`
 //! (computed from i, never accumulated) on the integrator's dense output, plus the final state.
+//!
+//! Bounded work and finite outputs (DESIGN.md §5): the integrator's `max_steps` is
+//! `budget.max_steps`, its deadline `budget.max_wall_time_s` from the start of the run (read
+//! between steps); the number of samples, at most `end_time_s / output_step_s + 2`, is checked
+//! against [`MAX_TRAJECTORY_SAMPLES`] before anything is allocated. Every sample, event and
+//! summary number is checked finite: the first that is not fails the run naming the column or
+//! field and the time ([`SimError::NonFinite`]). Warnings: `stop_altitude_not_reached` (a
+//! `stop.stop_altitude_m` the run never fell through) and `report_altitude_not_crossed`.
 
 use std::path::Path;
+use std::time::{Duration, Instant};
+
+use edl_core::finite::first_non_finite;
+use edl_core::limits::format_number;
+use edl_core::warning::Warning;
 
 use edl_ode::{
-    Direction, Dop853, Dopri5, EventAction, EventSet, Options, Rk4, Solution, Solver, StopReason,
+    Direction, Dop853, Dopri5, EventAction, EventSet, OdeError, Options, Rk4, Solution, Solver,
+    StopReason,
 };
 
 use crate::case::{Integrator, TumSimCase};
 use crate::error::SimError;
 use crate::model::{Model, N, State};
-use crate::output::{Event, EventKind, RunOutput, Sample, summarize};
+use crate::output::{COLUMNS, Event, EventKind, RunOutput, Sample, summarize};
 
-/// Largest number of integrator steps per run.
-const MAX_STEPS: usize = 2_000_000;
+/// Most trajectory samples of one run (1 000 000, about 270 MB): a case whose
+/// `stop.end_time_s / output.output_step_s + 2` exceeds it is refused before anything is
+/// allocated ([`SimError::OutputTooLarge`]); at most 100 000 are reserved up front.
+pub const MAX_TRAJECTORY_SAMPLES: usize = 1_000_000;
+
+/// The phase name of TumSim's single phase, for messages.
+const PHASE: &str = "free_fall";
+
+/// Names of the state components, for messages.
+const STATE_NAMES: [&str; N] = [
+    "r_x_m", "r_y_m", "r_z_m", "v_x_m_s", "v_y_m_s", "v_z_m_s", "q_w", "q_x", "q_y", "q_z",
+    "p_rad_s", "q_rad_s", "r_rad_s",
+];
 
 struct Events<'a> {
     model: &'a Model,
@@ -61,9 +86,17 @@ impl EventSet<N> for Events<'_> {
     }
 }
 
-/// Options of the adaptive integrators: the tolerances, the step limit if any, [`MAX_STEPS`].
-fn adaptive_options(rtol: f64, atol: f64, max_step_s: Option<f64>) -> Options<N> {
-    let o = Options::new(rtol, atol).with_max_steps(MAX_STEPS);
+/// Options of the adaptive integrators: the tolerances, the step limit if any, the budget.
+fn adaptive_options(
+    rtol: f64,
+    atol: f64,
+    max_step_s: Option<f64>,
+    max_steps: usize,
+    deadline: Instant,
+) -> Options<N> {
+    let o = Options::new(rtol, atol)
+        .with_max_steps(max_steps)
+        .with_deadline(deadline);
     match max_step_s {
         Some(h) => o.with_h_max(h),
         None => o,
@@ -80,24 +113,39 @@ pub fn run(case: &TumSimCase) -> Result<RunOutput, SimError> {
 /// `base_dir` (the case file's folder).
 pub fn run_in(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, SimError> {
     case.validate()?;
-    let model = Model::new(case, base_dir)?;
-    let y0 = model.initial_state(case);
+    let started = Instant::now();
     let t_end = case.stop.end_time_s;
     let dt = case.output.output_step_s;
+    // Grid samples t = i·dt ≤ t_end, the initial and the final state: refuse before allocating.
+    let requested = (t_end / dt).floor() + 2.0;
+    if !(requested <= MAX_TRAJECTORY_SAMPLES as f64) {
+        return Err(SimError::OutputTooLarge {
+            requested,
+            limit: MAX_TRAJECTORY_SAMPLES,
+        });
+    }
+    let model = Model::new(case, base_dir)?;
+    let y0 = model.initial_state(case);
     let events = Events {
         model: &model,
         ground_m: case.stop.ground_altitude_m,
         stop_m: case.stop.stop_altitude_m,
         report_m: &case.output.report_altitudes_m,
     };
+    let budget = &case.budget;
+    let max_steps = usize::try_from(budget.max_steps).unwrap_or(usize::MAX);
+    // A wall time beyond what `Instant` can represent is no limit.
+    let deadline = Duration::try_from_secs_f64(budget.max_wall_time_s)
+        .ok()
+        .and_then(|d| started.checked_add(d))
+        .unwrap_or(started + Duration::from_secs(86_400 * 365));
 
-    let n_expected = (t_end / dt).ceil() as usize + 2;
-    let mut samples: Vec<Sample> = Vec::with_capacity(n_expected.min(1_000_000));
+    let mut samples: Vec<Sample> = Vec::with_capacity((requested as usize).min(100_000));
     samples.push(model.sample(0.0, &y0));
     let mut next_index: u64 = 1;
     let observer = |step: &edl_ode::DenseStep<'_, N>| {
         let b = step.t_end();
-        loop {
+        while samples.len() < MAX_TRAJECTORY_SAMPLES {
             let t = next_index as f64 * dt;
             if t > b || t > t_end {
                 break;
@@ -112,40 +160,74 @@ pub fn run_in(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, S
         }
     };
 
-    let result: Result<Solution<N>, edl_ode::OdeError> = match case.integrator {
+    let result: Result<Solution<N>, OdeError> = match case.integrator {
         Integrator::Dop853 {
             rtol,
             atol,
             max_step_s,
-        } => Dop853::new(adaptive_options(rtol, atol, max_step_s))
+        } => Dop853::new(adaptive_options(rtol, atol, max_step_s, max_steps, deadline))
             .integrate(&model, 0.0, y0, t_end, &events, observer),
         Integrator::Dopri5 {
             rtol,
             atol,
             max_step_s,
-        } => Dopri5::new(adaptive_options(rtol, atol, max_step_s))
+        } => Dopri5::new(adaptive_options(rtol, atol, max_step_s, max_steps, deadline))
             .integrate(&model, 0.0, y0, t_end, &events, observer),
         Integrator::Rk4 { step_s } => Rk4::new(step_s)
-            .with_max_steps(MAX_STEPS)
+            .with_max_steps(max_steps)
+            .with_deadline(deadline)
             .integrate(&model, 0.0, y0, t_end, &events, observer),
     };
-    let solution = result.map_err(|e| {
-        let (t, h) = match &e {
-            edl_ode::OdeError::StepSizeUnderflow { t, .. }
-            | edl_ode::OdeError::TooManySteps { t, .. }
-            | edl_ode::OdeError::NonFinite { t, .. } => {
-                let s = samples.last().map(|s| s.altitude_m()).unwrap_or(f64::NAN);
-                (*t, s)
-            }
-            _ => (f64::NAN, f64::NAN),
-        };
-        SimError::Integration {
+    // The first non-finite sample comes first: it precedes whatever failed after it.
+    if let Some(e) = first_non_finite_sample(&samples) {
+        return Err(e);
+    }
+    let last_altitude = samples.last().map_or(f64::NAN, |s| s.altitude_m());
+    let solution = result.map_err(|e| match e {
+        OdeError::NonFinite { t, component, .. } => SimError::NonFinite {
+            quantity: format!(
+                "state or derivative {}",
+                STATE_NAMES.get(component).copied().unwrap_or("component")
+            ),
+            phase: PHASE.to_string(),
+            time_s: t,
+            altitude_m: last_altitude,
+        },
+        OdeError::TooManySteps { t, .. } => SimError::BudgetExceeded {
+            limit: format!("step budget (budget.max_steps = {})", budget.max_steps),
+            phase: PHASE.to_string(),
+            time_s: t,
+            altitude_m: last_altitude,
+        },
+        OdeError::DeadlineExceeded { t, .. } => SimError::BudgetExceeded {
+            limit: format!(
+                "wall-clock budget (budget.max_wall_time_s = {} s)",
+                format_number(budget.max_wall_time_s)
+            ),
+            phase: PHASE.to_string(),
+            time_s: t,
+            altitude_m: last_altitude,
+        },
+        OdeError::StepSizeUnderflow { t, .. } => SimError::Integration {
             source: e,
             time_s: t,
-            altitude_m: h,
-        }
+            altitude_m: last_altitude,
+        },
+        OdeError::InvalidOptions { .. } => SimError::Integration {
+            source: e,
+            time_s: f64::NAN,
+            altitude_m: f64::NAN,
+        },
     })?;
     if let Some((t, h)) = model.atmosphere_failure.get() {
+        if !h.is_finite() {
+            return Err(SimError::NonFinite {
+                quantity: "altitude".to_string(),
+                phase: PHASE.to_string(),
+                time_s: t,
+                altitude_m: last_altitude,
+            });
+        }
         return Err(SimError::Atmosphere {
             altitude_m: h,
             time_s: t,
@@ -155,8 +237,13 @@ pub fn run_in(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, S
             ),
         });
     }
-    if !solution.y.iter().all(|v| v.is_finite()) {
-        return Err(SimError::NonFinite { time_s: solution.t });
+    if let Some(i) = solution.y.iter().position(|v| !v.is_finite()) {
+        return Err(SimError::NonFinite {
+            quantity: format!("state {}", STATE_NAMES[i]),
+            phase: PHASE.to_string(),
+            time_s: solution.t,
+            altitude_m: last_altitude,
+        });
     }
 
     let final_sample = model.sample(solution.t, &solution.y);
@@ -192,16 +279,89 @@ pub fn run_in(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, S
         kind: end_kind,
         sample: final_sample,
     });
-    let summary = summarize(
+    let ev_samples: Vec<Sample> = ev.iter().map(|e| e.sample).collect();
+    if let Some(e) = first_non_finite_sample(&ev_samples) {
+        return Err(e);
+    }
+    let mut summary = summarize(
         &case.name,
         &samples,
         &ev,
         &case.output.oscillation_windows,
         solution.stats,
     );
+    summary.warnings = run_warnings(case, &solution);
+    if let Some((path, _)) = first_non_finite(&summary) {
+        return Err(SimError::NonFinite {
+            quantity: format!("summary field {path}"),
+            phase: PHASE.to_string(),
+            time_s: solution.t,
+            altitude_m: final_sample.altitude_m(),
+        });
+    }
     Ok(RunOutput {
         samples,
         events: ev,
         summary,
     })
+}
+
+/// The error for the first sample holding a non-finite column or quaternion component.
+fn first_non_finite_sample(samples: &[Sample]) -> Option<SimError> {
+    let mut last_altitude = f64::NAN;
+    for s in samples {
+        let column = s
+            .values
+            .iter()
+            .position(|v| !v.is_finite())
+            .map(|i| COLUMNS[i].to_string())
+            .or_else(|| {
+                s.q_eci_body
+                    .iter()
+                    .chain(&s.q_ned_body)
+                    .position(|v| !v.is_finite())
+                    .map(|i| format!("attitude quaternion component {i}"))
+            });
+        if let Some(quantity) = column {
+            return Some(SimError::NonFinite {
+                quantity,
+                phase: PHASE.to_string(),
+                time_s: s.time_s(),
+                altitude_m: last_altitude,
+            });
+        }
+        last_altitude = s.altitude_m();
+    }
+    None
+}
+
+/// Warnings of a finished run: a stop altitude never reached, report altitudes never crossed.
+fn run_warnings(case: &TumSimCase, solution: &Solution<N>) -> Vec<Warning> {
+    let mut out = Vec::new();
+    let stopped = matches!(solution.stop, StopReason::Event(hit) if hit.index == 1);
+    if let (Some(h), false) = (case.stop.stop_altitude_m, stopped) {
+        out.push(Warning::new(
+            "stop_altitude_not_reached",
+            "stop.stop_altitude_m",
+            format!(
+                "the run ended at t = {} s without falling through the stop altitude of {} m",
+                format_number(solution.t),
+                format_number(h)
+            ),
+        ));
+    }
+    for (i, h) in case.output.report_altitudes_m.iter().enumerate() {
+        if !solution.recorded.iter().any(|hit| hit.index == i + 2) {
+            out.push(Warning::new(
+                "report_altitude_not_crossed",
+                format!("output.report_altitudes_m[{i}]"),
+                format!(
+                    "the run ended at t = {} s without falling through {} m: no state is reported there",
+                    format_number(solution.t),
+                    format_number(*h)
+                ),
+            ));
+        }
+    }
+    out
 }
