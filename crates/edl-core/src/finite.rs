@@ -148,10 +148,19 @@ impl<'a> ser::Serializer for &'a mut Walker {
     fn serialize_unit_struct(self, _name: &'static str) -> Result<(), Found> {
         Ok(())
     }
-    fn serialize_unit_variant(self, _n: &'static str, _i: u32, _v: &'static str) -> Result<(), Found> {
+    fn serialize_unit_variant(
+        self,
+        _n: &'static str,
+        _i: u32,
+        _v: &'static str,
+    ) -> Result<(), Found> {
         Ok(())
     }
-    fn serialize_newtype_struct<T: Serialize + ?Sized>(self, _n: &'static str, value: &T) -> Result<(), Found> {
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(
+        self,
+        _n: &'static str,
+        value: &T,
+    ) -> Result<(), Found> {
         value.serialize(self)
     }
     fn serialize_newtype_variant<T: Serialize + ?Sized>(
@@ -167,13 +176,22 @@ impl<'a> ser::Serializer for &'a mut Walker {
         Ok(())
     }
     fn serialize_seq(self, _len: Option<usize>) -> Result<Compound<'a>, Found> {
-        Ok(Compound { walker: self, index: 0 })
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
     }
     fn serialize_tuple(self, _len: usize) -> Result<Compound<'a>, Found> {
-        Ok(Compound { walker: self, index: 0 })
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
     }
     fn serialize_tuple_struct(self, _n: &'static str, _len: usize) -> Result<Compound<'a>, Found> {
-        Ok(Compound { walker: self, index: 0 })
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
     }
     fn serialize_tuple_variant(
         self,
@@ -183,13 +201,22 @@ impl<'a> ser::Serializer for &'a mut Walker {
         _len: usize,
     ) -> Result<Compound<'a>, Found> {
         self.path.push(Seg::Field(variant));
-        Ok(Compound { walker: self, index: 0 })
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
     }
     fn serialize_map(self, _len: Option<usize>) -> Result<Compound<'a>, Found> {
-        Ok(Compound { walker: self, index: 0 })
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
     }
     fn serialize_struct(self, _n: &'static str, _len: usize) -> Result<Compound<'a>, Found> {
-        Ok(Compound { walker: self, index: 0 })
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
     }
     fn serialize_struct_variant(
         self,
@@ -199,7 +226,10 @@ impl<'a> ser::Serializer for &'a mut Walker {
         _len: usize,
     ) -> Result<Compound<'a>, Found> {
         self.path.push(Seg::Field(variant));
-        Ok(Compound { walker: self, index: 0 })
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
     }
 }
 
@@ -266,7 +296,11 @@ impl ser::SerializeMap for Compound<'_> {
 impl ser::SerializeStruct for Compound<'_> {
     type Ok = ();
     type Error = Found;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<(), Found> {
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Found> {
         self.field(key, value)
     }
     fn end(self) -> Result<(), Found> {
@@ -277,7 +311,11 @@ impl ser::SerializeStruct for Compound<'_> {
 impl ser::SerializeStructVariant for Compound<'_> {
     type Ok = ();
     type Error = Found;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, value: &T) -> Result<(), Found> {
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        key: &'static str,
+        value: &T,
+    ) -> Result<(), Found> {
         self.field(key, value)
     }
     fn end(self) -> Result<(), Found> {
@@ -342,9 +380,14 @@ mod tests {
         assert_eq!(first_non_finite(&o).unwrap().0, "inner[0].force_N");
         let mut o = outer();
         o.state[1] = f64::NEG_INFINITY;
-        assert_eq!(first_non_finite(&o).unwrap(), ("state[1]".to_string(), f64::NEG_INFINITY));
+        assert_eq!(
+            first_non_finite(&o).unwrap(),
+            ("state[1]".to_string(), f64::NEG_INFINITY)
+        );
         let mut o = outer();
-        o.kind = Kind::Ramp { peak: f64::INFINITY };
+        o.kind = Kind::Ramp {
+            peak: f64::INFINITY,
+        };
         assert_eq!(first_non_finite(&o).unwrap().0, "kind.Ramp.peak");
     }
 }

@@ -155,8 +155,7 @@ pub(crate) fn check_step<const N: usize>(
     t: f64,
     h: f64,
 ) -> Result<(), OdeError> {
-    let failed =
-        limits.due(nstep) | (0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min);
+    let failed = limits.due(nstep) | (0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min);
     if failed {
         return step_error(opt, limits, nstep, t, h);
     }

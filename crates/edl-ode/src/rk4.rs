@@ -16,7 +16,8 @@ use crate::common::{call_direction, find_non_finite, finish_step, first_derivati
 use crate::dense::{DenseStep, Interpolant};
 use crate::event::{EventSet, EventTracker};
 use crate::options::{
-    DEFAULT_EVENT_TOLERANCE_S, OdeSystem, StepLimits, first_non_finite, invalid, validate_event_tolerance,
+    DEFAULT_EVENT_TOLERANCE_S, OdeSystem, StepLimits, first_non_finite, invalid,
+    validate_event_tolerance,
 };
 use crate::stats::{Solution, Stats};
 use crate::{OdeError, Solver, empty_solution};

@@ -16,7 +16,14 @@ use edl_ode::{
 use nalgebra::SVector;
 
 fn arenstorf<S: Solver<4>>(mut solver: S) -> Result<Solution<4>, OdeError> {
-    solver.integrate(&Arenstorf, 0.0, arenstorf_y0(), ARENSTORF_T, &NoEvents, |_| {})
+    solver.integrate(
+        &Arenstorf,
+        0.0,
+        arenstorf_y0(),
+        ARENSTORF_T,
+        &NoEvents,
+        |_| {},
+    )
 }
 
 fn far() -> Instant {
@@ -77,7 +84,10 @@ fn a_passed_deadline_stops_before_the_first_step() {
         &NoEvents,
         |_| {},
     );
-    assert!(matches!(r, Err(OdeError::DeadlineExceeded { steps: 0, .. })), "{r:?}");
+    assert!(
+        matches!(r, Err(OdeError::DeadlineExceeded { steps: 0, .. })),
+        "{r:?}"
+    );
 }
 
 /// A deadline that passes during the integration ends it within the check interval.
@@ -106,7 +116,10 @@ fn a_deadline_during_the_run_stops_it() {
 #[test]
 fn the_step_limit_fires_at_max_steps() {
     for (r, n) in [
-        (arenstorf(Dopri5::new(Options::new(1e-7, 1e-7).with_max_steps(10))), 10),
+        (
+            arenstorf(Dopri5::new(Options::new(1e-7, 1e-7).with_max_steps(10))),
+            10,
+        ),
         (
             arenstorf(Dop853::new(
                 Options::new(1e-7, 1e-7)

@@ -26,8 +26,8 @@ use crate::model::{
 };
 use crate::opening::AreaLaw;
 use crate::output::{
-    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MaxSpeed, PeakForce,
-    MAX_TRAJECTORY_SAMPLES, RangeCheck, Row, RunStats, StageSummary, StateAt, Summary,
+    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_TRAJECTORY_SAMPLES,
+    MaxSpeed, PeakForce, RangeCheck, Row, RunStats, StageSummary, StateAt, Summary,
 };
 use crate::warnings::{RunFacts, run_warnings};
 
@@ -90,10 +90,10 @@ fn quantity_name(case: &ParSimCase, k: usize) -> String {
         Q_DECEL => "deceleration_g".to_string(),
         Q_BODY => "body_drag_N".to_string(),
         Q_TOTAL => "total_force_N".to_string(),
-        _ => case
-            .stages
-            .get(k - Q_STAGE0)
-            .map_or_else(|| format!("quantity {k}"), |s| format!("force_{}_N", s.name)),
+        _ => case.stages.get(k - Q_STAGE0).map_or_else(
+            || format!("quantity {k}"),
+            |s| format!("force_{}_N", s.name),
+        ),
     }
 }
 
@@ -277,9 +277,8 @@ impl Recorder {
         if self.bad.is_none() && !vals.iter().all(|v| v.is_finite()) {
             // Name the cause rather than what follows from it: the stage loads and the body
             // drag before the total force and the deceleration they make up.
-            let order = (Q_STAGE0..vals.len()).chain([
-                Q_BODY, Q_SPEED, Q_MACH, Q_DYNP, Q_HEAT, Q_TOTAL, Q_DECEL,
-            ]);
+            let order = (Q_STAGE0..vals.len())
+                .chain([Q_BODY, Q_SPEED, Q_MACH, Q_DYNP, Q_HEAT, Q_TOTAL, Q_DECEL]);
             if let Some(k) = order.into_iter().find(|&k| !vals[k].is_finite()) {
                 self.bad = Some((t, Bad::Quantity(k), vals[k]));
             }
@@ -1248,7 +1247,8 @@ mod tests {
     use super::*;
 
     fn stratos3() -> ParSimCase {
-        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/stratos3_alpha0.ron");
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../examples/stratos3_alpha0.ron");
         match ParSimCase::from_path(&p) {
             Ok(c) => c,
             Err(e) => panic!("{e}"),

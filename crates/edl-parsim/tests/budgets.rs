@@ -18,7 +18,9 @@ fn example(name: &str) -> ParSimCase {
 }
 
 fn codes(w: &[edl_core::warning::Warning]) -> Vec<(&str, &str)> {
-    w.iter().map(|w| (w.code.as_str(), w.field.as_str())).collect()
+    w.iter()
+        .map(|w| (w.code.as_str(), w.field.as_str()))
+        .collect()
 }
 
 #[test]
@@ -43,7 +45,9 @@ fn a_step_budget_of_ten_steps_fails_naming_the_limit() {
         other => panic!("expected BudgetExceeded, got {other}"),
     }
     assert!(
-        msg.starts_with("run over its step budget (budget.max_steps = 10) in phase `free_fall` at t = "),
+        msg.starts_with(
+            "run over its step budget (budget.max_steps = 10) in phase `free_fall` at t = "
+        ),
         "{msg}"
     );
 }
@@ -79,7 +83,10 @@ fn a_wall_clock_budget_of_one_millisecond_fails_cleanly() {
     assert!(t0.elapsed().as_secs_f64() < 1.0);
     match &e {
         SimError::BudgetExceeded { limit, .. } => {
-            assert_eq!(limit, "wall-clock budget (budget.max_wall_time_s = 0.001 s)")
+            assert_eq!(
+                limit,
+                "wall-clock budget (budget.max_wall_time_s = 0.001 s)"
+            )
         }
         other => panic!("expected BudgetExceeded, got {other}"),
     }
@@ -93,7 +100,9 @@ fn no_landing_reports_the_last_accepted_state_in_six_digits() {
     let e = run(&case).unwrap_err();
     let msg = e.to_string();
     assert!(
-        msg.starts_with("no landing before the time limit of 50.1235 s; state reached: t = 50.1235 s, altitude "),
+        msg.starts_with(
+            "no landing before the time limit of 50.1235 s; state reached: t = 50.1235 s, altitude "
+        ),
         "{msg}"
     );
 }
@@ -164,7 +173,11 @@ fn a_canopy_that_never_opens_and_a_fast_landing_warn() {
     );
     let v = s.landing.speed_m_s;
     assert!(v > 100.0 && v < 110.0, "{v}");
-    assert!(s.warnings[1].message.starts_with("stage `drogue` was never deployed before landing"));
+    assert!(
+        s.warnings[1]
+            .message
+            .starts_with("stage `drogue` was never deployed before landing")
+    );
     assert!(
         s.warnings[3].message.ends_with("(at most 66.0174 m/s)"),
         "the drogue's steady descent at sea level without body drag: {}",
@@ -186,7 +199,11 @@ fn the_examples_have_no_warnings() {
         let case = example(name);
         assert!(case_warnings(&case).is_empty(), "{name}");
         let out = run(&case).unwrap();
-        assert!(out.summary().warnings.is_empty(), "{name}: {:?}", out.summary().warnings);
+        assert!(
+            out.summary().warnings.is_empty(),
+            "{name}: {:?}",
+            out.summary().warnings
+        );
         for v in &out.summary().mass_variants {
             assert!(v.summary.warnings.is_empty(), "{name}");
         }

@@ -143,8 +143,7 @@ impl Model {
             v.x,
             v.y,
             v.z,
-        ]
-;
+        ];
         Sample {
             values,
             q_eci_body: [q.w, q.i, q.j, q.k],

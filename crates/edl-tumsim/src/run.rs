@@ -113,6 +113,11 @@ pub fn run(case: &TumSimCase) -> Result<RunOutput, SimError> {
 /// `base_dir` (the case file's folder).
 pub fn run_in(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, SimError> {
     case.validate()?;
+    run_validated(case, base_dir)
+}
+
+/// [`run_in`] after validation (the unit tests run cases validation would reject through it).
+fn run_validated(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, SimError> {
     let started = Instant::now();
     let t_end = case.stop.end_time_s;
     let dt = case.output.output_step_s;
@@ -165,14 +170,18 @@ pub fn run_in(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, S
             rtol,
             atol,
             max_step_s,
-        } => Dop853::new(adaptive_options(rtol, atol, max_step_s, max_steps, deadline))
-            .integrate(&model, 0.0, y0, t_end, &events, observer),
+        } => Dop853::new(adaptive_options(
+            rtol, atol, max_step_s, max_steps, deadline,
+        ))
+        .integrate(&model, 0.0, y0, t_end, &events, observer),
         Integrator::Dopri5 {
             rtol,
             atol,
             max_step_s,
-        } => Dopri5::new(adaptive_options(rtol, atol, max_step_s, max_steps, deadline))
-            .integrate(&model, 0.0, y0, t_end, &events, observer),
+        } => Dopri5::new(adaptive_options(
+            rtol, atol, max_step_s, max_steps, deadline,
+        ))
+        .integrate(&model, 0.0, y0, t_end, &events, observer),
         Integrator::Rk4 { step_s } => Rk4::new(step_s)
             .with_max_steps(max_steps)
             .with_deadline(deadline)
@@ -364,4 +373,52 @@ fn run_warnings(case: &TumSimCase, solution: &Solution<N>) -> Vec<Warning> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    //! Runs past validation: cases `validate` rejects must still end cleanly.
+    use super::*;
+
+    fn stratos3() -> TumSimCase {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/stratos3_tumsim.ron");
+        match TumSimCase::from_path(&p) {
+            Ok(c) => c,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// Issue 11: a mass of 1e-308 kg overflows the state; the error names a non-finite
+    /// quantity in the free fall, not the atmosphere at an infinite altitude.
+    #[test]
+    fn a_mass_of_1e_308_kg_fails_as_non_finite() {
+        let mut case = stratos3();
+        case.body.mass_kg = 1e-308;
+        match run_validated(&case, None) {
+            Err(e @ SimError::NonFinite { .. }) => {
+                let msg = e.to_string();
+                assert!(msg.starts_with("non-finite "), "{msg}");
+                assert!(msg.contains("in phase `free_fall`"), "{msg}");
+            }
+            Err(e) => panic!("expected NonFinite, got {e}"),
+            Ok(_) => panic!("expected NonFinite, got a result"),
+        }
+    }
+
+    /// The sample limit is checked before anything is allocated.
+    #[test]
+    fn too_many_samples_are_refused_before_the_run() {
+        let mut case = stratos3();
+        case.output.output_step_s = 1e-300;
+        let t0 = Instant::now();
+        match run_validated(&case, None) {
+            Err(SimError::OutputTooLarge { requested, limit }) => {
+                assert_eq!(limit, MAX_TRAJECTORY_SAMPLES);
+                assert!(requested > 1e300);
+            }
+            Err(e) => panic!("expected OutputTooLarge, got {e}"),
+            Ok(_) => panic!("expected OutputTooLarge, got a result"),
+        }
+        assert!(t0.elapsed().as_secs_f64() < 1.0);
+    }
 }
