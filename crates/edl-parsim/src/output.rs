@@ -335,6 +335,39 @@ impl Row {
     }
 }
 
+/// The last line of defence of "no non-finite number in any output": the run checks every
+/// accepted step's values and every row's state, so a derived column that is still NaN or
+/// infinite is refused here (an `InvalidData` error naming the column and the time) rather
+/// than written.
+#[cold]
+fn non_finite_error(column: &str, t: f64) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidData,
+        format!(
+            "non-finite {column} at t = {} s: the trajectory is not written",
+            edl_core::limits::format_number(t)
+        ),
+    )
+}
+
+/// `Err` if a value of the row is not finite.
+#[inline]
+fn non_finite_row(r: &Row, loads: &[f64], columns: &[String]) -> std::io::Result<()> {
+    let tail = [r.d.total_force, r.d.decel_g, r.d.heat_flux];
+    let values = r
+        .head()
+        .into_iter()
+        .chain(loads.iter().copied())
+        .chain(tail);
+    for (k, v) in values.enumerate() {
+        if !v.is_finite() {
+            let name = columns.get(k).map_or("value", String::as_str);
+            return Err(non_finite_error(name, r.d.t));
+        }
+    }
+    Ok(())
+}
+
 impl RunOutput {
     /// Rows and stage loads (`stage_names.len()` per row), derived on first use.
     fn table(&self) -> (&[Row], &[f64]) {
@@ -416,10 +449,15 @@ impl RunOutput {
 
     /// Writes the trajectory CSV (header + one row per sample and event).
     pub fn write_trajectory_csv<W: Write>(&self, w: W) -> std::io::Result<()> {
-        let mut w = std::io::BufWriter::new(w);
-        writeln!(w, "{}", self.trajectory_columns().join(","))?;
+        let columns = self.trajectory_columns();
         let n = self.stage_names.len();
         let (rows, loads) = self.table();
+        // Checked before the first byte is written: no partial file.
+        for (i, r) in rows.iter().enumerate() {
+            non_finite_row(r, &loads[i * n..(i + 1) * n], &columns)?;
+        }
+        let mut w = std::io::BufWriter::new(w);
+        writeln!(w, "{}", columns.join(","))?;
         for (i, r) in rows.iter().enumerate() {
             let mut first = true;
             for v in r.head() {

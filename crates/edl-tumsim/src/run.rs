@@ -123,7 +123,7 @@ fn run_validated(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput
     let dt = case.output.output_step_s;
     // Grid samples t = i·dt ≤ t_end, the initial and the final state: refuse before allocating.
     let requested = (t_end / dt).floor() + 2.0;
-    if !(requested <= MAX_TRAJECTORY_SAMPLES as f64) {
+    if requested.is_nan() || requested > MAX_TRAJECTORY_SAMPLES as f64 {
         return Err(SimError::OutputTooLarge {
             requested,
             limit: MAX_TRAJECTORY_SAMPLES,
