@@ -88,7 +88,7 @@
 //! | `atmosphere` | `Us76` \| `Constant(density_kg_m3:, speed_of_sound_m_s:)` \| `Model(<edl-atmos AtmosphereModel>)` | `Us76` | below | US76 is clamped outside −5 … 1000 km; a `Model(Table(path:))` sounding is read when the run starts, relative to the case file's folder with [`run_in`] (the working directory with [`run`]) |
 //! | `initial` | [`Initial`] | required | below | state at release |
 //! | `body` | [`Body`] | required | below | the descending body |
-//! | `stages` | list of [`Stage`] | `[]` | | canopies in deployment order |
+//! | `stages` | list of [`Stage`] | `[]` | at most 100 | canopies in deployment order |
 //! | `ballistic` | bool | `false` | | allows an empty `stages` (a free fall) |
 //! | `ground_altitude_m` | m | 0 | [−20 000, 100 000]; ≥ −5000 with `Model(Us76)` | landing altitude |
 //! | `mass_margin` | fraction | none | [0, 0.9], and (1 ± m)·mass in `body.mass_kg`'s range | also runs (1 ± m)·mass (the paper's 0.1) |
@@ -127,11 +127,11 @@
 //! | `atol` | – | 5e-8 | [1e-14, 10] |
 //! | `max_step_free_fall_s` | s | 1.0 | [1e-4, 1e4] |
 //! | `max_step_inflation_fraction` | of the inflation/fill/over-inflation time | 0.01 | [1e-4, 1] |
-//! | `output_step_s` | s | 0.1 | [1e-4, 1e4], and ≥ `max_time_s` / 4e6 |
+//! | `output_step_s` | s | 0.1 | [1e-4, 1e4], and ≥ `max_time_s` / 2e6 |
 //! | `max_time_s` | s after release | 36 000 | [0.001, 1e6] |
 //!
-//! The trajectory has a row every `output_step_s` and at every event; its size budget is 4e6
-//! rows over `max_time_s` (checked before the run: a finer output needs a shorter
+//! The trajectory has a row every `output_step_s` and at every event; its size budget is 2e6
+//! rows over `max_time_s` ([`MAX_OUTPUT_GRID_ROWS`]) (checked before the run: a finer output needs a shorter
 //! `max_time_s`). A run that has not landed by `max_time_s` is [`SimError::NoLanding`] with the
 //! state reached.
 //!
@@ -327,9 +327,9 @@ pub use case::{
 };
 pub use error::{CaseError, Location, SimError, StateReached};
 pub use output::{
-    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_TRAJECTORY_SAMPLES,
-    MassVariant, MaxSpeed, PeakForce, RangeCheck, RunOutput, RunStats, StageSummary, StateAt,
-    Summary,
+    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_OUTPUT_GRID_ROWS,
+    MAX_STAGES, MAX_TRAJECTORY_SAMPLES, MassVariant, MaxSpeed, PeakForce, RangeCheck, RunOutput,
+    RunStats, StageSummary, StateAt, Summary,
 };
 pub use warnings::case_warnings;
 

@@ -5,10 +5,18 @@ use std::io::Write;
 
 use serde::Serialize;
 
-/// Most trajectory rows of one run (2 000 000, at most about 100 MB of recorded states): the
+/// Most rows of one run's output grid (`integration.max_time_s / integration.output_step_s`),
+/// the trajectory's size budget that validation checks before a run starts.
+pub const MAX_OUTPUT_GRID_ROWS: usize = 2_000_000;
+
+/// Most trajectory rows of one run: the output grid plus the rows at events (at most a few per
+/// stage, and at most [`crate::MAX_STAGES`] stages), about 100 MB of recorded states. The
 /// recorder reserves at most 200 000 rows up front and a run that reaches the limit fails with
 /// [`crate::SimError::OutputTooLarge`] instead of growing further.
-pub const MAX_TRAJECTORY_SAMPLES: usize = 2_000_000;
+pub const MAX_TRAJECTORY_SAMPLES: usize = MAX_OUTPUT_GRID_ROWS + 10_000;
+
+/// Most parachute stages of one case.
+pub const MAX_STAGES: usize = 100;
 
 /// A state at a moment of interest.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -1350,7 +1350,9 @@ mod tests {
         match run_unchecked(&case) {
             Err(SimError::OutputTooLarge { limit, time_s, .. }) => {
                 assert_eq!(limit, MAX_TRAJECTORY_SAMPLES);
-                assert!((time_s - 200.0).abs() < 0.01, "{time_s}");
+                // One row every 1e-4 s (and a few at events) until the cap.
+                let expected = MAX_TRAJECTORY_SAMPLES as f64 * 1e-4;
+                assert!((time_s - expected).abs() < 0.01, "{time_s} vs {expected}");
             }
             Err(e) => panic!("expected OutputTooLarge, got {e}"),
             Ok(_) => panic!("expected OutputTooLarge, got a result"),

@@ -111,9 +111,8 @@ pub(crate) const OUTPUT_STEP: Bounds = Bounds::closed(1e-4, 1e4, "s");
 /// `integration.max_time_s`.
 pub(crate) const MAX_TIME: Bounds = Bounds::closed(1e-3, 1e6, "s");
 /// The trajectory's size budget: at most this many output rows on the `output_step_s` grid
-/// over `max_time_s`, checked before anything is allocated (0.01 s over the default 36 000 s
-/// is 3.6e6 rows).
-pub(crate) const MAX_SAMPLES: f64 = 4e6;
+/// over `max_time_s`, checked before anything is allocated.
+pub(crate) const MAX_SAMPLES: f64 = crate::output::MAX_OUTPUT_GRID_ROWS as f64;
 
 /// `v` must lie in `bounds`; the error states the range.
 fn within(field: &str, v: f64, bounds: Bounds) -> R {
@@ -524,6 +523,13 @@ fn stages(case: &ParSimCase) -> R {
             "stages",
             "[]",
             "a parachute descent needs at least one stage (set `ballistic: true` for a free fall)",
+        ));
+    }
+    if case.stages.len() > crate::MAX_STAGES {
+        return Err(CaseError::invalid(
+            "stages",
+            case.stages.len().to_string(),
+            &format!("at most {} stages", crate::MAX_STAGES),
         ));
     }
     for (k, s) in case.stages.iter().enumerate() {

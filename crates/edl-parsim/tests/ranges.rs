@@ -255,7 +255,7 @@ fn output_step_is_bounded_by_the_trajectory_size_budget() {
             "{m}"
         );
     }
-    // In range but more than 4e6 rows over the default 36 000 s: the size budget.
+    // In range but more than 2e6 rows over the default 36 000 s: the size budget.
     let text = stratos3_with(
         "    ],\n)",
         "    ],\n    integration: (output_step_s: 0.001),\n)",
@@ -264,13 +264,13 @@ fn output_step_is_bounded_by_the_trajectory_size_budget() {
         &text,
         "integration.output_step_s",
         "0.001",
-        "must be at least integration.max_time_s / 4e6 = 0.009 s",
+        "must be at least integration.max_time_s / 2e6 = 0.018 s",
     );
     assert!(m.contains("size budget"), "{m}");
-    // The same step with a shorter time limit fits the budget (3.6e6 rows).
+    // The same step with a shorter time limit fits the budget (1.8e6 rows).
     let text = stratos3_with(
         "    ],\n)",
-        "    ],\n    integration: (output_step_s: 0.001, max_time_s: 3600.0),\n)",
+        "    ],\n    integration: (output_step_s: 0.001, max_time_s: 1800.0),\n)",
     );
     ParSimCase::from_ron_str(&text, "case.ron").unwrap_or_else(|e| panic!("{e}"));
 }

@@ -484,6 +484,8 @@ fn heat_load_converges() {
     let a = run(&example("stratos3_alpha0.ron")).unwrap();
     let mut case = tight(example("stratos3_alpha0.ron"));
     case.integration.output_step_s = 0.01;
+    // 0.01 s over 10 000 s stays inside the 2e6-row output budget (the run lands after ~400 s).
+    case.integration.max_time_s = 10_000.0;
     let b = run(&case).unwrap();
     let (qa, qb) = (a.summary().heat_load_j_m2, b.summary().heat_load_j_m2);
     println!("heat load {qa:.6e} vs {qb:.6e} J/m2");

@@ -141,7 +141,7 @@ pub fn load_case_value(path: &Path) -> Result<(Arc<dyn Simulator>, serde_json::V
         CaseKind::ParSim => {
             let case = edl_parsim::ParSimCase::from_ron_str(&text, &file)
                 .map_err(|e| StudyError::Case(e.to_string()))?;
-            case.validate()
+            case.validate_in(dir)
                 .map_err(|e| StudyError::Case(e.to_string()))?;
             let value = serde_json::to_value(&case)
                 .map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
@@ -150,7 +150,7 @@ pub fn load_case_value(path: &Path) -> Result<(Arc<dyn Simulator>, serde_json::V
         CaseKind::TumSim => {
             let case = edl_tumsim::TumSimCase::from_ron_str(&text, &file)
                 .map_err(|e| StudyError::Case(e.to_string()))?;
-            case.validate()
+            case.validate_in(dir)
                 .map_err(|e| StudyError::Case(e.to_string()))?;
             let value = serde_json::to_value(&case)
                 .map_err(|e| StudyError::Case(format!("{file}: {e}")))?;

@@ -67,27 +67,31 @@ fn prepared<C: Serialize + DeserializeOwned>(
     Ok(case)
 }
 
+/// The ParSim case of a file, overridden and validated (a sounding read relative to `dir`).
 fn parsim_case(
     text: &str,
     file: &str,
+    dir: Option<&Path>,
     overrides: &Overrides,
 ) -> Result<edl_parsim::ParSimCase, StudyError> {
     let case = edl_parsim::ParSimCase::from_ron_str(text, file)
         .map_err(|e| StudyError::Case(e.to_string()))?;
     prepared(case, file, overrides, |c| {
-        c.validate().map_err(|e| e.to_string())
+        c.validate_in(dir).map_err(|e| e.to_string())
     })
 }
 
+/// The TumSim case of a file, overridden and validated (a sounding read relative to `dir`).
 fn tumsim_case(
     text: &str,
     file: &str,
+    dir: Option<&Path>,
     overrides: &Overrides,
 ) -> Result<edl_tumsim::TumSimCase, StudyError> {
     let case = edl_tumsim::TumSimCase::from_ron_str(text, file)
         .map_err(|e| StudyError::Case(e.to_string()))?;
     prepared(case, file, overrides, |c| {
-        c.validate().map_err(|e| e.to_string())
+        c.validate_in(dir).map_err(|e| e.to_string())
     })
 }
 
@@ -98,12 +102,12 @@ pub fn check_case(path: &Path, overrides: &Overrides) -> Result<CaseCheck, Study
     let kind = detect_case_kind(&text, &file)?;
     let warnings = match kind {
         CaseKind::ParSim => {
-            let _case = parsim_case(&text, &file, overrides)?;
-            // The static warnings of a ParSim case: `edl_parsim::case_warnings(&_case)`.
-            Vec::new()
+            let case = parsim_case(&text, &file, path.parent(), overrides)?;
+            edl_parsim::case_warnings(&case)
         }
         CaseKind::TumSim => {
-            tumsim_case(&text, &file, overrides)?;
+            // TumSim's warnings (a stop or report altitude never reached) need the run.
+            tumsim_case(&text, &file, path.parent(), overrides)?;
             Vec::new()
         }
     };
@@ -117,11 +121,11 @@ pub fn run_case(path: &Path, dir: &Path, overrides: &Overrides) -> Result<CaseRu
     let provenance = Provenance::new(text.as_bytes(), 0, path.parent());
     match detect_case_kind(&text, &file)? {
         CaseKind::ParSim => {
-            let case = parsim_case(&text, &file, overrides)?;
+            let case = parsim_case(&text, &file, path.parent(), overrides)?;
             run_parsim(&case, path.parent(), dir, &provenance)
         }
         CaseKind::TumSim => {
-            let case = tumsim_case(&text, &file, overrides)?;
+            let case = tumsim_case(&text, &file, path.parent(), overrides)?;
             run_tumsim(&case, path.parent(), dir, &provenance)
         }
     }

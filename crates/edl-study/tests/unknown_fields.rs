@@ -165,7 +165,7 @@ fn check(path: &Path, is_study: bool) -> Result<(), edl_study::StudyError> {
     if is_study {
         edl_study::load_study(path).map(|_| ())
     } else {
-        edl_study::check_case(path).map(|_| ())
+        edl_study::check_case(path, &edl_study::Overrides::default()).map(|_| ())
     }
 }
 

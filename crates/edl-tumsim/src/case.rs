@@ -705,17 +705,19 @@ impl TumSimCase {
         }
         let o = &self.output;
         within("output.output_step_s", o.output_step_s, STEP)?;
-        let samples = s.end_time_s / o.output_step_s;
-        if samples > MAX_SAMPLES {
+        // The run's own count (grid samples t = i·dt ≤ end_time_s, the initial and the final
+        // state), against the run's own limit.
+        let samples = (s.end_time_s / o.output_step_s).floor() + 2.0;
+        if samples > crate::MAX_TRAJECTORY_SAMPLES as f64 {
             return Err(invalid(
                 "output.output_step_s",
                 o.output_step_s,
                 &format!(
                     "must be at least stop.end_time_s / {} = {} s: the trajectory's size budget \
                      is {} samples",
-                    format_number(MAX_SAMPLES),
-                    format_number(s.end_time_s / MAX_SAMPLES),
-                    format_number(MAX_SAMPLES)
+                    format_number(crate::MAX_TRAJECTORY_SAMPLES as f64),
+                    format_number(s.end_time_s / crate::MAX_TRAJECTORY_SAMPLES as f64),
+                    format_number(crate::MAX_TRAJECTORY_SAMPLES as f64)
                 ),
             ));
         }
@@ -843,9 +845,6 @@ pub mod limits {
     pub const ATOL: Bounds = Bounds::closed(1e-14, 10.0, "");
     /// `integrator.max_step_s`, `Rk4(step_s:)`, `output.output_step_s`.
     pub const STEP: Bounds = Bounds::closed(1e-6, 1e4, "s");
-    /// The trajectory's size budget: at most this many samples (`stop.end_time_s /
-    /// output.output_step_s`), checked before anything is allocated.
-    pub const MAX_SAMPLES: f64 = 2e6;
     /// `output.oscillation_windows[].start_s`, `end_s`.
     pub const WINDOW_TIME: Bounds = Bounds::closed(0.0, 1e6, "s");
 }

@@ -61,7 +61,7 @@
 //! | `stop.ground_altitude_m` | m | 0 | [−20 000, 100 000] |
 //! | `stop.stop_altitude_m` | m | none | [−20 000, 1e7] |
 //! | `integrator` | `Dop853(rtol:, atol:, max_step_s:)` \| `Dopri5(..)` \| `Rk4(step_s:)` | DOP853, 1e-10, 1e-10 | rtol [1e-14, 0.1], atol [1e-14, 10], steps [1e-6, 1e4] s; RK4: `end_time_s / step_s` ≤ `budget.max_steps` |
-//! | `output.output_step_s` | s | 0.1 | [1e-6, 1e4], and ≥ `end_time_s` / 2e6 (the trajectory's size budget of 2e6 samples) |
+//! | `output.output_step_s` | s | 0.1 | [1e-6, 1e4], and ≥ `end_time_s` / 1e6 (the trajectory's size budget of 1e6 samples, [`MAX_TRAJECTORY_SAMPLES`]) |
 //! | `output.oscillation_windows[].start_s`, `end_s` | s | required | [0, 1e6], end after start |
 //! | `output.report_altitudes_m[]` | m | none | [−20 000, 1e7] |
 //! | `budget` | `(max_steps:, max_wall_time_s:)` | 2 000 000, 120 s | [1, 1e9] steps, [0.001, 86 400] s |

@@ -197,13 +197,13 @@ fn output_step_and_rk4_steps_have_size_budgets() {
             "must lie in [1e-6, 10000] s",
         );
     }
-    // 900 s / 1e-4 s = 9e6 samples > 2e6.
+    // 900 s / 1e-4 s = 9e6 samples > 1e6 (edl_tumsim::MAX_TRAJECTORY_SAMPLES).
     let t = text.replacen(&output, "output_step_s: 0.0001", 1);
     rejected(
         &t,
         "output.output_step_s",
         "0.0001",
-        "must be at least stop.end_time_s / 2e6 = 0.00045 s",
+        "must be at least stop.end_time_s / 1e6 = 0.0009 s",
     );
     // RK4 at 1e-4 s over 900 s is 9e6 steps, over the default budget of 2e6.
     let t = with(
