@@ -67,6 +67,53 @@ fn path_of(stack: &[Frame]) -> String {
     out
 }
 
+/// Moves (line, column) past one character.
+fn advance(c: char, line: &mut usize, col: &mut usize) {
+    if c == '\n' {
+        *line += 1;
+        *col = 1;
+    } else {
+        *col += 1;
+    }
+}
+
+/// If a comment (`// ...` to the end of the line, or a nested `/* ... */`) starts at `i`,
+/// moves past it and returns true.
+fn skip_comment(chars: &[char], i: &mut usize, line: &mut usize, col: &mut usize) -> bool {
+    let at = |k: usize, a: char, b: char| chars.get(k) == Some(&a) && chars.get(k + 1) == Some(&b);
+    if at(*i, '/', '/') {
+        while *i < chars.len() && chars[*i] != '\n' {
+            advance(chars[*i], line, col);
+            *i += 1;
+        }
+        return true;
+    }
+    if !at(*i, '/', '*') {
+        return false;
+    }
+    let mut depth = 0usize;
+    while *i < chars.len() {
+        let opens = at(*i, '/', '*');
+        if opens || at(*i, '*', '/') {
+            advance(chars[*i], line, col);
+            advance(chars[*i + 1], line, col);
+            *i += 2;
+            if opens {
+                depth += 1;
+            } else {
+                depth -= 1;
+                if depth == 0 {
+                    break;
+                }
+            }
+            continue;
+        }
+        advance(chars[*i], line, col);
+        *i += 1;
+    }
+    true
+}
+
 /// Scans `text`, calling `on_key(path, line, column)` at every `key:` and stopping when
 /// `stop(line, column)` returns true before a character (or `on_key` returns true). Returns the
 /// path at the stop.
@@ -80,50 +127,12 @@ fn scan(
     let (mut line, mut col) = (1usize, 1usize);
     let mut i = 0usize;
     let mut last_ident: Option<(String, usize, usize)> = None;
-    let advance = |c: char, line: &mut usize, col: &mut usize| {
-        if c == '\n' {
-            *line += 1;
-            *col = 1;
-        } else {
-            *col += 1;
-        }
-    };
     while i < chars.len() {
         if stop(line, col) {
             break;
         }
         let c = chars[i];
-        // comments
-        if c == '/' && i + 1 < chars.len() && chars[i + 1] == '/' {
-            while i < chars.len() && chars[i] != '\n' {
-                advance(chars[i], &mut line, &mut col);
-                i += 1;
-            }
-            continue;
-        }
-        if c == '/' && i + 1 < chars.len() && chars[i + 1] == '*' {
-            let mut depth = 0usize;
-            while i < chars.len() {
-                if chars[i] == '/' && i + 1 < chars.len() && chars[i + 1] == '*' {
-                    depth += 1;
-                    advance(chars[i], &mut line, &mut col);
-                    advance(chars[i + 1], &mut line, &mut col);
-                    i += 2;
-                    continue;
-                }
-                if chars[i] == '*' && i + 1 < chars.len() && chars[i + 1] == '/' {
-                    depth -= 1;
-                    advance(chars[i], &mut line, &mut col);
-                    advance(chars[i + 1], &mut line, &mut col);
-                    i += 2;
-                    if depth == 0 {
-                        break;
-                    }
-                    continue;
-                }
-                advance(chars[i], &mut line, &mut col);
-                i += 1;
-            }
+        if skip_comment(&chars, &mut i, &mut line, &mut col) {
             continue;
         }
         if c == '"' {
@@ -210,8 +219,33 @@ pub fn field_path_at(text: &str, line: usize, column: usize) -> String {
 }
 
 /// The 1-based (line, column) of the key of `path` in `text`; for a path that is not written
-/// in the text (a defaulted field, a list element), the nearest written parent.
+/// in the text (a defaulted field, a list element), the nearest written parent; for a missing
+/// top-level field, the start of the top-level value (`ParSimCase(`). `None` only for a text
+/// that holds nothing but blanks and comments.
 pub fn locate_field(text: &str, path: &str) -> Option<(usize, usize)> {
+    locate_written(text, path).or_else(|| first_token(text))
+}
+
+/// The 1-based (line, column) of the first character that is neither white space nor part of
+/// a comment (`// ...`, `/* ... */`).
+fn first_token(text: &str) -> Option<(usize, usize)> {
+    let chars: Vec<char> = text.chars().collect();
+    let (mut line, mut col, mut i) = (1, 1, 0);
+    while i < chars.len() {
+        if skip_comment(&chars, &mut i, &mut line, &mut col) {
+            continue;
+        }
+        if !chars[i].is_whitespace() {
+            return Some((line, col));
+        }
+        advance(chars[i], &mut line, &mut col);
+        i += 1;
+    }
+    None
+}
+
+/// [`locate_field`] without the top-level fallback.
+fn locate_written(text: &str, path: &str) -> Option<(usize, usize)> {
     let mut candidate = path.to_string();
     loop {
         let mut found = None;
@@ -257,6 +291,11 @@ mod tests {
         assert_eq!(locate_field(TEXT, "body.mass_kg"), Some((2, 10)));
         assert_eq!(locate_field(TEXT, "stages[1].area_m2"), Some((5, 17)));
         assert_eq!(locate_field(TEXT, "stages[1].cd0"), Some((3, 3)));
+        // a missing top-level field: the start of the case, after comments
+        assert_eq!(locate_field(TEXT, "initial"), Some((1, 1)));
+        let commented = "// a case\n/* with\n notes */  ParSimCase(\n)";
+        assert_eq!(locate_field(commented, "stages"), Some((3, 12)));
+        assert_eq!(locate_field("  // only a comment\n", "stages"), None);
     }
 
     #[test]

@@ -442,3 +442,17 @@ fn a_release_on_the_ground_is_rejected() {
         );
     }
 }
+
+/// A field missing at the top level (the mutation suite's `stages` dropped from
+/// `supermax.ron`) is located at the start of the case, not left without a line.
+#[test]
+fn a_missing_top_level_field_is_located_at_the_case() {
+    let text = "// a case without stages\nParSimCase(\n    initial: (altitude_m: 1000.0, speed_m_s: 10.0),\n    body: (mass_kg: 1.0, diameter_m: 0.1, nose_radius_m: 0.05, drag: Constant(cd: 0.5)),\n)\n";
+    let m = rejected(
+        text,
+        "stages",
+        "[]",
+        "a parachute descent needs at least one stage",
+    );
+    assert!(m.starts_with("case.ron:2:1:"), "{m}");
+}
