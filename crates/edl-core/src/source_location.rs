@@ -77,40 +77,49 @@ fn advance(c: char, line: &mut usize, col: &mut usize) {
     }
 }
 
-/// If a comment (`// ...` to the end of the line, or a nested `/* ... */`) starts at `i`,
-/// moves past it and returns true.
-fn skip_comment(chars: &[char], i: &mut usize, line: &mut usize, col: &mut usize) -> bool {
-    let at = |k: usize, a: char, b: char| chars.get(k) == Some(&a) && chars.get(k + 1) == Some(&b);
-    if at(*i, '/', '/') {
-        while *i < chars.len() && chars[*i] != '\n' {
-            advance(chars[*i], line, col);
-            *i += 1;
-        }
-        return true;
+/// If a RON comment (`// ...` to the end of the line, or a nested `/* ... */`) starts at index
+/// `i` of `text` (bytes or characters), the index just after it (the end of the text for an
+/// unclosed block comment); `None` when no comment starts there. The one comment rule of every
+/// scanner of case and study text in edl.
+pub fn comment_end<T: Copy + PartialEq + From<u8>>(text: &[T], i: usize) -> Option<usize> {
+    let at = |k: usize, a: u8, b: u8| {
+        text.get(k) == Some(&T::from(a)) && text.get(k + 1) == Some(&T::from(b))
+    };
+    if at(i, b'/', b'/') {
+        let newline = T::from(b'\n');
+        let len = text[i..].iter().position(|&c| c == newline);
+        return Some(len.map_or(text.len(), |n| i + n));
     }
-    if !at(*i, '/', '*') {
-        return false;
+    if !at(i, b'/', b'*') {
+        return None;
     }
-    let mut depth = 0usize;
-    while *i < chars.len() {
-        let opens = at(*i, '/', '*');
-        if opens || at(*i, '*', '/') {
-            advance(chars[*i], line, col);
-            advance(chars[*i + 1], line, col);
-            *i += 2;
-            if opens {
-                depth += 1;
-            } else {
-                depth -= 1;
-                if depth == 0 {
-                    break;
-                }
+    let (mut k, mut depth) = (i, 0usize);
+    while k < text.len() {
+        if at(k, b'/', b'*') {
+            depth += 1;
+            k += 2;
+        } else if at(k, b'*', b'/') {
+            depth -= 1;
+            k += 2;
+            if depth == 0 {
+                return Some(k);
             }
-            continue;
+        } else {
+            k += 1;
         }
-        advance(chars[*i], line, col);
-        *i += 1;
     }
+    Some(text.len())
+}
+
+/// If a comment starts at `i`, moves (i, line, column) past it and returns true.
+fn skip_comment(chars: &[char], i: &mut usize, line: &mut usize, col: &mut usize) -> bool {
+    let Some(end) = comment_end(chars, *i) else {
+        return false;
+    };
+    for &c in &chars[*i..end] {
+        advance(c, line, col);
+    }
+    *i = end;
     true
 }
 

@@ -149,30 +149,9 @@ pub(crate) fn mask_comments(text: &str) -> String {
                 i += if b[i] == b'\\' { 2 } else { 1 };
             }
             i += 1;
-        } else if b[i..].starts_with(b"//") {
-            let start = i;
-            while i < b.len() && b[i] != b'\n' {
-                i += 1;
-            }
-            blank(&mut out, start, i);
-        } else if b[i..].starts_with(b"/*") {
-            let start = i;
-            let mut depth = 0usize;
-            while i < b.len() {
-                if b[i..].starts_with(b"/*") {
-                    depth += 1;
-                    i += 2;
-                } else if b[i..].starts_with(b"*/") {
-                    depth -= 1;
-                    i += 2;
-                    if depth == 0 {
-                        break;
-                    }
-                } else {
-                    i += 1;
-                }
-            }
-            blank(&mut out, start, i.min(b.len()));
+        } else if let Some(end) = edl_core::source_location::comment_end(b, i) {
+            blank(&mut out, i, end);
+            i = end;
         } else {
             i += 1;
         }
