@@ -274,7 +274,9 @@ impl Recorder {
     /// comparisons per accepted step; never inside the right-hand side).
     #[inline]
     fn check_finite(&mut self, t: f64, vals: &[f64]) {
-        if self.bad.is_none() && !vals.iter().all(|v| v.is_finite()) {
+        // v·0 is 0 for a finite v and NaN otherwise: one branch-free sum for the usual case.
+        let all_finite = vals.iter().map(|v| v * 0.0).sum::<f64>() == 0.0;
+        if self.bad.is_none() && !all_finite {
             // Name the cause rather than what follows from it: the stage loads and the body
             // drag before the total force and the deceleration they make up.
             let order = (Q_STAGE0..vals.len())

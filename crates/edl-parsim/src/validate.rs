@@ -121,13 +121,18 @@ fn within(field: &str, v: f64, bounds: Bounds) -> R {
         .map_err(|reason| CaseError::invalid(field, v, &reason))
 }
 
+/// Every value of `values` in `bounds`; the first one outside is named `{field}[i]` (the
+/// path is formatted only then: `run` validates too, and tables are long).
+fn all_within(field: &str, values: &[f64], bounds: Bounds) -> R {
+    match values.iter().position(|&v| !bounds.contains(v)) {
+        None => Ok(()),
+        Some(i) => within(&format!("{field}[{i}]"), values[i], bounds),
+    }
+}
+
 fn table_within(field: &str, t: &Table1D, x: Bounds, y: Bounds) -> R {
-    for (i, &v) in t.x().iter().enumerate() {
-        within(&format!("{field}.x[{i}]"), v, x)?;
-    }
-    for (i, &v) in t.y().iter().enumerate() {
-        within(&format!("{field}.y[{i}]"), v, y)?;
-    }
+    all_within(&format!("{field}.x"), t.x(), x)?;
+    all_within(&format!("{field}.y"), t.y(), y)?;
     Ok(())
 }
 
@@ -382,15 +387,9 @@ fn body_drag(case: &ParSimCase) -> R {
         BodyDrag::MachAlpha { cd_mach_alpha_deg } => {
             let t = cd_mach_alpha_deg;
             let f = "body.drag.cd_mach_alpha_deg";
-            for (i, &v) in t.x().iter().enumerate() {
-                within(&format!("{f}.x[{i}]"), v, MACH)?;
-            }
-            for (i, &v) in t.y().iter().enumerate() {
-                within(&format!("{f}.y[{i}]"), v, ALPHA)?;
-            }
-            for (i, &v) in t.z().iter().enumerate() {
-                within(&format!("{f}.z[{i}]"), v, DRAG_COEFFICIENT)?;
-            }
+            all_within(&format!("{f}.x"), t.x(), MACH)?;
+            all_within(&format!("{f}.y"), t.y(), ALPHA)?;
+            all_within(&format!("{f}.z"), t.z(), DRAG_COEFFICIENT)?;
             Ok(())
         }
     }
