@@ -138,15 +138,6 @@ struct Best {
     altitude: f64,
 }
 
-/// What became non-finite first.
-#[derive(Clone, Copy, Debug)]
-enum Bad {
-    /// Maxima quantity `k` (a trajectory column).
-    Quantity(usize),
-    /// State component `i` of a row.
-    State(usize),
-}
-
 /// Records rows, maxima (on the dense output) and the heat load.
 struct Recorder {
     nq: usize,
@@ -174,8 +165,8 @@ struct Recorder {
     /// The last accepted state (time, state) before any non-finite value: the "last good
     /// state" of error messages.
     last: (f64, State),
-    /// The first non-finite value seen: (time, what, value).
-    bad: Option<(f64, Bad, f64)>,
+    /// The first non-finite quantity seen: (time, quantity index, value).
+    bad: Option<(f64, usize, f64)>,
     /// The trajectory reached [`MAX_TRAJECTORY_SAMPLES`] rows.
     overflow: bool,
 }
@@ -235,11 +226,9 @@ impl Recorder {
                 self.overflow = true;
                 return;
             }
-            if self.bad.is_none() {
-                if let Some(i) = y.iter().position(|v| !v.is_finite()) {
-                    self.bad = Some((t, Bad::State(i), y[i]));
-                }
-            }
+            // No finite check here: a row is interpolated between accepted states, which
+            // edl-ode checks (`OdeError::NonFinite`), and the trajectory writer refuses any
+            // non-finite value of the columns derived from it.
             self.rows.push(RawRow {
                 t,
                 y: [y[0], y[1], y[2], y[3]],
@@ -282,7 +271,7 @@ impl Recorder {
             let order = (Q_STAGE0..vals.len())
                 .chain([Q_BODY, Q_SPEED, Q_MACH, Q_DYNP, Q_HEAT, Q_TOTAL, Q_DECEL]);
             if let Some(k) = order.into_iter().find(|&k| !vals[k].is_finite()) {
-                self.bad = Some((t, Bad::Quantity(k), vals[k]));
+                self.bad = Some((t, k, vals[k]));
             }
         }
     }
@@ -899,12 +888,9 @@ pub(crate) fn run_once(
         let air_message = model.air_message.borrow().clone();
         drop(model);
         let phase = || sim.phases[rec.phase as usize].clone();
-        if let Some((t, what, value)) = rec.bad {
+        if let Some((t, k, value)) = rec.bad {
             return Err(SimError::NonFinite {
-                quantity: match what {
-                    Bad::Quantity(k) => quantity_name(case, k),
-                    Bad::State(i) => format!("state {}", STATE_NAMES[i]),
-                },
+                quantity: quantity_name(case, k),
                 value,
                 phase: phase(),
                 time_s: t,
