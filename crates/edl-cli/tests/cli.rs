@@ -3,29 +3,11 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn edl(args: &[&str]) -> Output {
-    match Command::new(env!("CARGO_BIN_EXE_edl")).args(args).output() {
-        Ok(o) => o,
-        Err(e) => panic!("cannot start edl: {e}"),
-    }
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().unwrap_or(-1)
-}
+mod common;
+use common::{code, edl, examples, temp};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn examples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
-fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("edl-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
 }
 
 fn s(p: &Path) -> &str {
@@ -58,7 +40,7 @@ fn check_accepts_examples_and_rejects_bad_cases() {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("study of 10000 runs"));
 
-    let dir = temp("check");
+    let dir = temp("edl-cli", "check");
     let bad = case_with(&dir, "mass_kg: 16.0", "mass_kg: -16.0");
     let o = edl(&["check", s(&bad)]);
     assert_eq!(code(&o), 2);
@@ -83,7 +65,7 @@ fn check_accepts_examples_and_rejects_bad_cases() {
 
 #[test]
 fn run_writes_outputs_or_nothing() {
-    let dir = temp("run");
+    let dir = temp("edl-cli", "run");
     let out = dir.join("out");
     let o = edl(&[
         "run",
@@ -189,7 +171,7 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 
 #[test]
 fn study_shards_and_merge() {
-    let dir = temp("study");
+    let dir = temp("edl-cli", "study");
     let study = small_study(&dir, "body.mass_kg");
     let single = dir.join("single");
     let o = edl(&["study", s(&study), "--out", s(&single), "--threads", "2"]);
@@ -254,7 +236,7 @@ fn study_shards_and_merge() {
 
 #[test]
 fn study_with_bad_parameter_names_it_and_writes_nothing() {
-    let dir = temp("badstudy");
+    let dir = temp("edl-cli", "badstudy");
     let study = small_study(&dir, "body.mas_kg");
     let out = dir.join("out");
     let o = edl(&["study", s(&study), "--out", s(&out)]);
@@ -295,7 +277,7 @@ fn landing_speed(summary_json: &Path) -> f64 {
 fn relative_sounding_is_read_from_the_case_folder() {
     // dir/cases/case.ron names `relative.csv` (next to it) by a relative path; dir/study.ron
     // names the case by `cases/case.ron`. edl runs in dir/elsewhere, which has neither.
-    let dir = temp("sounding");
+    let dir = temp("edl-cli", "sounding");
     let cases = dir.join("cases");
     let elsewhere = dir.join("elsewhere");
     std::fs::create_dir_all(&cases).unwrap();

@@ -7,31 +7,18 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-fn edl(args: &[&str]) -> Output {
-    match Command::new(env!("CARGO_BIN_EXE_edl")).args(args).output() {
-        Ok(o) => o,
-        Err(e) => panic!("cannot start edl: {e}"),
-    }
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().unwrap_or(-1)
-}
+mod common;
+use common::{code, edl, examples};
 
 /// stderr with miette's line wrapping undone (it wraps at spaces, continuing with `  │ `).
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).replace("\n  │ ", " ")
 }
 
-fn examples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
-}
-
+/// A fresh folder holding a copy of the α = 0 case (the studies refer to it by a relative path).
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("edl-hostile-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::temp("edl-hostile", name);
     std::fs::create_dir_all(&dir).unwrap();
-    // The studies refer to the α = 0 case by a relative path.
     std::fs::copy(
         examples().join("stratos3_alpha0.ron"),
         dir.join("stratos3_alpha0.ron"),

@@ -155,11 +155,17 @@ pub(crate) fn check_step<const N: usize>(
     t: f64,
     h: f64,
 ) -> Result<(), OdeError> {
-    let failed = limits.due(nstep) | (0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min);
+    let failed = limits.due(nstep) | step_too_small(opt, t, h);
     if failed {
         return step_error(opt, limits, nstep, t, h);
     }
     Ok(())
+}
+
+/// A step `h` below `h_min` or lost in the rounding of `t` (`0.1·|h| ≤ UROUND·|t|`).
+#[inline(always)]
+fn step_too_small<const N: usize>(opt: &Options<N>, t: f64, h: f64) -> bool {
+    (0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min)
 }
 
 /// The outcome of a fired [`check_step`]: too many steps first, then the step size, then the
@@ -173,7 +179,7 @@ fn step_error<const N: usize>(
     t: f64,
     h: f64,
 ) -> Result<(), OdeError> {
-    if nstep < opt.max_steps && ((0.1 * h.abs() <= t.abs() * UROUND) | (h.abs() < opt.h_min)) {
+    if nstep < opt.max_steps && step_too_small(opt, t, h) {
         return Err(OdeError::StepSizeUnderflow { t, h });
     }
     if limits.due(nstep) {

@@ -3,19 +3,10 @@
 //! The cases that validation rejects (a 1e-300 m planet, a 1e308 shock factor) are run past
 //! validation in the crate's unit tests (`sim.rs`); here every case is valid.
 
-use std::path::PathBuf;
+mod common;
+use common::example;
 
-use edl_parsim::{ParSimCase, SimError, Trigger, case_warnings, run};
-
-fn example(name: &str) -> ParSimCase {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name);
-    match ParSimCase::from_path(&p) {
-        Ok(c) => c,
-        Err(e) => panic!("{e}"),
-    }
-}
+use edl_parsim::{SimError, Trigger, case_warnings, run};
 
 fn codes(w: &[edl_core::warning::Warning]) -> Vec<(&str, &str)> {
     w.iter()

@@ -6,11 +6,10 @@
 
 use std::path::{Path, PathBuf};
 
-use edl_parsim::{CaseError, ParSimCase};
+mod common;
+use common::root;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use edl_parsim::{CaseError, ParSimCase};
 
 fn example_text(name: &str) -> String {
     let path = root().join("examples").join(name);

@@ -4,22 +4,13 @@
 //! a regression and said to be one: a pin is a consistency check, not a validation. Every
 //! test prints its figures (`cargo test -p edl-parsim -- --nocapture`).
 
-use std::path::PathBuf;
+mod common;
+use common::example;
 
 use edl_parsim::{
     AtmosphereChoice, Body, BodyDrag, Earth, EarthModel, Inflation, Initial, Integration,
     ParSimCase, Stage, Trigger, run,
 };
-
-fn example(name: &str) -> ParSimCase {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name);
-    match ParSimCase::from_path(&p) {
-        Ok(c) => c,
-        Err(e) => panic!("{e}"),
-    }
-}
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b) / b
