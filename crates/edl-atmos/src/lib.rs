@@ -83,6 +83,7 @@
 //! are clamped, as the caller's [`OutOfRange`] policy says. No function returns NaN.
 #![warn(missing_docs)]
 
+pub mod constant;
 mod error;
 pub mod exponential;
 pub mod model;
@@ -90,12 +91,13 @@ pub mod tabulated;
 pub mod us76;
 pub mod wind;
 
+pub use constant::ConstantAir;
 pub use error::AtmosError;
 pub use exponential::Exponential;
 pub use model::{AtmosphereModel, LoadedAtmosphere};
 pub use tabulated::Tabulated;
 pub use us76::Us76;
-pub use wind::WindProfile;
+pub use wind::{LoadedWind, WindPerturbation, WindProfile};
 
 use serde::{Deserialize, Serialize};
 

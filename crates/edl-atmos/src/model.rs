@@ -4,20 +4,19 @@
 //! atmosphere: Us76,
 //! atmosphere: Exponential((surface_density_kg_m3: 1.225, scale_height_m: 7200.0, temperature_k: 288.15)),
 //! atmosphere: Table(path: "soundings/esrange.csv"),
+//! atmosphere: Constant(density_kg_m3: 1.2, speed_of_sound_m_s: 340.0),
 //! ```
 //!
 //! For a simulation, resolve the model once with [`AtmosphereModel::load`] (which reads a
-//! sounding file relative to the case file's folder) and evaluate the [`LoadedAtmosphere`].
-//! `AtmosphereModel` itself also implements [`Atmosphere`]: the `Table` variant then reads the
-//! file (relative to the working directory) on first use in each thread and keeps it in a
-//! per-thread cache.
+//! sounding file relative to the case file's folder, the only file access) and evaluate the
+//! [`LoadedAtmosphere`]. `AtmosphereModel` itself is only the description: it has no `state()`.
 
-use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use crate::constant::ConstantAir;
 use crate::{AtmosError, Atmosphere, AtmosphereState, Exponential, Tabulated, Us76};
 
 /// The choice of atmosphere in a case file. Default: `Us76`.
@@ -34,6 +33,13 @@ pub enum AtmosphereModel {
         /// Path of the CSV file; relative paths are relative to the case file's folder when
         /// loaded with [`AtmosphereModel::load`].
         path: String,
+    },
+    /// The same density and speed of sound at every altitude ([`ConstantAir`]).
+    Constant {
+        /// Density \[kg/m³\], [0, 1000].
+        density_kg_m3: f64,
+        /// Speed of sound \[m/s\], [1, 10 000].
+        speed_of_sound_m_s: f64,
     },
 }
 
@@ -64,6 +70,17 @@ impl AtmosphereModel {
                     Tabulated::from_csv_path(full)?,
                 )))
             }
+            AtmosphereModel::Constant {
+                density_kg_m3,
+                speed_of_sound_m_s,
+            } => {
+                let air = ConstantAir {
+                    density_kg_m3: *density_kg_m3,
+                    speed_of_sound_m_s: *speed_of_sound_m_s,
+                };
+                air.validate()?;
+                Ok(LoadedAtmosphere::Constant(air))
+            }
         }
     }
 }
@@ -72,34 +89,6 @@ fn resolve(base_dir: Option<&Path>, path: &str) -> PathBuf {
     match base_dir {
         Some(dir) if Path::new(path).is_relative() => dir.join(path),
         _ => PathBuf::from(path),
-    }
-}
-
-thread_local! {
-    static TABLE_CACHE: RefCell<Vec<(String, Arc<Tabulated>)>> = const { RefCell::new(Vec::new()) };
-}
-
-fn cached_table(path: &str) -> Result<Arc<Tabulated>, AtmosError> {
-    if let Some(t) = TABLE_CACHE.with(|c| {
-        c.borrow()
-            .iter()
-            .find(|(p, _)| p == path)
-            .map(|(_, t)| Arc::clone(t))
-    }) {
-        return Ok(t);
-    }
-    let table = Arc::new(Tabulated::from_csv_path(path)?);
-    TABLE_CACHE.with(|c| c.borrow_mut().push((path.to_string(), Arc::clone(&table))));
-    Ok(table)
-}
-
-impl Atmosphere for AtmosphereModel {
-    fn state(&self, altitude_m: f64) -> Result<AtmosphereState, AtmosError> {
-        match self {
-            AtmosphereModel::Us76 => Us76::new().state(altitude_m),
-            AtmosphereModel::Exponential(e) => e.state(altitude_m),
-            AtmosphereModel::Table { path } => cached_table(path)?.state(altitude_m),
-        }
     }
 }
 
@@ -112,6 +101,8 @@ pub enum LoadedAtmosphere {
     Exponential(Exponential),
     /// A sounding, shared between clones.
     Tabulated(Arc<Tabulated>),
+    /// A uniform atmosphere.
+    Constant(ConstantAir),
 }
 
 impl Atmosphere for LoadedAtmosphere {
@@ -121,6 +112,7 @@ impl Atmosphere for LoadedAtmosphere {
             LoadedAtmosphere::Us76(a) => a.state(altitude_m),
             LoadedAtmosphere::Exponential(a) => a.state(altitude_m),
             LoadedAtmosphere::Tabulated(a) => a.state(altitude_m),
+            LoadedAtmosphere::Constant(a) => a.state(altitude_m),
         }
     }
 }

@@ -1,5 +1,7 @@
 //! Exponential and tabulated atmospheres, wind profiles, and the case-file model enum.
 
+use std::path::Path;
+
 use edl_atmos::{
     AtmosError, Atmosphere, AtmosphereModel, Exponential, OutOfRange, Tabulated, Us76, WindProfile,
 };
@@ -131,18 +133,22 @@ fn tabulated_rejects_bad_files_with_line_numbers() {
 
 #[test]
 fn wind_profiles() {
-    assert_eq!(WindProfile::None.wind_ned(1e3), nalgebra::Vector3::zeros());
+    let calm = WindProfile::None
+        .load(None, &Default::default())
+        .expect("valid");
+    assert_eq!(calm.wind_ned(1e3), nalgebra::Vector3::zeros());
     let c = WindProfile::Constant {
         north_m_s: 3.0,
         east_m_s: -2.0,
     };
+    let c = c.load(None, &Default::default()).expect("valid");
     assert_eq!(c.wind_ned(12_345.0), nalgebra::Vector3::new(3.0, -2.0, 0.0));
     let t = WindProfile::Table {
         altitude_m: vec![0.0, 1_000.0, 3_000.0],
         north_m_s: vec![0.0, 10.0, 20.0],
         east_m_s: vec![5.0, 5.0, -5.0],
     };
-    t.validate().expect("valid");
+    let t = t.load(None, &Default::default()).expect("valid");
     assert_eq!(t.wind_ned(500.0), nalgebra::Vector3::new(5.0, 5.0, 0.0));
     assert_eq!(t.wind_ned(2_000.0), nalgebra::Vector3::new(15.0, 0.0, 0.0));
     assert_eq!(t.wind_ned(-100.0), nalgebra::Vector3::new(0.0, 5.0, 0.0));
@@ -163,7 +169,7 @@ fn wind_profiles() {
         east_m_s: vec![0.0, 0.0],
     };
     assert!(lengths.validate().is_err());
-    assert!(lengths.wind_ned(0.5).iter().all(|v| v.is_finite()));
+    assert!(lengths.load(None, &Default::default()).is_err());
     assert!(
         WindProfile::Constant {
             north_m_s: f64::NAN,
@@ -246,12 +252,14 @@ fn atmosphere_model_loads_and_evaluates() {
     let loaded = model.load(Some(&dir)).expect("loads");
     let s = loaded.state(1_000.0).expect("inside");
     assert_eq!(s.temperature_k, 281.651022);
-    // Through the trait on the model itself, with an absolute path.
+    // An absolute path ignores the base folder.
     let absolute = AtmosphereModel::Table {
         path: dir.join("s.csv").display().to_string(),
     };
-    assert_eq!(absolute.state(1_000.0).ok(), Some(s));
-    assert_eq!(absolute.state(1_000.0).ok(), Some(s));
+    let loaded = absolute
+        .load(Some(Path::new("/nonexistent")))
+        .expect("loads");
+    assert_eq!(loaded.state(1_000.0).ok(), Some(s));
     let missing = AtmosphereModel::Table {
         path: "missing.csv".into(),
     };
@@ -260,10 +268,42 @@ fn atmosphere_model_loads_and_evaluates() {
         Err(AtmosError::Io { .. })
     ));
     assert_eq!(
-        AtmosphereModel::Us76.state(11_000.0).ok(),
+        AtmosphereModel::Us76
+            .load(None)
+            .expect("us76")
+            .state(11_000.0)
+            .ok(),
         Us76::new().state(11_000.0).ok()
     );
     let bad = AtmosphereModel::Exponential(Exponential::new(0.0, 7_000.0, 250.0));
     assert!(bad.validate().is_err());
+    // A uniform atmosphere: the given density and speed of sound; T from a² = γ R T (dry air).
+    let uniform = AtmosphereModel::Constant {
+        density_kg_m3: 1.2,
+        speed_of_sound_m_s: 340.294,
+    };
+    let u = uniform
+        .load(None)
+        .expect("valid")
+        .state(-3e4)
+        .expect("any altitude");
+    assert_eq!((u.density_kg_m3, u.speed_of_sound_m_s), (1.2, 340.294));
+    // US76 sea level: a = 340.294 m/s at T = 288.15 K (Table I).
+    assert!(
+        (u.temperature_k - 288.15).abs() < 1e-3,
+        "{}",
+        u.temperature_k
+    );
+    let negative = AtmosphereModel::Constant {
+        density_kg_m3: -1.0,
+        speed_of_sound_m_s: 340.0,
+    };
+    assert!(matches!(
+        negative.validate(),
+        Err(AtmosError::InvalidParameter {
+            name: "density_kg_m3",
+            ..
+        })
+    ));
     let _ = std::fs::remove_dir_all(&dir);
 }

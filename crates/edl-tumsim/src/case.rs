@@ -28,7 +28,7 @@
 
 use std::path::Path;
 
-use edl_atmos::{AtmosphereModel, WindProfile};
+use edl_atmos::{AtmosphereModel, WindPerturbation, WindProfile};
 use edl_core::gravity::GravityModel;
 use edl_core::limits::{Bounds, format_number};
 use nalgebra::{Matrix3, SymmetricEigen};
@@ -60,6 +60,10 @@ pub struct TumSimCase {
     /// Wind relative to the ground, over altitude (north/east, m/s). Default: none.
     #[serde(default)]
     pub wind: WindProfile,
+    /// A factor on the wind speed and a rotation of its direction (studies disperse these).
+    /// Default: none.
+    #[serde(default)]
+    pub wind_perturbation: WindPerturbation,
     /// Mass properties of the rigid body.
     pub body: Body,
     /// Aerodynamic model. Default: none (vacuum-like body).
@@ -564,6 +568,13 @@ impl TumSimCase {
         self.wind
             .validate()
             .map_err(|e| atmos_error("wind", &format!("{:?}", self.wind), &e))?;
+        self.wind_perturbation.validate().map_err(|e| {
+            atmos_error(
+                "wind_perturbation",
+                &format!("{:?}", self.wind_perturbation),
+                &e,
+            )
+        })?;
         within("body.mass_kg", self.body.mass_kg, MASS)?;
         validate_inertia(&self.body.inertia_kg_m2)?;
         validate_aero(&self.aero)?;

@@ -42,6 +42,7 @@
 //! | `gravity` | `J2(mu_m3_s2:, j2:, radius_m:)` \| `PointMass(mu_m3_s2:)` \| `Wgs84Normal` | J2, WGS-84 | μ [1e9, 1e18] m³/s², J2 [−0.1, 0.1], radius [1e5, 1e8] m |
 //! | `atmosphere` | edl-atmos `AtmosphereModel` | `Us76` | `Exponential`: ρ0 [1e-9, 1000] kg/m³, H [100, 1e6] m, T [1, 10 000] K, M [0.001, 1] kg/mol; `Us76`: start ≤ 1e6 m, ground ≥ −5000 m |
 //! | `wind` | `None` \| `Constant(north_m_s:, east_m_s:)` \| `Table(altitude_m:, north_m_s:, east_m_s:)` | `None` | components [−1000, 1000] m/s, altitudes [−20 000, 1e7] m, strictly increasing |
+//! | `wind_perturbation` | `(speed_factor:, rotation_deg:)` | `(1, 0)` | factor [0, 100], rotation [−360, 360] deg clockwise from north (edl-atmos [`edl_atmos::WindPerturbation`]) |
 //! | `body.mass_kg` | kg | required | [0.001, 1e6] |
 //! | `body.inertia_kg_m2.ixx`, `iyy`, `izz` | kg·m² | required | [1e-10, 1e10] |
 //! | `body.inertia_kg_m2.ixy`, `ixz`, `iyz` | kg·m² | 0 | [−1e10, 1e10] |

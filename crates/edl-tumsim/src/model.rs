@@ -30,7 +30,7 @@
 use std::cell::Cell;
 use std::path::Path;
 
-use edl_atmos::{Atmosphere, LoadedAtmosphere, WindProfile};
+use edl_atmos::{Atmosphere, LoadedAtmosphere, LoadedWind};
 use edl_core::constants::WGS84_OMEGA;
 use edl_core::geodesy::{Ellipsoid, Geodetic, eci_to_ecef};
 use edl_core::gravity::{Gravitation, GravityModel, wgs84_normal_gravity};
@@ -89,8 +89,7 @@ pub(crate) struct Model {
     pub frame: Frame,
     gravity: GravityModel,
     atmosphere: LoadedAtmosphere,
-    wind: WindProfile,
-    wind_is_none: bool,
+    wind: LoadedWind,
     mass: f64,
     inertia: Matrix3<f64>,
     inertia_inv: Matrix3<f64>,
@@ -138,8 +137,12 @@ impl Model {
                 .map_err(|e| SimError::AtmosphereSetup {
                     message: e.to_string(),
                 })?,
-            wind_is_none: matches!(case.wind, WindProfile::None),
-            wind: case.wind.clone(),
+            wind: case
+                .wind
+                .load(base_dir, &case.wind_perturbation)
+                .map_err(|e| SimError::AtmosphereSetup {
+                    message: e.to_string(),
+                })?,
             mass: case.body.mass_kg,
             inertia,
             inertia_inv,
@@ -273,7 +276,7 @@ impl Model {
     /// Wind in ECI axes at a geodetic position.
     #[inline]
     fn wind_eci(&self, t: f64, g: &Geodetic) -> Vector3<f64> {
-        if self.wind_is_none {
+        if self.wind.is_calm() {
             return Vector3::zeros();
         }
         let w_ned = self.wind.wind_ned(g.height_m);
@@ -360,7 +363,7 @@ impl Model {
                     Some(fg) if has_aero => {
                         let we = Vector3::new(0.0, 0.0, omega);
                         let mut v_air_eci = v - we.cross(&r);
-                        if !self.wind_is_none {
+                        if !self.wind.is_calm() {
                             let w_ned = self.wind.wind_ned(fg.height_m);
                             v_air_eci -= c.transpose() * (fg.c_ecef_ned() * w_ned);
                         }
@@ -384,7 +387,7 @@ impl Model {
                 } else {
                     let h = -r.z;
                     let mut v_air = v;
-                    if !self.wind_is_none {
+                    if !self.wind.is_calm() {
                         v_air -= self.wind.wind_ned(h);
                     }
                     let (rho, a) = self.air(t, h);

@@ -1,12 +1,6 @@
-//! Wind profiles: the velocity of the air relative to the ground, over altitude.
-//!
-//! The wind is horizontal, in local North-East-Down components: (north, east, 0) m/s, the
-//! direction the air moves *towards* (a "north wind" of meteorology, blowing from the north,
-//! has a negative north component). A tabulated profile is linear in altitude between its
-//! points and holds its end values outside them.
+//! The wind profile of a case file ([`WindProfile`]) and its validation.
 
 use edl_core::limits::{Bounds, format_number};
-use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use crate::AtmosError;
@@ -43,44 +37,6 @@ pub enum WindProfile {
 }
 
 impl WindProfile {
-    /// The wind (north, east, 0) [m/s] at `altitude_m`.
-    ///
-    /// Never NaN: a table is clamped at its ends, and a NaN altitude gets the value of the
-    /// lowest table point. (Call [`WindProfile::validate`] first: an invalid table, which this
-    /// function does not check, gives an undefined but finite-or-zero result.)
-    pub fn wind_ned(&self, altitude_m: f64) -> Vector3<f64> {
-        match self {
-            WindProfile::None => Vector3::zeros(),
-            WindProfile::Constant {
-                north_m_s,
-                east_m_s,
-            } => Vector3::new(*north_m_s, *east_m_s, 0.0),
-            WindProfile::Table {
-                altitude_m: z,
-                north_m_s,
-                east_m_s,
-            } => {
-                let n = z.len().min(north_m_s.len()).min(east_m_s.len());
-                if n == 0 {
-                    return Vector3::zeros();
-                }
-                if n == 1 || altitude_m.is_nan() || altitude_m <= z[0] {
-                    return Vector3::new(north_m_s[0], east_m_s[0], 0.0);
-                }
-                if altitude_m >= z[n - 1] {
-                    return Vector3::new(north_m_s[n - 1], east_m_s[n - 1], 0.0);
-                }
-                let j = z[..n].partition_point(|&a| a <= altitude_m).clamp(1, n - 1) - 1;
-                let w = (altitude_m - z[j]) / (z[j + 1] - z[j]);
-                Vector3::new(
-                    north_m_s[j] + w * (north_m_s[j + 1] - north_m_s[j]),
-                    east_m_s[j] + w * (east_m_s[j + 1] - east_m_s[j]),
-                    0.0,
-                )
-            }
-        }
-    }
-
     /// Rejects a wind component outside [`WIND_SPEED_BOUNDS`], an altitude outside
     /// [`WIND_ALTITUDE_BOUNDS`], an empty table, tables of unequal lengths and altitudes that do
     /// not increase strictly (NaN and infinity never lie in a range).
