@@ -162,6 +162,13 @@ impl LoadedWind {
         matches!(self, LoadedWind::Calm)
     }
 
+    /// The wind over a ground at `ground_altitude_m` (a surface layer, where the profile has
+    /// one, is referred to it; a profile without one is unchanged).
+    pub fn with_ground(self, ground_altitude_m: f64) -> LoadedWind {
+        let _ = ground_altitude_m;
+        self
+    }
+
     /// The wind (north, east, 0) \[m/s\] at geometric altitude `altitude_m`; never NaN.
     #[inline]
     pub fn wind_ned(&self, altitude_m: f64) -> Vector3<f64> {
