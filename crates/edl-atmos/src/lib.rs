@@ -83,10 +83,12 @@
 //! are clamped, as the caller's [`OutOfRange`] policy says. No function returns NaN.
 #![warn(missing_docs)]
 
+pub mod blended;
 pub mod constant;
 mod error;
 pub mod exponential;
 pub mod model;
+pub mod sounding;
 pub mod tabulated;
 pub mod us76;
 pub mod wind;
@@ -94,10 +96,12 @@ pub mod wind;
 pub use constant::ConstantAir;
 pub use error::AtmosError;
 pub use exponential::Exponential;
+pub use blended::SoundingAtmosphere;
 pub use model::{AtmosphereModel, LoadedAtmosphere};
+pub use sounding::{Sounding, SoundingFiles, SoundingFormat, StationInfo};
 pub use tabulated::Tabulated;
 pub use us76::Us76;
-pub use wind::{LoadedWind, WindPerturbation, WindProfile};
+pub use wind::{LoadedWind, SurfaceLayer, WindPerturbation, WindProfile};
 
 use serde::{Deserialize, Serialize};
 

@@ -5,19 +5,34 @@
 //! atmosphere: Exponential((surface_density_kg_m3: 1.225, scale_height_m: 7200.0, temperature_k: 288.15)),
 //! atmosphere: Table(path: "soundings/esrange.csv"),
 //! atmosphere: Constant(density_kg_m3: 1.2, speed_of_sound_m_s: 340.0),
+//! atmosphere: Sounding(path: "soundings/el_arenosillo.txt"),
+//! atmosphere: Sounding(path: "sounding.csv", format: Csv, blending_height_m: 5000.0),
 //! ```
+//!
+//! `Sounding` takes temperature and pressure from a sounding file (UWyo TEXT:LIST or CSV,
+//! [`crate::sounding`]; `format` default `Auto`) below its top and blends them into US76 above
+//! over `blending_height_m` (default 10 000 m, [100, 100 000] m): [`crate::blended`]. Below
+//! the sounding's lowest level it is an error. A file serving as both wind and atmosphere is
+//! parsed once when both are loaded through the same [`SoundingFiles`]
+//! ([`AtmosphereModel::load_with`], [`crate::WindProfile::load_with`]).
 //!
 //! For a simulation, resolve the model once with [`AtmosphereModel::load`] (which reads a
 //! sounding file relative to the case file's folder, the only file access) and evaluate the
 //! [`LoadedAtmosphere`]. `AtmosphereModel` itself is only the description: it has no `state()`.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use crate::blended::{DEFAULT_BLENDING_HEIGHT_M, SoundingAtmosphere};
 use crate::constant::ConstantAir;
+use crate::sounding::{SoundingFiles, SoundingFormat, resolve_path};
 use crate::{AtmosError, Atmosphere, AtmosphereState, Exponential, Tabulated, Us76};
+
+fn default_blending_height() -> f64 {
+    DEFAULT_BLENDING_HEIGHT_M
+}
 
 /// The choice of atmosphere in a case file. Default: `Us76`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -41,6 +56,20 @@ pub enum AtmosphereModel {
         /// Speed of sound \[m/s\], [1, 10 000].
         speed_of_sound_m_s: f64,
     },
+    /// Temperature and pressure of a sounding file below its top, blended into US76 above
+    /// ([`crate::blended`]); below its lowest level an error.
+    Sounding {
+        /// The file (UWyo TEXT:LIST or CSV); relative paths are relative to the case file's
+        /// folder when loaded with [`AtmosphereModel::load`].
+        path: String,
+        /// `Uwyo`, `Csv` or `Auto` (the default: from the name and content).
+        #[serde(default)]
+        format: SoundingFormat,
+        /// Height above the sounding's top over which it blends into US76 \[m\], [100, 1e5]
+        /// (default 10 000).
+        #[serde(default = "default_blending_height")]
+        blending_height_m: f64,
+    },
 }
 
 impl AtmosphereModel {
@@ -58,6 +87,16 @@ impl AtmosphereModel {
     /// Resolves the model for evaluation: reads a `Table` file (relative to `base_dir` when
     /// given) once.
     pub fn load(&self, base_dir: Option<&Path>) -> Result<LoadedAtmosphere, AtmosError> {
+        self.load_with(base_dir, &mut SoundingFiles::new())
+    }
+
+    /// [`AtmosphereModel::load`], reading a `Sounding` file through `files` (parsed once when
+    /// the wind reads the same file through the same `files`).
+    pub fn load_with(
+        &self,
+        base_dir: Option<&Path>,
+        files: &mut SoundingFiles,
+    ) -> Result<LoadedAtmosphere, AtmosError> {
         match self {
             AtmosphereModel::Us76 => Ok(LoadedAtmosphere::Us76(Us76::new())),
             AtmosphereModel::Exponential(e) => {
@@ -65,7 +104,7 @@ impl AtmosphereModel {
                 Ok(LoadedAtmosphere::Exponential(*e))
             }
             AtmosphereModel::Table { path } => {
-                let full = resolve(base_dir, path);
+                let full = resolve_path(base_dir, path);
                 Ok(LoadedAtmosphere::Tabulated(Arc::new(
                     Tabulated::from_csv_path(full)?,
                 )))
@@ -81,16 +120,37 @@ impl AtmosphereModel {
                 air.validate()?;
                 Ok(LoadedAtmosphere::Constant(air))
             }
+            AtmosphereModel::Sounding {
+                path,
+                format,
+                blending_height_m,
+            } => {
+                if path.trim().is_empty() {
+                    return Err(AtmosError::InvalidWind {
+                        field: "path".to_string(),
+                        value: format!("{path:?}"),
+                        reason: "is empty (the sounding file to read)".to_string(),
+                    });
+                }
+                BLENDING_CHECK.check(*blending_height_m).map_err(|reason| {
+                    AtmosError::InvalidParameter {
+                        name: "blending_height_m",
+                        value: *blending_height_m,
+                        reason,
+                    }
+                })?;
+                let sounding = files.get(base_dir, path, *format)?;
+                let table = Tabulated::from_levels(sounding.require_thermo()?, sounding.source())?;
+                Ok(LoadedAtmosphere::Sounding(Arc::new(SoundingAtmosphere::new(
+                    table,
+                    *blending_height_m,
+                )?)))
+            }
         }
     }
 }
 
-fn resolve(base_dir: Option<&Path>, path: &str) -> PathBuf {
-    match base_dir {
-        Some(dir) if Path::new(path).is_relative() => dir.join(path),
-        _ => PathBuf::from(path),
-    }
-}
+use crate::blended::BLENDING_HEIGHT_BOUNDS as BLENDING_CHECK;
 
 /// An [`AtmosphereModel`] ready for evaluation (enum dispatch, no file access).
 #[derive(Clone, Debug)]
@@ -103,6 +163,8 @@ pub enum LoadedAtmosphere {
     Tabulated(Arc<Tabulated>),
     /// A uniform atmosphere.
     Constant(ConstantAir),
+    /// A sounding blended into US76, shared between clones.
+    Sounding(Arc<SoundingAtmosphere>),
 }
 
 impl Atmosphere for LoadedAtmosphere {
@@ -113,6 +175,7 @@ impl Atmosphere for LoadedAtmosphere {
             LoadedAtmosphere::Exponential(a) => a.state(altitude_m),
             LoadedAtmosphere::Tabulated(a) => a.state(altitude_m),
             LoadedAtmosphere::Constant(a) => a.state(altitude_m),
+            LoadedAtmosphere::Sounding(a) => a.state(altitude_m),
         }
     }
 }

@@ -223,6 +223,40 @@ impl Tabulated {
         })
     }
 
+    /// A dry-air table (molar mass M0) from the thermodynamic levels of a sounding (at least
+    /// two, strictly increasing in altitude, T and p positive: the sounding parsers guarantee
+    /// it; a violation is an error naming the level's line).
+    pub fn from_levels(
+        levels: &[crate::sounding::ThermoLevel],
+        source: &str,
+    ) -> Result<Self, AtmosError> {
+        if levels.len() < 2 {
+            return Err(sounding_error(
+                source,
+                0,
+                format!("needs at least 2 levels, found {}", levels.len()),
+            ));
+        }
+        for (i, l) in levels.iter().enumerate() {
+            let increasing = i == 0 || l.altitude_m > levels[i - 1].altitude_m;
+            if !(increasing && l.temperature_k > 0.0 && l.pressure_pa > 0.0) {
+                return Err(sounding_error(
+                    source,
+                    l.line,
+                    "a level not above the previous one or without positive temperature and pressure",
+                ));
+            }
+        }
+        Ok(Tabulated {
+            altitude_m: levels.iter().map(|l| l.altitude_m).collect(),
+            temperature_k: levels.iter().map(|l| l.temperature_k).collect(),
+            ln_pressure: levels.iter().map(|l| l.pressure_pa.ln()).collect(),
+            molar_mass: vec![M0; levels.len()],
+            policy: OutOfRange::Error,
+            source: source.to_string(),
+        })
+    }
+
     /// The same table with another out-of-range policy.
     pub fn with_policy(mut self, policy: OutOfRange) -> Self {
         self.policy = policy;

@@ -1,184 +1,66 @@
 //! Wind: the velocity of the air relative to the rotating ground, over altitude.
 //!
+//! # Conventions
+//!
 //! The wind is horizontal, in local North-East-Down components: (north, east, 0) m/s, the
-//! direction the air moves *towards* (a "north wind" of meteorology, blowing from the north,
-//! has a negative north component).
+//! direction the air moves *towards*. Meteorological spellings (`ConstantFrom`, `TableFrom`,
+//! soundings) give instead the speed s ≥ 0 and the direction φ the wind blows **from**, in
+//! degrees clockwise from north (270°: a westerly, blowing towards the east); they are
+//! converted level by level to (north, east) = −s·(cos φ, sin φ). Altitudes are geometric,
+//! above the reference surface of the simulation.
 //!
-//! A case file describes the wind with a [`WindProfile`] (field `wind`) and, for studies, a
-//! [`WindPerturbation`] (field `wind_perturbation`: a factor on the speed and a rotation of the
-//! direction). A simulation resolves both once, before it starts, with [`WindProfile::load`]
-//! into a [`LoadedWind`], which reads any file and is then evaluated without file access.
+//! # Case-file spellings (field `wind`, [`WindProfile`])
 //!
-//! The perturbation acts on every level of the profile: (n, e) ↦ k·R(φ)·(n, e), with k the
-//! speed factor and R(φ) the rotation by φ = `rotation_deg` clockwise seen from above (from
-//! north towards east: a wind blowing towards the north, rotated by +90°, blows towards the
-//! east). Scaling and rotating the components commute with the linear interpolation between
-//! levels, so the perturbed profile is the profile of the perturbed levels.
+//! | spelling | units | ranges |
+//! |---|---|---|
+//! | `None` (default) | | |
+//! | `Constant(north_m_s:, east_m_s:)` | m/s | [−1000, 1000] each |
+//! | `ConstantFrom(speed_m_s:, from_deg:)` | m/s, deg | [0, 1000], [0, 360) |
+//! | `Table(altitude_m: [..], north_m_s: [..], east_m_s: [..], surface_layer:)` | m, m/s | altitudes [−20 000, 1e7] strictly increasing, ≥ 1 level, equal lengths; components [−1000, 1000] |
+//! | `TableFrom(altitude_m: [..], speed_m_s: [..], from_deg: [..], surface_layer:)` | m, m/s, deg | as `Table`; speeds [0, 1000], directions [0, 360) |
+//! | `Sounding(path: "file", format: Auto \| Uwyo \| Csv, surface_layer:)` | | the file's formats and ranges in [`crate::sounding`] |
+//!
+//! `surface_layer` ([`SurfaceLayer`], optional): `None` (default), `PowerLaw(exponent:)`
+//! ([0, 1]) or `LogLaw(roughness_length_m:)` ([1e-5, 10] m): below the lowest level the
+//! wind falls to 0 at the ground ([`surface`]). A tabulated wind is linear in its components
+//! between levels and holds the highest level above the table ([`table`]).
+//!
+//! # Perturbation and loading
+//!
+//! For studies, a [`WindPerturbation`] (field `wind_perturbation`: `speed_factor` [0, 100],
+//! `rotation_deg` [−360, 360] clockwise from north, [`perturbation`]) scales and rotates every
+//! level. A simulation resolves both once, before it starts, with [`WindProfile::load`] (or
+//! [`WindProfile::load_with`], sharing sounding files with the atmosphere) into a
+//! [`LoadedWind`], then calls [`LoadedWind::with_ground`] with the case's ground altitude and
+//! evaluates [`LoadedWind::wind_ned`] without file access or allocation.
+//!
+//! Errors: a field out of range is [`AtmosError::InvalidWind`] naming the field relative to
+//! the profile (`from_deg[0]`, `surface_layer.exponent`, `path`); a missing file
+//! [`AtmosError::Io`] with its path; bad file content [`AtmosError::InvalidSounding`] with the
+//! file's line.
 
+mod loaded;
+pub mod perturbation;
 mod profile;
+pub mod surface;
+pub mod table;
 
 use std::path::Path;
 use std::sync::Arc;
 
-use edl_core::limits::{Bounds, format_number};
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
-pub use profile::{WIND_ALTITUDE_BOUNDS, WIND_SPEED_BOUNDS, WindProfile};
+pub use loaded::LoadedWind;
+pub use perturbation::{ROTATION_BOUNDS, SPEED_FACTOR_BOUNDS, WindPerturbation};
+pub use profile::{
+    WIND_ALTITUDE_BOUNDS, WIND_DIRECTION_BOUNDS, WIND_SPEED_BOUNDS, WIND_SPEED_MAGNITUDE_BOUNDS,
+    WindProfile,
+};
+pub use surface::{POWER_LAW_EXPONENT_BOUNDS, ROUGHNESS_LENGTH_BOUNDS, SurfaceLayer};
+pub use table::WindTable;
 
 use crate::AtmosError;
-
-/// Allowed range of [`WindPerturbation::speed_factor`].
-pub const SPEED_FACTOR_BOUNDS: Bounds = Bounds::closed(0.0, 100.0, "");
-/// Allowed range of [`WindPerturbation::rotation_deg`] \[deg\].
-pub const ROTATION_BOUNDS: Bounds = Bounds::closed(-360.0, 360.0, "deg");
-
-/// A change applied to every level of a wind profile (Monte Carlo dispersions of the wind).
-/// In case files: `wind_perturbation: (speed_factor: 1.2, rotation_deg: -15.0)`; both default
-/// to no change.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WindPerturbation {
-    /// Factor on the wind speed, [0, 100] (default 1).
-    #[serde(default = "one")]
-    pub speed_factor: f64,
-    /// Rotation of the wind direction, clockwise seen from above \[deg\], [−360, 360]
-    /// (default 0).
-    #[serde(default)]
-    pub rotation_deg: f64,
-}
-
-fn one() -> f64 {
-    1.0
-}
-
-impl Default for WindPerturbation {
-    fn default() -> Self {
-        WindPerturbation {
-            speed_factor: 1.0,
-            rotation_deg: 0.0,
-        }
-    }
-}
-
-impl WindPerturbation {
-    /// Whether this perturbation changes nothing.
-    pub fn is_identity(&self) -> bool {
-        self.speed_factor == 1.0 && self.rotation_deg == 0.0
-    }
-
-    /// Rejects a factor or rotation outside its range ([`SPEED_FACTOR_BOUNDS`],
-    /// [`ROTATION_BOUNDS`]) as [`AtmosError::InvalidWind`] naming the field.
-    pub fn validate(&self) -> Result<(), AtmosError> {
-        for (field, value, bounds) in [
-            ("speed_factor", self.speed_factor, SPEED_FACTOR_BOUNDS),
-            ("rotation_deg", self.rotation_deg, ROTATION_BOUNDS),
-        ] {
-            bounds
-                .check(value)
-                .map_err(|reason| AtmosError::InvalidWind {
-                    field: field.to_string(),
-                    value: format_number(value),
-                    reason,
-                })?;
-        }
-        Ok(())
-    }
-
-    /// The perturbed (north, east) components.
-    #[inline]
-    pub fn apply(&self, north: f64, east: f64) -> (f64, f64) {
-        let (s, c) = self.rotation_deg.to_radians().sin_cos();
-        let k = self.speed_factor;
-        // clockwise from north towards east: north' = c n − s e, east' = s n + c e
-        (k * (c * north - s * east), k * (s * north + c * east))
-    }
-}
-
-/// Wind tabulated over geometric altitude (the resolved form of every tabulated profile):
-/// linear in altitude between levels, the end values held outside them.
-#[derive(Clone, Debug, PartialEq)]
-pub struct WindTable {
-    altitude_m: Vec<f64>,
-    north_m_s: Vec<f64>,
-    east_m_s: Vec<f64>,
-}
-
-impl WindTable {
-    /// A table from validated levels (altitudes strictly increasing, equal lengths, at least
-    /// one level).
-    pub(crate) fn new(altitude_m: Vec<f64>, north_m_s: Vec<f64>, east_m_s: Vec<f64>) -> Self {
-        debug_assert!(!altitude_m.is_empty());
-        debug_assert!(altitude_m.len() == north_m_s.len() && altitude_m.len() == east_m_s.len());
-        WindTable {
-            altitude_m,
-            north_m_s,
-            east_m_s,
-        }
-    }
-
-    /// The levels' altitudes \[m\].
-    pub fn altitude_m(&self) -> &[f64] {
-        &self.altitude_m
-    }
-
-    /// (north, east, 0) at `altitude_m`; a NaN altitude gets the lowest level.
-    #[inline]
-    pub fn wind_ned(&self, altitude_m: f64) -> Vector3<f64> {
-        let z = &self.altitude_m;
-        let (n_s, e_s) = (&self.north_m_s, &self.east_m_s);
-        let n = z.len();
-        if n == 1 || altitude_m.is_nan() || altitude_m <= z[0] {
-            return Vector3::new(n_s[0], e_s[0], 0.0);
-        }
-        if altitude_m >= z[n - 1] {
-            return Vector3::new(n_s[n - 1], e_s[n - 1], 0.0);
-        }
-        let j = z.partition_point(|&a| a <= altitude_m) - 1;
-        let w = (altitude_m - z[j]) / (z[j + 1] - z[j]);
-        Vector3::new(
-            n_s[j] + w * (n_s[j + 1] - n_s[j]),
-            e_s[j] + w * (e_s[j + 1] - e_s[j]),
-            0.0,
-        )
-    }
-}
-
-/// A wind ready for evaluation: no file access, cheap to clone (a table is shared).
-#[derive(Clone, Debug, PartialEq)]
-pub enum LoadedWind {
-    /// No wind.
-    Calm,
-    /// The same (north, east, 0) at every altitude.
-    Constant(Vector3<f64>),
-    /// A table over altitude.
-    Table(Arc<WindTable>),
-}
-
-impl LoadedWind {
-    /// Whether there is no wind at any altitude (lets a simulation skip the wind terms).
-    #[inline]
-    pub fn is_calm(&self) -> bool {
-        matches!(self, LoadedWind::Calm)
-    }
-
-    /// The wind over a ground at `ground_altitude_m` (a surface layer, where the profile has
-    /// one, is referred to it; a profile without one is unchanged).
-    pub fn with_ground(self, ground_altitude_m: f64) -> LoadedWind {
-        let _ = ground_altitude_m;
-        self
-    }
-
-    /// The wind (north, east, 0) \[m/s\] at geometric altitude `altitude_m`; never NaN.
-    #[inline]
-    pub fn wind_ned(&self, altitude_m: f64) -> Vector3<f64> {
-        match self {
-            LoadedWind::Calm => Vector3::zeros(),
-            LoadedWind::Constant(w) => *w,
-            LoadedWind::Table(t) => t.wind_ned(altitude_m),
-        }
-    }
-}
+use crate::sounding::{SoundingFiles, components_from};
 
 impl WindProfile {
     /// Checks the profile and reads any file it names (relative to `base_dir` when given, else
@@ -195,9 +77,26 @@ impl WindProfile {
         base_dir: Option<&Path>,
         perturbation: &WindPerturbation,
     ) -> Result<LoadedWind, AtmosError> {
+        self.load_with(base_dir, perturbation, &mut SoundingFiles::new())
+    }
+
+    /// [`WindProfile::load`], reading a sounding file through `files` (parsed once when the
+    /// atmosphere reads the same file through the same `files`).
+    pub fn load_with(
+        &self,
+        base_dir: Option<&Path>,
+        perturbation: &WindPerturbation,
+        files: &mut SoundingFiles,
+    ) -> Result<LoadedWind, AtmosError> {
         perturbation.validate()?;
-        let _ = base_dir;
         self.validate()?;
+        let table = |altitude_m: Vec<f64>, levels: Vec<(f64, f64)>, layer: SurfaceLayer| {
+            let (north, east) = levels
+                .into_iter()
+                .map(|(n, e)| perturbation.apply(n, e))
+                .unzip();
+            LoadedWind::Table(Arc::new(WindTable::new(altitude_m, north, east, layer)))
+        };
         Ok(match self {
             WindProfile::None => LoadedWind::Calm,
             WindProfile::Constant {
@@ -207,17 +106,50 @@ impl WindProfile {
                 let (n, e) = perturbation.apply(*north_m_s, *east_m_s);
                 LoadedWind::Constant(Vector3::new(n, e, 0.0))
             }
+            WindProfile::ConstantFrom {
+                speed_m_s,
+                from_deg,
+            } => {
+                let (n, e) = components_from(*speed_m_s, *from_deg);
+                let (n, e) = perturbation.apply(n, e);
+                LoadedWind::Constant(Vector3::new(n, e, 0.0))
+            }
             WindProfile::Table {
                 altitude_m,
                 north_m_s,
                 east_m_s,
-            } => {
-                let (north, east) = north_m_s
+                surface_layer,
+            } => table(
+                altitude_m.clone(),
+                north_m_s.iter().copied().zip(east_m_s.iter().copied()).collect(),
+                *surface_layer,
+            ),
+            WindProfile::TableFrom {
+                altitude_m,
+                speed_m_s,
+                from_deg,
+                surface_layer,
+            } => table(
+                altitude_m.clone(),
+                speed_m_s
                     .iter()
-                    .zip(east_m_s)
-                    .map(|(n, e)| perturbation.apply(*n, *e))
-                    .unzip();
-                LoadedWind::Table(Arc::new(WindTable::new(altitude_m.clone(), north, east)))
+                    .zip(from_deg)
+                    .map(|(s, f)| components_from(*s, *f))
+                    .collect(),
+                *surface_layer,
+            ),
+            WindProfile::Sounding {
+                path,
+                format,
+                surface_layer,
+            } => {
+                let sounding = files.get(base_dir, path, *format)?;
+                let levels = sounding.require_wind()?;
+                table(
+                    levels.iter().map(|l| l.altitude_m).collect(),
+                    levels.iter().map(|l| (l.north_m_s, l.east_m_s)).collect(),
+                    *surface_layer,
+                )
             }
         })
     }
