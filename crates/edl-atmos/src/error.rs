@@ -72,6 +72,16 @@ pub enum AtmosError {
         /// What is wrong, with the allowed range where there is one.
         reason: String,
     },
+    /// A model field that is not a number is malformed (an empty sounding path).
+    #[error("invalid `{field}` = {value}: {reason}")]
+    InvalidField {
+        /// The field of the model, as in files (`path`).
+        field: String,
+        /// The offending value as text.
+        value: String,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 impl AtmosError {
@@ -86,6 +96,11 @@ impl AtmosError {
                 reason,
             } => Some((name.to_string(), format_number(*value), reason.clone())),
             AtmosError::InvalidWind {
+                field,
+                value,
+                reason,
+            }
+            | AtmosError::InvalidField {
                 field,
                 value,
                 reason,

@@ -126,7 +126,7 @@ impl AtmosphereModel {
                 blending_height_m,
             } => {
                 if path.trim().is_empty() {
-                    return Err(AtmosError::InvalidWind {
+                    return Err(AtmosError::InvalidField {
                         field: "path".to_string(),
                         value: format!("{path:?}"),
                         reason: "is empty (the sounding file to read)".to_string(),

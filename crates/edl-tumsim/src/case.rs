@@ -53,11 +53,14 @@ pub struct TumSimCase {
     /// Default: J2 with the WGS-84 constants (what NASA's check-cases use).
     #[serde(default = "default_gravity")]
     pub gravity: GravityModel,
-    /// Atmosphere; rotates with the Earth. Default: US Standard Atmosphere 1976. A `Table`
-    /// sounding is read when the run starts, relative to `base_dir` of [`crate::run_in`].
+    /// Atmosphere; rotates with the Earth. Default: US Standard Atmosphere 1976. A `Table` or
+    /// `Sounding` file is read when the run starts, relative to `base_dir` of
+    /// [`crate::run_in`] (and by [`TumSimCase::validate_in`]).
     #[serde(default)]
     pub atmosphere: AtmosphereModel,
-    /// Wind relative to the ground, over altitude (north/east, m/s). Default: none.
+    /// Wind relative to the ground, over altitude (edl-atmos [`WindProfile`]: components,
+    /// speed and direction from, tables, soundings; a surface layer is referred to
+    /// `stop.ground_altitude_m`). Default: none.
     #[serde(default)]
     pub wind: WindProfile,
     /// A factor on the wind speed and a rotation of its direction (studies disperse these).
@@ -553,7 +556,9 @@ impl TumSimCase {
         // A sounding file is read when the run starts (relative to the case's folder with
         // `run_in`, to the working directory with `run`); the other models are checked here.
         match &self.atmosphere {
-            AtmosphereModel::Table { path } if path.trim().is_empty() => {
+            AtmosphereModel::Table { path } | AtmosphereModel::Sounding { path, .. }
+                if path.trim().is_empty() =>
+            {
                 return Err(CaseError::Invalid {
                     field: "atmosphere.path".into(),
                     value: format!("{path:?}"),
@@ -561,6 +566,13 @@ impl TumSimCase {
                 });
             }
             AtmosphereModel::Table { .. } => {}
+            AtmosphereModel::Sounding {
+                blending_height_m, ..
+            } => within(
+                "atmosphere.blending_height_m",
+                *blending_height_m,
+                edl_atmos::blended::BLENDING_HEIGHT_BOUNDS,
+            )?,
             other => other
                 .validate()
                 .map_err(|e| atmos_error("atmosphere", &format!("{other:?}"), &e))?,
@@ -652,7 +664,9 @@ impl TumSimCase {
         }
         // edl-atmos's US76 is an error outside −5 … 1000 km: the run would fail at the start
         // above it, or on the way down to a ground below it.
-        if let AtmosphereModel::Us76 = self.atmosphere {
+        // A sounding is US76 above its blending height (its bottom is checked by
+        // `validate_in`, which reads it).
+        if let AtmosphereModel::Us76 | AtmosphereModel::Sounding { .. } = self.atmosphere {
             if i.altitude_m > US76_TOP_M {
                 return Err(invalid(
                     "initial.altitude_m",
@@ -660,7 +674,7 @@ impl TumSimCase {
                     "lies above the 1e6 m top of the US76 atmosphere",
                 ));
             }
-            if s.ground_altitude_m < US76_BOTTOM_M {
+            if s.ground_altitude_m < US76_BOTTOM_M && self.atmosphere == AtmosphereModel::Us76 {
                 return Err(invalid(
                     "stop.ground_altitude_m",
                     s.ground_altitude_m,
@@ -772,11 +786,39 @@ impl TumSimCase {
     /// a [`crate::SimError::AtmosphereSetup`] when it starts.
     pub fn validate_in(&self, base_dir: Option<&Path>) -> Result<(), CaseError> {
         self.validate()?;
-        if let AtmosphereModel::Table { path } = &self.atmosphere {
-            self.atmosphere
-                .validate_in(base_dir)
+        // One set of files: a sounding serving as atmosphere and wind is read once.
+        let mut files = edl_atmos::SoundingFiles::new();
+        if let AtmosphereModel::Table { path } | AtmosphereModel::Sounding { path, .. } =
+            &self.atmosphere
+        {
+            let loaded = self
+                .atmosphere
+                .load_with(base_dir, &mut files)
                 .map_err(|e| CaseError::Invalid {
                     field: "atmosphere.path".into(),
+                    value: format!("{path:?}"),
+                    reason: e.to_string(),
+                })?;
+            if let edl_atmos::LoadedAtmosphere::Sounding(a) = &loaded {
+                let (bottom, _) = a.sounding_range_m();
+                if self.stop.ground_altitude_m < bottom {
+                    return Err(invalid(
+                        "stop.ground_altitude_m",
+                        self.stop.ground_altitude_m,
+                        &format!(
+                            "lies below the lowest level of the sounding {path:?} ({} m): the \
+                             descent would leave the atmosphere before the impact",
+                            format_number(bottom)
+                        ),
+                    ));
+                }
+            }
+        }
+        if let Some(path) = self.wind.sounding_path() {
+            self.wind
+                .load_with(base_dir, &self.wind_perturbation, &mut files)
+                .map_err(|e| CaseError::Invalid {
+                    field: "wind.path".into(),
                     value: format!("{path:?}"),
                     reason: e.to_string(),
                 })?;

@@ -40,8 +40,8 @@
 //! |---|---|---|---|
 //! | `earth` | `Wgs84` \| `Spherical(radius_m:, rotation_rad_s:)` \| `Flat(gravity_m_s2:)` | `Wgs84` | radius [1e5, 1e8] m, rotation [−0.01, 0.01] rad/s, gravity [0, 100] m/s² |
 //! | `gravity` | `J2(mu_m3_s2:, j2:, radius_m:)` \| `PointMass(mu_m3_s2:)` \| `Wgs84Normal` | J2, WGS-84 | μ [1e9, 1e18] m³/s², J2 [−0.1, 0.1], radius [1e5, 1e8] m |
-//! | `atmosphere` | edl-atmos `AtmosphereModel` | `Us76` | `Exponential`: ρ0 [1e-9, 1000] kg/m³, H [100, 1e6] m, T [1, 10 000] K, M [0.001, 1] kg/mol; `Us76`: start ≤ 1e6 m, ground ≥ −5000 m |
-//! | `wind` | `None` \| `Constant(north_m_s:, east_m_s:)` \| `Table(altitude_m:, north_m_s:, east_m_s:)` | `None` | components [−1000, 1000] m/s, altitudes [−20 000, 1e7] m, strictly increasing |
+//! | `atmosphere` | edl-atmos `AtmosphereModel` | `Us76` | `Exponential`: ρ0 [1e-9, 1000] kg/m³, H [100, 1e6] m, T [1, 10 000] K, M [0.001, 1] kg/mol; `Us76`: start ≤ 1e6 m, ground ≥ −5000 m; `Sounding(path:, format:, blending_height_m:)`: start ≤ 1e6 m, ground at or above the sounding's lowest level, blending height [100, 1e5] m |
+//! | `wind` | `None` \| `Constant(north_m_s:, east_m_s:)` \| `ConstantFrom(speed_m_s:, from_deg:)` \| `Table(altitude_m:, north_m_s:, east_m_s:, surface_layer:)` \| `TableFrom(altitude_m:, speed_m_s:, from_deg:, surface_layer:)` \| `Sounding(path:, format:, surface_layer:)` | `None` | components [−1000, 1000] m/s, speeds [0, 1000] m/s, directions from [0, 360) deg clockwise from north, altitudes [−20 000, 1e7] m strictly increasing; `surface_layer`: `PowerLaw(exponent:)` [0, 1] or `LogLaw(roughness_length_m:)` [1e-5, 10] m, referred to `stop.ground_altitude_m`; a sounding file is read by `edl check` (edl-atmos [`edl_atmos::wind`], [`edl_atmos::sounding`]) |
 //! | `wind_perturbation` | `(speed_factor:, rotation_deg:)` | `(1, 0)` | factor [0, 100], rotation [−360, 360] deg clockwise from north (edl-atmos [`edl_atmos::WindPerturbation`]) |
 //! | `body.mass_kg` | kg | required | [0.001, 1e6] |
 //! | `body.inertia_kg_m2.ixx`, `iyy`, `izz` | kg·m² | required | [1e-10, 1e10] |

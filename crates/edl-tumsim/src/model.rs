@@ -30,7 +30,7 @@
 use std::cell::Cell;
 use std::path::Path;
 
-use edl_atmos::{Atmosphere, LoadedAtmosphere, LoadedWind};
+use edl_atmos::{Atmosphere, LoadedAtmosphere, LoadedWind, SoundingFiles};
 use edl_core::constants::WGS84_OMEGA;
 use edl_core::geodesy::{Ellipsoid, Geodetic, eci_to_ecef};
 use edl_core::gravity::{Gravitation, GravityModel, wgs84_normal_gravity};
@@ -128,21 +128,24 @@ impl Model {
                 reason: "is singular".into(),
             })
         })?;
+        // A sounding serving as both atmosphere and wind is read once.
+        let mut soundings = SoundingFiles::new();
         Ok(Model {
             frame,
             gravity: case.gravity,
             atmosphere: case
                 .atmosphere
-                .load(base_dir)
+                .load_with(base_dir, &mut soundings)
                 .map_err(|e| SimError::AtmosphereSetup {
                     message: e.to_string(),
                 })?,
             wind: case
                 .wind
-                .load(base_dir, &case.wind_perturbation)
+                .load_with(base_dir, &case.wind_perturbation, &mut soundings)
                 .map_err(|e| SimError::AtmosphereSetup {
                     message: e.to_string(),
-                })?,
+                })?
+                .with_ground(case.stop.ground_altitude_m),
             mass: case.body.mass_kg,
             inertia,
             inertia_inv,
@@ -254,7 +257,7 @@ impl Model {
 
     /// Atmosphere density and speed of sound at an altitude.
     ///
-    /// US76 above its 1000 km top is vacuum. Below the ground (only trial stages of the step
+    /// US76 (and a sounding, US76 above its blending height) above its 1000 km top is vacuum. Below the ground (only trial stages of the step
     /// that crosses it go there) a failure is ignored. Any other failure (a sounding table left
     /// through its top, say) gives zero air for this evaluation and is recorded; the run then
     /// ends with [`SimError::Atmosphere`].
@@ -264,6 +267,10 @@ impl Model {
             Ok(s) => (s.density_kg_m3, s.speed_of_sound_m_s),
             Err(_) if h < self.ground_m => (0.0, 0.0),
             Err(_) if h > 0.0 && matches!(self.atmosphere, LoadedAtmosphere::Us76(_)) => (0.0, 0.0),
+            // a sounding is US76 above its blending height: vacuum above 1000 km as well
+            Err(_) if h > 1e6 && matches!(self.atmosphere, LoadedAtmosphere::Sounding(_)) => {
+                (0.0, 0.0)
+            }
             Err(_) => {
                 if self.atmosphere_failure.get().is_none() {
                     self.atmosphere_failure.set(Some((t, h)));
