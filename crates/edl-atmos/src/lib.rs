@@ -4,7 +4,8 @@
 //! NASA-TM-X-74335) from −5 km to **1000 km** geometric altitude, computed from the standard's
 //! own equations — the seven layers to 86 km and, above, the four temperature segments and the
 //! diffusion equations of N2, O, O2, Ar, He and H — plus an exponential atmosphere, a tabulated
-//! atmosphere read from a sounding file, and wind profiles. It depends only on `serde`,
+//! atmosphere read from a CSV file, soundings (University of Wyoming TEXT:LIST or CSV) as wind
+//! and as atmosphere blended into US76, and wind profiles. It depends only on `serde`,
 //! `thiserror`, `nalgebra` and edl-core (for the allowed ranges of model parameters,
 //! [`edl_core::limits`]) and can be used on its own.
 //!
@@ -30,12 +31,56 @@
 //! - [`Exponential`] ([`exponential`]): ρ = ρ0·exp(−h/H) at a constant temperature.
 //! - [`Tabulated`] ([`tabulated`], with the file format): a sounding (altitude, temperature,
 //!   pressure and/or density) from a CSV file.
+//! - [`Sounding`] ([`sounding`]): a sounding file read into SI levels of wind and
+//!   thermodynamics, in the University of Wyoming TEXT:LIST format ([`sounding::uwyo`]: hPa,
+//!   geopotential metres converted to geometric altitude, °C, degrees from, knots; the station
+//!   header; blank columns are missing values) or the documented CSV ([`sounding::csv`]).
+//!   [`SoundingFiles`] shares a file read for both wind and atmosphere.
+//! - [`SoundingAtmosphere`] ([`blended`]): a sounding's temperature and pressure below its top,
+//!   blended into US76 above over a blending height.
 //! - [`AtmosphereModel`] ([`model`]): the choice of one of these in a case file.
-//! - [`WindProfile`] ([`wind`]): none, constant, or tabulated north/east wind over altitude.
+//! - [`WindProfile`] ([`wind`]): the wind of a case file, with its perturbation
+//!   ([`WindPerturbation`]), surface layer ([`SurfaceLayer`]) and resolved form
+//!   ([`LoadedWind`]).
 //! - Allowed ranges of the case-file parameters: [`exponential::SURFACE_DENSITY_BOUNDS`] and
-//!   its siblings, [`wind::WIND_SPEED_BOUNDS`], [`wind::WIND_ALTITUDE_BOUNDS`]; `validate`
-//!   rejects a value outside them with the range ([`AtmosError::parameter`] gives the field).
+//!   its siblings, [`wind::WIND_SPEED_BOUNDS`], [`wind::WIND_SPEED_MAGNITUDE_BOUNDS`],
+//!   [`wind::WIND_DIRECTION_BOUNDS`], [`wind::WIND_ALTITUDE_BOUNDS`],
+//!   [`wind::POWER_LAW_EXPONENT_BOUNDS`], [`wind::ROUGHNESS_LENGTH_BOUNDS`],
+//!   [`blended::BLENDING_HEIGHT_BOUNDS`]; `validate` rejects a value outside them with the
+//!   range ([`AtmosError::parameter`] gives the field).
 //! - [`AtmosError`]: the error type.
+//!
+//! ## Case-file spellings
+//!
+//! Atmosphere (field `atmosphere`):
+//!
+//! | spelling | meaning |
+//! |---|---|
+//! | `Us76` (default) | US Standard Atmosphere 1976, −5 km to 1000 km |
+//! | `Exponential((surface_density_kg_m3:, scale_height_m:, temperature_k:))` | isothermal exponential |
+//! | `Table(path: "file.csv")` | [`Tabulated`] CSV (altitude, T, p and/or ρ) |
+//! | `Constant(density_kg_m3:, speed_of_sound_m_s:)` | uniform air |
+//! | `Sounding(path: "file", format: Auto \| Uwyo \| Csv, blending_height_m: 10000.0)` | sounding below its top, US76 above ([`blended`]) |
+//!
+//! Wind (field `wind`; all directions in degrees clockwise from north; components are where
+//! the air moves TO, `from_deg` where it comes FROM):
+//!
+//! | spelling | units, ranges |
+//! |---|---|
+//! | `None` (default) | |
+//! | `Constant(north_m_s:, east_m_s:)` | m/s, [−1000, 1000] |
+//! | `ConstantFrom(speed_m_s:, from_deg:)` | m/s [0, 1000], deg [0, 360) |
+//! | `Table(altitude_m: [..], north_m_s: [..], east_m_s: [..], surface_layer:)` | geometric m [−20 000, 1e7] strictly increasing; m/s [−1000, 1000] |
+//! | `TableFrom(altitude_m: [..], speed_m_s: [..], from_deg: [..], surface_layer:)` | as `Table`; speeds [0, 1000] m/s, directions [0, 360) deg; components interpolated |
+//! | `Sounding(path: "file", format: Auto \| Uwyo \| Csv, surface_layer:)` | the wind levels of the file |
+//!
+//! `surface_layer`: `None` (default), `PowerLaw(exponent:)` in [0, 1] (1/7 over open terrain)
+//! or `LogLaw(roughness_length_m:)` in [1e-5, 10] m (0.03 over grass), below the lowest level
+//! down to the ground of [`LoadedWind::with_ground`] ([`wind::surface`]). A study's
+//! `wind_perturbation: (speed_factor:, rotation_deg:)` scales ([0, 100]) and rotates
+//! ([−360, 360] deg, clockwise) every level. Serialised through `serde_json::Value` the
+//! profile round-trips losslessly, so studies override fields by JSON path
+//! (`wind.Sounding.path`).
 //!
 //! ## Accuracy
 //!
@@ -93,10 +138,10 @@ pub mod tabulated;
 pub mod us76;
 pub mod wind;
 
+pub use blended::SoundingAtmosphere;
 pub use constant::ConstantAir;
 pub use error::AtmosError;
 pub use exponential::Exponential;
-pub use blended::SoundingAtmosphere;
 pub use model::{AtmosphereModel, LoadedAtmosphere};
 pub use sounding::{Sounding, SoundingFiles, SoundingFormat, StationInfo};
 pub use tabulated::Tabulated;

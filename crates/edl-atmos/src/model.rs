@@ -141,10 +141,9 @@ impl AtmosphereModel {
                 })?;
                 let sounding = files.get(base_dir, path, *format)?;
                 let table = Tabulated::from_levels(sounding.require_thermo()?, sounding.source())?;
-                Ok(LoadedAtmosphere::Sounding(Arc::new(SoundingAtmosphere::new(
-                    table,
-                    *blending_height_m,
-                )?)))
+                Ok(LoadedAtmosphere::Sounding(Arc::new(
+                    SoundingAtmosphere::new(table, *blending_height_m)?,
+                )))
             }
         }
     }

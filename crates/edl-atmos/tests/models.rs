@@ -147,6 +147,7 @@ fn wind_profiles() {
         altitude_m: vec![0.0, 1_000.0, 3_000.0],
         north_m_s: vec![0.0, 10.0, 20.0],
         east_m_s: vec![5.0, 5.0, -5.0],
+        surface_layer: Default::default(),
     };
     let t = t.load(None, &Default::default()).expect("valid");
     assert_eq!(t.wind_ned(500.0), nalgebra::Vector3::new(5.0, 5.0, 0.0));
@@ -158,6 +159,7 @@ fn wind_profiles() {
         altitude_m: vec![0.0, 0.0],
         north_m_s: vec![1.0, 2.0],
         east_m_s: vec![0.0, 0.0],
+        surface_layer: Default::default(),
     };
     assert!(matches!(
         unsorted.validate(),
@@ -167,6 +169,7 @@ fn wind_profiles() {
         altitude_m: vec![0.0, 1.0],
         north_m_s: vec![1.0],
         east_m_s: vec![0.0, 0.0],
+        surface_layer: Default::default(),
     };
     assert!(lengths.validate().is_err());
     assert!(lengths.load(None, &Default::default()).is_err());
@@ -182,6 +185,7 @@ fn wind_profiles() {
         altitude_m: vec![],
         north_m_s: vec![],
         east_m_s: vec![],
+        surface_layer: Default::default(),
     };
     assert!(empty.validate().is_err());
 }
@@ -234,6 +238,7 @@ fn case_file_syntax_ron_and_json() {
         altitude_m: vec![0.0],
         north_m_s: vec![1.0],
         east_m_s: vec![2.0],
+        surface_layer: Default::default(),
     };
     let back: WindProfile =
         serde_json::from_value(serde_json::to_value(&wind).expect("json")).expect("json");

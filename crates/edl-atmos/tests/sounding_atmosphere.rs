@@ -13,7 +13,8 @@ fn close_rel(a: f64, b: f64, rel: f64) -> bool {
 /// 5 K and with 2 % more pressure.
 fn write_sounding(dir: &std::path::Path) -> std::path::PathBuf {
     let us76 = Us76::new();
-    let mut text = String::from("# US76 + 5 K, pressure x 1.02\naltitude_m,temperature_k,pressure_pa\n");
+    let mut text =
+        String::from("# US76 + 5 K, pressure x 1.02\naltitude_m,temperature_k,pressure_pa\n");
     let mut levels: Vec<f64> = (1..=10).map(|k| 100.0 * k as f64).collect();
     levels.extend((2..=20).map(|k| 1000.0 * k as f64));
     for z in levels {
@@ -61,22 +62,42 @@ fn the_sounding_below_its_top_then_blended_into_us76() {
     assert!(close_rel(s.temperature_k, t, 1e-12));
     assert!(close_rel(s.pressure_pa, p, 1e-12));
     assert!(close_rel(s.density_kg_m3, p / (R_AIR * t), 1e-12));
-    assert!(close_rel(s.speed_of_sound_m_s, (1.4 * R_AIR * t).sqrt(), 1e-12));
+    assert!(close_rel(
+        s.speed_of_sound_m_s,
+        (1.4 * R_AIR * t).sqrt(),
+        1e-12
+    ));
 
     // Continuous at the top (20 km): just below and just above agree to the step.
     let (below, above) = (at(20_000.0 - 1e-6), at(20_000.0 + 1e-6));
     assert!((below.temperature_k - above.temperature_k).abs() < 1e-6);
     assert!(close_rel(below.pressure_pa, above.pressure_pa, 1e-9));
     assert!(close_rel(below.density_kg_m3, above.density_kg_m3, 1e-9));
-    assert!(close_rel(below.speed_of_sound_m_s, above.speed_of_sound_m_s, 1e-9));
+    assert!(close_rel(
+        below.speed_of_sound_m_s,
+        above.speed_of_sound_m_s,
+        1e-9
+    ));
     // and at the top itself it is the sounding's level
-    assert!(close_rel(at(20_000.0).temperature_k, us(20_000.0).temperature_k + 5.0, 1e-12));
+    assert!(close_rel(
+        at(20_000.0).temperature_k,
+        us(20_000.0).temperature_k + 5.0,
+        1e-12
+    ));
 
     // Halfway through the blending height (25 km): f = 1/2, so T = T_US76 + 2.5 K and
     // p = p_US76·1.02^½.
     let s = at(25_000.0);
-    assert!(close_rel(s.temperature_k, us(25_000.0).temperature_k + 2.5, 1e-12));
-    assert!(close_rel(s.pressure_pa, us(25_000.0).pressure_pa * 1.02f64.sqrt(), 1e-12));
+    assert!(close_rel(
+        s.temperature_k,
+        us(25_000.0).temperature_k + 2.5,
+        1e-12
+    ));
+    assert!(close_rel(
+        s.pressure_pa,
+        us(25_000.0).pressure_pa * 1.02f64.sqrt(),
+        1e-12
+    ));
     assert!(close_rel(
         s.density_kg_m3,
         s.pressure_pa / (R_AIR * s.temperature_k),
@@ -112,7 +133,11 @@ fn the_example_sounding_serves_as_atmosphere() {
     let s = atmosphere.state(0.0).unwrap_or_else(|e| panic!("{e}"));
     assert!(close_rel(s.temperature_k, 294.15, 1e-12));
     assert!(close_rel(s.pressure_pa, 101_500.0, 1e-12));
-    assert!(close_rel(s.density_kg_m3, 1.202_084_481, 1e-9), "{}", s.density_kg_m3);
+    assert!(
+        close_rel(s.density_kg_m3, 1.202_084_481, 1e-9),
+        "{}",
+        s.density_kg_m3
+    );
     // US76 from the top (32 000 gpm = 32 161.9 m) plus 10 km
     let us76 = Us76::new();
     let z = 42_200.0;
@@ -127,7 +152,10 @@ fn bad_sounding_atmospheres_are_rejected() {
     match model("warm.csv", 10.0).load(Some(&dir)) {
         Err(e @ AtmosError::InvalidParameter { .. }) => {
             let (field, value, reason) = e.parameter().unwrap_or_default();
-            assert_eq!((field.as_str(), value.as_str()), ("blending_height_m", "10"));
+            assert_eq!(
+                (field.as_str(), value.as_str()),
+                ("blending_height_m", "10")
+            );
             assert!(reason.contains("[100, 100000] m"), "{reason}");
         }
         other => panic!("{other:?}"),
@@ -138,8 +166,11 @@ fn bad_sounding_atmospheres_are_rejected() {
         Ok(_) => panic!("accepted an empty path"),
     }
     // a sounding with wind only has no atmosphere
-    std::fs::write(dir.join("wind.csv"), "altitude_m,speed_m_s,from_deg\n0,1,0\n100,2,0\n")
-        .unwrap_or_else(|e| panic!("{e}"));
+    std::fs::write(
+        dir.join("wind.csv"),
+        "altitude_m,speed_m_s,from_deg\n0,1,0\n100,2,0\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     match model("wind.csv", 10_000.0).load(Some(&dir)) {
         Err(AtmosError::InvalidSounding { reason, .. }) => {
             assert!(reason.contains("at least 2 levels"), "{reason}")
@@ -159,10 +190,9 @@ fn the_case_file_spelling_has_defaults() {
     let m: AtmosphereModel =
         ron::from_str("Sounding(path: \"s.txt\")").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(m, model("s.txt", 10_000.0));
-    let m: AtmosphereModel = ron::from_str(
-        "Sounding(path: \"s.csv\", format: Csv, blending_height_m: 5000.0)",
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let m: AtmosphereModel =
+        ron::from_str("Sounding(path: \"s.csv\", format: Csv, blending_height_m: 5000.0)")
+            .unwrap_or_else(|e| panic!("{e}"));
     let value = serde_json::to_value(&m).unwrap_or_else(|e| panic!("{e}"));
     let back: AtmosphereModel = serde_json::from_value(value).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(back, m);

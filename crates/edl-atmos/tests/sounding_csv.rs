@@ -33,7 +33,15 @@ fn speed_and_direction_rows_with_missing_cells() {
     // thermodynamics on lines 3 and 5; altitudes are geometric, no conversion
     let t = s.thermo_levels();
     assert_eq!(t.len(), 2);
-    assert_eq!((t[1].altitude_m, t[1].temperature_k, t[1].pressure_pa, t[1].line), (500.0, 284.9, 95461.0, 5));
+    assert_eq!(
+        (
+            t[1].altitude_m,
+            t[1].temperature_k,
+            t[1].pressure_pa,
+            t[1].line
+        ),
+        (500.0, 284.9, 95461.0, 5)
+    );
 }
 
 #[test]
@@ -50,13 +58,22 @@ fn component_columns() {
 fn errors_name_the_line() {
     let (line, reason) = error("altitude_m,speed_m_s,from_deg\n0,1,0\n100,x,0\n");
     assert_eq!(line, 3);
-    assert!(reason.contains("speed_m_s") && reason.contains("\"x\""), "{reason}");
+    assert!(
+        reason.contains("speed_m_s") && reason.contains("\"x\""),
+        "{reason}"
+    );
     let (line, reason) = error("altitude_m,speed_m_s,from_deg\n0,1,360\n");
     assert_eq!(line, 2);
-    assert!(reason.contains("from_deg") && reason.contains("[0, 360) deg"), "{reason}");
+    assert!(
+        reason.contains("from_deg") && reason.contains("[0, 360) deg"),
+        "{reason}"
+    );
     let (line, reason) = error("altitude_m,speed_m_s,from_deg\n0,-1,0\n");
     assert_eq!(line, 2);
-    assert!(reason.contains("speed_m_s") && reason.contains("[0, 1000] m/s"), "{reason}");
+    assert!(
+        reason.contains("speed_m_s") && reason.contains("[0, 1000] m/s"),
+        "{reason}"
+    );
     let (line, reason) = error("altitude_m,north_m_s,east_m_s\n0,1,0\n\n# c\n0,2,0\n");
     assert_eq!(line, 5);
     assert!(reason.contains("increase strictly"), "{reason}");

@@ -17,8 +17,7 @@ const DASHES: &str =
     "-----------------------------------------------------------------------------";
 const HEADER: &str =
     "   PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV";
-const UNITS: &str =
-    "    hPa     m      C      C      %    g/kg    deg   knot     K      K      K ";
+const UNITS: &str = "    hPa     m      C      C      %    g/kg    deg   knot     K      K      K ";
 
 /// A listing with the HTML framing of the web page (lines 1-6), the table (rows from line 7)
 /// and the station block.
@@ -57,7 +56,19 @@ fn s(v: &str) -> Option<&str> {
 fn test_rows() -> Vec<String> {
     vec![
         // line 8: a mandatory level below the station: pressure and height only
-        row([s("1000.0"), s("20"), None, None, None, None, None, None, None, None, None]),
+        row([
+            s("1000.0"),
+            s("20"),
+            None,
+            None,
+            None,
+            None,
+            None,
+            None,
+            None,
+            None,
+            None,
+        ]),
         // line 9: every column
         row([
             s("990.0"),
@@ -155,8 +166,13 @@ fn values_converted_to_si_match_the_hand_conversion() {
     let expected_wind = [
         (105.001_734_401_126_6, 0.0, 12.861_111_111_111_11, 9),
         (779.095_475_494_207_2, -5.144_444_444_444_445, 0.0, 10),
-        (1500.354_037_108_753_6, -14.550_686_208_416_51, -14.550_686_208_416_51, 11),
-        (2000.629_448_826_282_4, 25.722_222_222_222_22, 0.0, 12),
+        (
+            1_500.354_037_108_753_6,
+            -14.550_686_208_416_51,
+            -14.550_686_208_416_51,
+            11,
+        ),
+        (2_000.629_448_826_282_4, 25.722_222_222_222_22, 0.0, 12),
     ];
     assert_eq!(w.len(), expected_wind.len(), "{w:?}");
     for (level, (z, n, e, line)) in w.iter().zip(expected_wind) {
@@ -173,8 +189,8 @@ fn values_converted_to_si_match_the_hand_conversion() {
     let expected_thermo = [
         (105.001_734_401_126_6, 288.15, 99_000.0, Some(0.0077), 9),
         (779.095_475_494_207_2, 284.15, 92_500.0, Some(0.00589), 10),
-        (1500.354_037_108_753_6, 279.15, 85_000.0, None, 11),
-        (3001.416_482_759_988_4, 268.15, 70_000.0, None, 13),
+        (1_500.354_037_108_753_6, 279.15, 85_000.0, None, 11),
+        (3_001.416_482_759_988_4, 268.15, 70_000.0, None, 13),
     ];
     assert_eq!(t.len(), expected_thermo.len(), "{t:?}");
     for (level, (z, temp, p, r, line)) in t.iter().zip(expected_thermo) {
@@ -208,7 +224,10 @@ fn geopotential_to_geometric_inverts_us76_equation_18() {
     let r0 = 6_356_766.0;
     for z in [0.0, 105.0, 11_019.0, 32_162.0, 86_000.0] {
         let h = r0 * z / (r0 + z);
-        assert!(close(geopotential_to_geometric_m(h), z, 1e-8 * z.max(1.0)), "{z}");
+        assert!(
+            close(geopotential_to_geometric_m(h), z, 1e-8 * z.max(1.0)),
+            "{z}"
+        );
     }
 }
 
@@ -242,21 +261,30 @@ fn a_malformed_row_is_reported_with_its_line_number() {
     rows[2] = rows[2].replacen("    360", "    27O", 1);
     let (line, reason) = error_line(&listing(&rows));
     assert_eq!(line, 10, "{reason}");
-    assert!(reason.contains("DRCT") && reason.contains("27O"), "{reason}");
+    assert!(
+        reason.contains("DRCT") && reason.contains("27O"),
+        "{reason}"
+    );
 
     // a speed out of range on line 11
     let mut rows = test_rows();
     rows[3] = rows[3].replacen("     40", "    -40", 1);
     let (line, reason) = error_line(&listing(&rows));
     assert_eq!(line, 11, "{reason}");
-    assert!(reason.contains("SKNT") && reason.contains("[0, 1000]"), "{reason}");
+    assert!(
+        reason.contains("SKNT") && reason.contains("[0, 1000]"),
+        "{reason}"
+    );
 
     // a direction above 360 on line 9
     let mut rows = test_rows();
     rows[1] = rows[1].replacen("    270", "    370", 1);
     let (line, reason) = error_line(&listing(&rows));
     assert_eq!(line, 9, "{reason}");
-    assert!(reason.contains("DRCT") && reason.contains("370"), "{reason}");
+    assert!(
+        reason.contains("DRCT") && reason.contains("370"),
+        "{reason}"
+    );
 
     // a height not above the previous row's on line 12
     let mut rows = test_rows();
@@ -296,7 +324,9 @@ fn a_sounding_without_wind_columns_gives_no_wind() {
     assert_eq!(sounding.thermo_levels().len(), 2);
     assert!(sounding.wind_levels().is_empty());
     match sounding.require_wind() {
-        Err(AtmosError::InvalidSounding { line: 0, reason, .. }) => {
+        Err(AtmosError::InvalidSounding {
+            line: 0, reason, ..
+        }) => {
             assert!(reason.contains("no wind"), "{reason}")
         }
         other => panic!("{other:?}"),
@@ -328,7 +358,9 @@ fn a_sounding_without_levels_or_header_is_rejected() {
     assert!(reason.contains("no levels"), "{reason}");
     // not a listing at all (forced format: no header)
     match Sounding::from_str_as("hello\nworld\n", "x.txt", SoundingFormat::Uwyo) {
-        Err(AtmosError::InvalidSounding { line: 0, reason, .. }) => {
+        Err(AtmosError::InvalidSounding {
+            line: 0, reason, ..
+        }) => {
             assert!(reason.contains("PRES HGHT"), "{reason}")
         }
         other => panic!("{other:?}"),

@@ -30,7 +30,10 @@ fn power_law_against_hand_values() {
     })
     .with_ground(10.0);
     let v = w.wind_ned(20.0);
-    assert!(close(v.y, 7.196_856_730_011_52, 1e-12) && close(v.x, 0.0, 1e-12), "{v}");
+    assert!(
+        close(v.y, 7.196_856_730_011_52, 1e-12) && close(v.x, 0.0, 1e-12),
+        "{v}"
+    );
     assert!(close(w.wind_ned(60.0).y, 9.057_236_642_639_067, 1e-12));
     // continuous at the lowest level, zero at and below the ground
     assert!(close(w.wind_ned(110.0 - 1e-9).y, 10.0, 1e-9));
@@ -118,7 +121,10 @@ fn a_sounding_gets_its_surface_layer_too() {
     .unwrap_or_else(|e| panic!("{e}"))
     .with_ground(0.0);
     let v = w.wind_ned(5.0);
-    assert!(close(v.x, 6.0 * 0.5f64.powf(0.14), 1e-12) && close(v.y, 0.0, 1e-12), "{v}");
+    assert!(
+        close(v.x, 6.0 * 0.5f64.powf(0.14), 1e-12) && close(v.y, 0.0, 1e-12),
+        "{v}"
+    );
     assert!(close(v.x, 5.445_114_931_902_966, 1e-9), "{v}");
     std::fs::remove_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
 }

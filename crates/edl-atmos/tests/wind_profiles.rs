@@ -21,7 +21,10 @@ fn constant_from_is_minus_speed_times_the_from_direction() {
         from_deg: 270.0,
     })
     .wind_ned(5000.0);
-    assert!(close(w.x, 0.0, 1e-12) && close(w.y, 10.0, 1e-12) && w.z == 0.0, "{w}");
+    assert!(
+        close(w.x, 0.0, 1e-12) && close(w.y, 10.0, 1e-12) && w.z == 0.0,
+        "{w}"
+    );
     // 4 m/s from 30°: (n, e) = −4·(cos 30°, sin 30°) = (−3.464102, −2).
     let w = load(&WindProfile::ConstantFrom {
         speed_m_s: 4.0,
@@ -346,7 +349,8 @@ fn the_profile_round_trips_through_json_values_and_ron() {
     ];
     for p in profiles {
         let value = serde_json::to_value(&p).unwrap_or_else(|e| panic!("{e}"));
-        let back: WindProfile = serde_json::from_value(value.clone()).unwrap_or_else(|e| panic!("{e}"));
+        let back: WindProfile =
+            serde_json::from_value(value.clone()).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(back, p);
         let text = ron::to_string(&p).unwrap_or_else(|e| panic!("{e}"));
         let back: WindProfile = ron::from_str(&text).unwrap_or_else(|e| panic!("{text}: {e}"));

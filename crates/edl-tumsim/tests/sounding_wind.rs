@@ -32,10 +32,8 @@ const DASHES: &str =
 fn uwyo(rows: &[&str]) -> String {
     let mut lines = vec![
         DASHES.to_string(),
-        "   PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV"
-            .to_string(),
-        "    hPa     m      C      C      %    g/kg    deg   knot     K      K      K "
-            .to_string(),
+        "   PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV".to_string(),
+        "    hPa     m      C      C      %    g/kg    deg   knot     K      K      K ".to_string(),
         DASHES.to_string(),
     ];
     lines.extend(rows.iter().map(|r| r.to_string()));
@@ -71,7 +69,8 @@ fn a_sounding_wind_is_read_relative_to_the_case_folder() {
     let dir = temp_dir("sounding-wind");
     std::fs::write(dir.join("sounding.txt"), uwyo(&ROWS)).unwrap_or_else(|e| panic!("{e}"));
     let case = parse(&case_text("wind: Sounding(path: \"sounding.txt\"),"));
-    case.validate_in(Some(&dir)).unwrap_or_else(|e| panic!("{e}"));
+    case.validate_in(Some(&dir))
+        .unwrap_or_else(|e| panic!("{e}"));
     // relative to the working directory there is no such file: `wind.path`
     match case.validate_in(None) {
         Err(CaseError::Invalid { field, reason, .. }) => {
@@ -86,7 +85,11 @@ fn a_sounding_wind_is_read_relative_to_the_case_folder() {
     // z = R_E·H/(R_E − H) (0, 779.095475, 1500.354037 m), components −s·(cos φ, sin φ) of the
     // speeds 20, 25, 30 kn (× 1852/3600 m/s) from 270°, 280°, 290°.
     let kn = 1852.0 / 3600.0;
-    let levels = [(0.0, 20.0, 270.0), (779.0, 25.0, 280.0), (1500.0, 30.0, 290.0)];
+    let levels = [
+        (0.0, 20.0, 270.0),
+        (779.0, 25.0, 280.0),
+        (1500.0, 30.0, 290.0),
+    ];
     let r_e = 6_356_766.0;
     let alt: Vec<String> = levels
         .iter()
@@ -109,7 +112,10 @@ fn a_sounding_wind_is_read_relative_to_the_case_folder() {
     let reference = edl_tumsim::run(&table).unwrap_or_else(|e| panic!("{e}"));
     for column in ["latitude_deg", "longitude_deg", "time_s"] {
         let (a, b) = (last(&out, column), last(&reference, column));
-        assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{column}: {a} vs {b}");
+        assert!(
+            (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+            "{column}: {a} vs {b}"
+        );
     }
     // and the westerly carried the body east
     let calm = edl_tumsim::run(&parse(&case_text(""))).unwrap_or_else(|e| panic!("{e}"));
@@ -129,7 +135,10 @@ fn a_bad_sounding_is_rejected_before_the_run() {
     match case.validate_in(Some(&dir)) {
         Err(CaseError::Invalid { field, reason, .. }) => {
             assert_eq!(field, "wind.path");
-            assert!(reason.contains("line 6") && reason.contains("DRCT"), "{reason}");
+            assert!(
+                reason.contains("line 6") && reason.contains("DRCT"),
+                "{reason}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -139,7 +148,9 @@ fn a_bad_sounding_is_rejected_before_the_run() {
         "   PRES   HGHT   TEMP\n    hPa     m      C\n-----------------\n 1013.0      0   15.0\n",
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let case = parse(&case_text("wind: Sounding(path: \"nowind.txt\", format: Uwyo),"));
+    let case = parse(&case_text(
+        "wind: Sounding(path: \"nowind.txt\", format: Uwyo),",
+    ));
     match case.validate_in(Some(&dir)) {
         Err(CaseError::Invalid { field, reason, .. }) => {
             assert_eq!(field, "wind.path");
@@ -156,7 +167,9 @@ fn a_bad_sounding_is_rejected_before_the_run() {
         message.contains("`wind.speed_m_s[1]` = -2") && message.contains("[0, 1000] m/s"),
         "{message}"
     );
-    let message = rejected(&case_text("wind: ConstantFrom(speed_m_s: 3.0, from_deg: 400.0),"));
+    let message = rejected(&case_text(
+        "wind: ConstantFrom(speed_m_s: 3.0, from_deg: 400.0),",
+    ));
     assert!(
         message.contains("`wind.from_deg` = 400") && message.contains("[0, 360) deg"),
         "{message}"
@@ -179,7 +192,8 @@ fn a_sounding_atmosphere_must_reach_the_ground() {
     let case = parse(&case_text(
         "atmosphere: Sounding(path: \"full.txt\"), wind: Sounding(path: \"full.txt\"),",
     ));
-    case.validate_in(Some(&dir)).unwrap_or_else(|e| panic!("{e}"));
+    case.validate_in(Some(&dir))
+        .unwrap_or_else(|e| panic!("{e}"));
     let out = edl_tumsim::run_in(&case, Some(&dir)).unwrap_or_else(|e| panic!("{e}"));
     assert!((last(&out, "altitude_m") - 100.0).abs() < 1e-6);
     // the blending height is a checked field

@@ -71,32 +71,37 @@ pub fn parse(text: &str, name: &str) -> Result<Sounding, AtmosError> {
             columns = Some(header(&cells, name, line_no)?);
             continue;
         };
-        let cell = |i: Option<usize>, column: &str, range: Range| -> Result<Option<f64>, AtmosError> {
-            let Some(i) = i else { return Ok(None) };
-            let text = cells.get(i).copied().unwrap_or("");
-            if text.is_empty() {
-                return Ok(None);
-            }
-            let v: f64 = text.parse().map_err(|_| {
-                sounding_error(name, line_no, format!("{column} = {text:?} is not a number"))
-            })?;
-            let (lo, lo_in, hi, hi_in, unit) = range;
-            let ok = v.is_finite()
-                && (if lo_in { v >= lo } else { v > lo })
-                && (if hi_in { v <= hi } else { v < hi });
-            if !ok {
-                return Err(sounding_error(
-                    name,
-                    line_no,
-                    format!(
-                        "{column} = {text} is outside the allowed range {}{lo}, {hi}{} {unit}",
-                        if lo_in { '[' } else { '(' },
-                        if hi_in { ']' } else { ')' }
-                    ),
-                ));
-            }
-            Ok(Some(v))
-        };
+        let cell =
+            |i: Option<usize>, column: &str, range: Range| -> Result<Option<f64>, AtmosError> {
+                let Some(i) = i else { return Ok(None) };
+                let text = cells.get(i).copied().unwrap_or("");
+                if text.is_empty() {
+                    return Ok(None);
+                }
+                let v: f64 = text.parse().map_err(|_| {
+                    sounding_error(
+                        name,
+                        line_no,
+                        format!("{column} = {text:?} is not a number"),
+                    )
+                })?;
+                let (lo, lo_in, hi, hi_in, unit) = range;
+                let ok = v.is_finite()
+                    && (if lo_in { v >= lo } else { v > lo })
+                    && (if hi_in { v <= hi } else { v < hi });
+                if !ok {
+                    return Err(sounding_error(
+                        name,
+                        line_no,
+                        format!(
+                            "{column} = {text} is outside the allowed range {}{lo}, {hi}{} {unit}",
+                            if lo_in { '[' } else { '(' },
+                            if hi_in { ']' } else { ')' }
+                        ),
+                    ));
+                }
+                Ok(Some(v))
+            };
         let altitude_m = cell(cols.altitude, "altitude_m", ALTITUDE)?
             .ok_or_else(|| sounding_error(name, line_no, "altitude_m is missing"))?;
         if let Some((previous, previous_line)) = last {
@@ -173,7 +178,11 @@ fn header(cells: &[&str], name: &str, line: usize) -> Result<Columns, AtmosError
         *slot = Some(i);
     }
     if c.altitude.is_none() {
-        return Err(sounding_error(name, line, "the header has no altitude_m column"));
+        return Err(sounding_error(
+            name,
+            line,
+            "the header has no altitude_m column",
+        ));
     }
     let polar = c.speed.is_some() || c.from.is_some();
     let cartesian = c.north.is_some() || c.east.is_some();

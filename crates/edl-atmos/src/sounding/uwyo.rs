@@ -131,9 +131,8 @@ impl Columns {
             pos = end;
         }
         let find = |n: &str| spans.iter().position(|(w, _, _)| w == n);
-        let hght = find("HGHT").ok_or_else(|| {
-            sounding_error(name, line_no, "the header has no HGHT column")
-        })?;
+        let hght = find("HGHT")
+            .ok_or_else(|| sounding_error(name, line_no, "the header has no HGHT column"))?;
         Ok(Columns {
             pres: find("PRES"),
             hght,
@@ -195,8 +194,7 @@ pub fn parse(text: &str, name: &str) -> Result<Sounding, AtmosError> {
                 }
             }
             Stage::Table => {
-                if line.trim().is_empty() || is_dashes(line) || line.trim_start().starts_with('<')
-                {
+                if line.trim().is_empty() || is_dashes(line) || line.trim_start().starts_with('<') {
                     stage = Stage::After;
                     continue;
                 }
@@ -286,7 +284,11 @@ fn read_row(line: &str, cols: &Columns, name: &str, line_no: usize) -> Result<Ro
         let end = (*end).min(line.len());
         let start = (*start).min(end);
         let cell = line.get(start..end).ok_or_else(|| {
-            sounding_error(name, line_no, format!("column {column}: not plain ASCII text"))
+            sounding_error(
+                name,
+                line_no,
+                format!("column {column}: not plain ASCII text"),
+            )
         })?;
         let cell = cell.trim();
         if cell.is_empty() {

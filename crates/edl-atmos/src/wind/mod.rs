@@ -121,7 +121,11 @@ impl WindProfile {
                 surface_layer,
             } => table(
                 altitude_m.clone(),
-                north_m_s.iter().copied().zip(east_m_s.iter().copied()).collect(),
+                north_m_s
+                    .iter()
+                    .copied()
+                    .zip(east_m_s.iter().copied())
+                    .collect(),
                 *surface_layer,
             ),
             WindProfile::TableFrom {

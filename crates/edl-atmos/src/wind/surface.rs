@@ -63,27 +63,31 @@ impl SurfaceLayer {
     pub fn validate(&self) -> Result<(), AtmosError> {
         let (field, value, bounds) = match *self {
             SurfaceLayer::None => return Ok(()),
-            SurfaceLayer::PowerLaw { exponent } => {
-                ("surface_layer.exponent", exponent, POWER_LAW_EXPONENT_BOUNDS)
-            }
+            SurfaceLayer::PowerLaw { exponent } => (
+                "surface_layer.exponent",
+                exponent,
+                POWER_LAW_EXPONENT_BOUNDS,
+            ),
             SurfaceLayer::LogLaw { roughness_length_m } => (
                 "surface_layer.roughness_length_m",
                 roughness_length_m,
                 ROUGHNESS_LENGTH_BOUNDS,
             ),
         };
-        bounds.check(value).map_err(|reason| AtmosError::InvalidWind {
-            field: field.to_string(),
-            value: format_number(value),
-            reason,
-        })
+        bounds
+            .check(value)
+            .map_err(|reason| AtmosError::InvalidWind {
+                field: field.to_string(),
+                value: format_number(value),
+                reason,
+            })
     }
 
     /// The layer over a ground at `ground_m` below a lowest level at `lowest_m`, ready for
     /// evaluation.
     pub(crate) fn resolve(&self, ground_m: f64, lowest_m: f64) -> ResolvedSurface {
         let z_ref = lowest_m - ground_m;
-        if !(z_ref > 0.0) {
+        if z_ref.is_nan() || z_ref <= 0.0 {
             return ResolvedSurface::Off;
         }
         match *self {
