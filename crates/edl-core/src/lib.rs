@@ -7,6 +7,8 @@
 //! - [`geodesy`]: geodetic ⇄ ECEF on an ellipsoid (WGS-84 or a sphere), the local NED frame and
 //!   the ECI/ECEF rotation.
 //! - [`gravity`]: point-mass, J2 and WGS-84 normal gravitation behind one trait.
+//! - [`planet`]: the planet of a simulation (sphere, rotating ellipsoid, flat): height, local
+//!   frame, gravity, initial state, distance and bearing from a launch site, downrange.
 //! - [`rotation`]: 3-2-1 Euler angles, direction cosine matrices and quaternions with the
 //!   NASA NESC convention (body x forward, y right, z down, relative to NED), quaternion
 //!   kinematics.
@@ -52,6 +54,7 @@ pub mod geodesy;
 pub mod gravity;
 pub mod heating;
 pub mod limits;
+pub mod planet;
 pub mod rotation;
 pub mod source_location;
 pub mod table;
