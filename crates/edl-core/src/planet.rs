@@ -538,27 +538,65 @@ pub struct Downrange {
 }
 
 impl Downrange {
+    /// The in-plane basis (towards the release point's ground position, along the heading)
+    /// and the radius of the great circle (0 when flat).
+    fn plane(planet: &Planet, release: &Geodetic, heading_rad: f64) -> (Vector3<f64>, Vector3<f64>, f64) {
+        let h = planet.horizontal_direction(release, heading_rad);
+        match planet.surface() {
+            Some(e) => {
+                let ground = Geodetic::new(release.latitude_rad, release.longitude_rad, 0.0);
+                let e1 = planet.position(&ground).normalize();
+                let e2 = (h - e1 * h.dot(&e1)).normalize();
+                (e1, e2, mean_radius_of_curvature(&e, release.latitude_rad))
+            }
+            None => (Vector3::zeros(), h, 0.0),
+        }
+    }
+
     /// The downrange of `planet` for a release at `release` with heading `heading_rad`,
     /// measured from `site`.
     pub fn new(planet: &Planet, release: &Geodetic, heading_rad: f64, site: &Geodetic) -> Self {
-        let h = planet.horizontal_direction(release, heading_rad);
+        let (e1, e2, radius_m) = Self::plane(planet, release, heading_rad);
         let mut d = Downrange {
-            e1: Vector3::zeros(),
-            e2: h,
-            radius_m: 0.0,
+            e1,
+            e2,
+            radius_m,
             origin: 0.0,
             omega_rad_s: planet.omega_rad_s(),
         };
-        if let Some(e) = planet.surface() {
-            let r0 = planet.position(&Geodetic::new(release.latitude_rad, release.longitude_rad, 0.0));
-            let e1 = r0.normalize();
-            let e2 = (h - e1 * h.dot(&e1)).normalize();
-            d.e1 = e1;
-            d.e2 = e2;
-            d.radius_m = mean_radius_of_curvature(&e, release.latitude_rad);
-        }
         d.origin = d.raw(&planet.position(site));
         d
+    }
+
+    /// The ground point (height 0) at downrange `distance_m` from the release point's ground
+    /// position along the great circle of the heading (negative: behind it), the point whose
+    /// downrange from the release is `distance_m`; on the flat planet, the point `distance_m`
+    /// along the heading.
+    pub fn point_along(
+        planet: &Planet,
+        release: &Geodetic,
+        heading_rad: f64,
+        distance_m: f64,
+    ) -> Geodetic {
+        let (e1, e2, radius_m) = Self::plane(planet, release, heading_rad);
+        match planet.surface() {
+            Some(e) => {
+                let (s, c) = (distance_m / radius_m).sin_cos();
+                let d = e1 * c + e2 * s;
+                // where the ray from the centre along d meets the ellipsoid
+                let a = e.semi_major_axis_m;
+                let b = e.semi_minor_axis_m();
+                let k = ((d.x * d.x + d.y * d.y) / (a * a) + d.z * d.z / (b * b)).sqrt();
+                let g = e.ecef_to_geodetic(&(d / k));
+                Geodetic::new(g.latitude_rad, g.longitude_rad, 0.0)
+            }
+            None => {
+                let r = planet.position(&Geodetic::new(release.latitude_rad, release.longitude_rad, 0.0))
+                    + e2 * distance_m;
+                let g = planet.geodetic(0.0, &Vector3::new(r.x, r.y, 0.0));
+                Geodetic::new(g.latitude_rad, g.longitude_rad, 0.0)
+            }
+        }
     }
 
     /// The angle (or the flat distance) of a planet-fixed position.

@@ -30,12 +30,23 @@ pub struct ParSimCase {
     /// Planet shape and gravity (default: spherical Earth, R = 6 371 km, μ = WGS-84 GM).
     #[serde(default)]
     pub earth: Earth,
-    /// Atmosphere (default `Us76`). A `Model(Table(path:))` sounding is read when the run
-    /// starts, relative to `base_dir` of [`crate::run_in`].
+    /// Atmosphere (default `Us76`): an edl-atmos model, loaded once before the run (a file
+    /// relative to `base_dir` of [`crate::run_in`]). The 2-D spellings `Constant(..)` and
+    /// `Model(<AtmosphereModel>)` are still read ([`AtmosphereSpelling`]).
+    #[serde(default, deserialize_with = "atmosphere_from_spelling")]
+    pub atmosphere: edl_atmos::AtmosphereModel,
+    /// Wind relative to the ground (default `None`), loaded once before the run.
     #[serde(default)]
-    pub atmosphere: AtmosphereChoice,
+    pub wind: edl_atmos::WindProfile,
+    /// Speed factor and rotation of the wind (studies; default none).
+    #[serde(default)]
+    pub wind_perturbation: edl_atmos::WindPerturbation,
     /// The state at release (t = `initial.time_s`).
     pub initial: Initial,
+    /// The launch site, from which the landing's drift is measured (default: the point
+    /// `initial.range_m` back along the initial heading from the release point).
+    #[serde(default)]
+    pub launch_site: Option<LaunchSite>,
     /// The descending body.
     pub body: Body,
     /// Parachute stages in deployment order (may be empty only with `ballistic: true`).
@@ -64,19 +75,26 @@ pub struct ParSimCase {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Earth {
-    /// `Spherical` (default: point-mass gravity μ/r², curvature) or `Flat` (constant g, flat
-    /// ground; for comparisons and tests).
+    /// `Spherical` (default), `RotatingSphere`, `Wgs84` or `Flat` ([`EarthModel`]).
     #[serde(default)]
     pub model: EarthModel,
-    /// Radius of the spherical Earth \[m\] (default 6 371 000).
+    /// Radius of the sphere \[m\] (default 6 371 000; `Spherical`, `RotatingSphere`).
     #[serde(default = "default_radius")]
     pub radius_m: f64,
-    /// Gravitational parameter \[m³/s²\] (default 3.986004418e14).
+    /// Gravitational parameter of the sphere \[m³/s²\] (default 3.986004418e14).
     #[serde(default = "default_mu")]
     pub mu_m3_s2: f64,
-    /// Gravity of the flat model \[m/s²\] (default 9.80665; unused by `Spherical`).
+    /// Gravity of the flat model \[m/s²\] (default 9.80665; `Flat` only).
     #[serde(default = "default_g")]
     pub flat_g_m_s2: f64,
+    /// Rotation rate \[rad/s\] of `RotatingSphere` and `Wgs84` (default 7.292115e-5, WGS-84;
+    /// ignored by `Spherical` and `Flat`, which do not rotate).
+    #[serde(default = "default_rotation")]
+    pub rotation_rad_s: f64,
+    /// Gravitation of `Wgs84` (default J2 with the WGS-84 constants, as TumSim;
+    /// `PointMass(mu_m3_s2:)`, `J2(mu_m3_s2:, j2:, radius_m:)` or `Wgs84Normal`).
+    #[serde(default)]
+    pub gravity: edl_core::gravity::GravityModel,
 }
 
 fn default_radius() -> f64 {
@@ -88,6 +106,9 @@ fn default_mu() -> f64 {
 fn default_g() -> f64 {
     DEFAULT_FLAT_G_M_S2
 }
+fn default_rotation() -> f64 {
+    edl_core::constants::WGS84_OMEGA
+}
 
 impl Default for Earth {
     fn default() -> Self {
@@ -96,37 +117,67 @@ impl Default for Earth {
             radius_m: DEFAULT_EARTH_RADIUS_M,
             mu_m3_s2: DEFAULT_EARTH_MU_M3_S2,
             flat_g_m_s2: DEFAULT_FLAT_G_M_S2,
+            rotation_rad_s: default_rotation(),
+            gravity: edl_core::gravity::GravityModel::default(),
         }
     }
 }
 
-/// The two planet models.
+/// The planet models.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub enum EarthModel {
     /// Spherical non-rotating Earth, gravity μ/r² (the paper's model).
     #[default]
     Spherical,
-    /// Flat ground, constant gravity `flat_g_m_s2`.
+    /// The same sphere turning at `rotation_rad_s`.
+    RotatingSphere,
+    /// The rotating WGS-84 ellipsoid with gravity `gravity`; altitudes are geodetic heights.
+    Wgs84,
+    /// Flat ground, constant gravity `flat_g_m_s2`, not rotating.
     Flat,
 }
 
-/// Atmosphere choice of a ParSim case.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub enum AtmosphereChoice {
-    /// US Standard Atmosphere 1976 (the paper's COESA), clamped outside −5 … 1000 km.
-    #[default]
-    Us76,
-    /// Constant density and speed of sound (for analytic checks).
-    Constant {
-        /// Density \[kg/m³\].
-        density_kg_m3: f64,
-        /// Speed of sound \[m/s\].
-        speed_of_sound_m_s: f64,
-    },
-    /// Any model of edl-atmos (`Model(Exponential(..))`, `Model(Table(path: ".."))`).
+/// The spellings of `atmosphere` a case file may use: every [`edl_atmos::AtmosphereModel`]
+/// as itself (`Us76`, `Exponential(..)`, `Table(path:)`, `Constant(density_kg_m3:,
+/// speed_of_sound_m_s:)`, ...), and the 2-D ParSim spelling `Model(<AtmosphereModel>)`. All
+/// mean the model they name; `Us76` is one model with one out-of-range policy (crate
+/// documentation) whichever way it is written.
+#[derive(Debug, Deserialize)]
+pub enum AtmosphereSpelling {
+    /// `Model(<AtmosphereModel>)`, as 2-D ParSim files wrote it.
     Model(edl_atmos::AtmosphereModel),
+    /// The model itself.
+    #[serde(untagged)]
+    Direct(edl_atmos::AtmosphereModel),
+}
+
+impl From<AtmosphereSpelling> for edl_atmos::AtmosphereModel {
+    fn from(s: AtmosphereSpelling) -> Self {
+        match s {
+            AtmosphereSpelling::Model(m) | AtmosphereSpelling::Direct(m) => m,
+        }
+    }
+}
+
+fn atmosphere_from_spelling<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<edl_atmos::AtmosphereModel, D::Error> {
+    AtmosphereSpelling::deserialize(d).map(Into::into)
+}
+
+/// The launch site (drift is measured from it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaunchSite {
+    /// Geodetic latitude \[deg\], [−90, 90].
+    pub latitude_deg: f64,
+    /// Longitude \[deg\], [−180, 360).
+    pub longitude_deg: f64,
+    /// Height of the site above the reference surface \[m\] (default 0; reported, the drift is
+    /// horizontal).
+    #[serde(default)]
+    pub altitude_m: f64,
 }
 
 /// The state at release (apogee in the paper's cases).
@@ -135,7 +186,8 @@ pub enum AtmosphereChoice {
 pub struct Initial {
     /// Geometric altitude \[m\].
     pub altitude_m: f64,
-    /// Ground range already flown \[m\] (default 0).
+    /// Ground range already flown from the launch site along the initial heading \[m\]
+    /// (default 0; the 2-D meaning; not together with `launch_site`).
     #[serde(default)]
     pub range_m: f64,
     /// Speed \[m/s\] (0 is allowed: a drop from rest).
@@ -146,6 +198,20 @@ pub struct Initial {
     /// Time at release \[s\] (default 0).
     #[serde(default)]
     pub time_s: f64,
+    /// Geodetic latitude of the release point \[deg\], [−90, 90] (default 0).
+    #[serde(default)]
+    pub latitude_deg: f64,
+    /// Longitude of the release point \[deg\], [−180, 360) (default 0).
+    #[serde(default)]
+    pub longitude_deg: f64,
+    /// Azimuth of the Earth-relative velocity, clockwise from north \[deg\], [0, 360)
+    /// (default 90: east, the 2-D cases' downrange).
+    #[serde(default = "default_heading")]
+    pub heading_deg: f64,
+}
+
+fn default_heading() -> f64 {
+    90.0
 }
 
 /// The descending body.
@@ -526,20 +592,13 @@ impl ParSimCase {
         crate::validate::validate(self)
     }
 
-    /// [`ParSimCase::validate`], then what needs the case file's folder: a
-    /// `Model(Table(path:))` sounding is read (relative to `base_dir`, as [`crate::run_in`]
-    /// reads it) and checked, so that a missing or bad sounding is an input error before the
-    /// run (`atmosphere.path`) rather than a [`crate::SimError::Atmosphere`] during it.
+    /// [`ParSimCase::validate`], then what needs the case file's folder: the atmosphere and
+    /// wind files are read (relative to `base_dir`, as [`crate::run_in`] reads them) and
+    /// checked, so that a missing or bad file is an input error (`atmosphere.path`,
+    /// `wind.path`, or the sounding file's own line) before the run.
     pub fn validate_in(&self, base_dir: Option<&Path>) -> Result<(), CaseError> {
         self.validate()?;
-        if let AtmosphereChoice::Model(m @ edl_atmos::AtmosphereModel::Table { path }) =
-            &self.atmosphere
-        {
-            m.validate_in(base_dir).map_err(|e| {
-                CaseError::invalid("atmosphere.path", format!("{path:?}"), &e.to_string())
-            })?;
-        }
-        Ok(())
+        crate::validate::files(self, base_dir)
     }
 }
 

@@ -313,17 +313,21 @@ use std::path::Path;
 
 mod case;
 mod error;
+mod events;
+mod geometry;
 mod model;
 pub mod opening;
 mod output;
+mod recorder;
 mod sim;
+mod stages;
 mod validate;
 mod warnings;
 
 pub use case::{
-    AlphaTable, AtmosphereChoice, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2, DEFAULT_EARTH_RADIUS_M,
-    DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial, Integration,
-    Overinflation, ParSimCase, Range, Stage, Trigger,
+    AlphaTable, AtmosphereSpelling, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2,
+    DEFAULT_EARTH_RADIUS_M, DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial,
+    Integration, LaunchSite, Overinflation, ParSimCase, Range, Stage, Trigger,
 };
 pub use error::{CaseError, Location, SimError, StateReached};
 pub use output::{
@@ -377,18 +381,7 @@ fn run_with(
     keep_rows: bool,
 ) -> Result<(sim::RunData, model::Air), SimError> {
     case.validate()?;
-    let init = &case.initial;
-    let air =
-        model::Air::new(&case.atmosphere, base_dir).map_err(|message| SimError::Atmosphere {
-            altitude_m: init.altitude_m,
-            message,
-            reached: StateReached {
-                time_s: init.time_s,
-                altitude_m: init.altitude_m,
-                range_m: init.range_m,
-                speed_m_s: init.speed_m_s,
-            },
-        })?;
+    let air = load_air(case, base_dir)?;
     let mut budget = sim::Budget::start(&case.budget);
     let mut nominal = sim::run_once(case, air.clone(), 1.0, keep_rows, &mut budget)?;
     let mut warnings = case_warnings(case);
@@ -405,4 +398,25 @@ fn run_with(
         }
     }
     Ok((nominal, air))
+}
+
+/// Loads the atmosphere and the wind of a (validated) case once, before the run (the only
+/// file access): a bad file is the validation error [`ParSimCase::validate_in`] gives.
+pub(crate) fn load_air(case: &ParSimCase, base_dir: Option<&Path>) -> Result<model::Air, SimError> {
+    let atmosphere = case
+        .atmosphere
+        .load(base_dir)
+        .map_err(|e| validate::atmos_error("atmosphere", &e))?;
+    validate::atmosphere_range(case, &atmosphere)?;
+    let wind = case
+        .wind
+        .load(base_dir, &case.wind_perturbation)
+        .map_err(|e| validate::atmos_error("wind", &e))?
+        .with_ground(case.ground_altitude_m);
+    Ok(model::Air {
+        atmosphere,
+        calm: wind.is_calm(),
+        wind,
+        ground: case.ground_altitude_m,
+    })
 }

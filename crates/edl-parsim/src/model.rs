@@ -1,183 +1,71 @@
-//! The equations of motion: a point mass in the trajectory plane over a spherical non-rotating
-//! Earth (or a flat one), in Earth-centred Cartesian coordinates.
+//! The equations of motion: a point mass over the case's planet, in inertial (ECI)
+//! Cartesian coordinates, with wind.
 //!
-//! State y = (x, z, v_x, v_z): position and velocity in the plane of the trajectory, origin at
-//! the Earth's centre, z through the release point's vertical at zero range. With r = |(x, z)|,
-//! up û = (x, z)/r, downrange ê = (z, −x)/r:
+//! State y = (r, v): ECI position and inertial velocity (6 components). With the planet's
+//! gravitation g(r) (edl-core [`edl_core::planet::Planet`]), its rotation ω about +z and the
+//! wind w (north, east; relative to the ground) at the height h(r):
 //!
-//! - altitude h = r − R, range s = R·θ with θ = atan2(x, z) (unwrapped over revolutions);
-//! - horizontal speed v·ê, vertical speed v·û (positive up), flight-path angle
-//!   γ = atan2(v·û, v·ê);
-//! - ÿ = −μ·r/|r|³ − (ρ V C_DA / 2m)·v, with C_DA = C_D,body(M, α)·A_ref (if the body's drag
-//!   acts) + Σ_i C_D,i(M)·S_i(t) over the open or opening canopies.
+//! - v_rel = v − ω ẑ × r (Earth-relative velocity), v_air = v_rel − w_eci(r) with
+//!   w_eci = w_n n̂ + w_e ê (the local north and east unit vectors at r, inertial axes);
+//! - r̈ = g(r) − (ρ(h) |v_air| C_DA(t, M) / 2m) v_air, M = |v_air| / a(h),
+//!   C_DA = C_D,body(M, α)·A_ref (if the body's drag acts) + Σ_i C_D,i(M)·S_i(t) over the open
+//!   or opening canopies: every drag along −v_air.
 //!
-//! This is the paper's equation 1 (forces in the local horizon frame, drag along −V, gravity
-//! μ/R²) written without the singular (V, γ) form: it holds for a drop from rest, a vertical fall
-//! and orbital speed alike (the drag term −k·v needs no unit vector). The flat model replaces
-//! gravity by (0, −g) and takes h = z, s = x, û = (0, 1), ê = (1, 0).
+//! The wind terms are skipped when the wind is calm and the rotation terms when ω = 0 (the
+//! paper's planet), so that the 2-D cases cost what they cost in 2-D; the right-hand side
+//! allocates nothing and reads no file.
 
 use std::cell::Cell;
-use std::path::Path;
 
-use edl_atmos::Atmosphere;
+use edl_atmos::{Atmosphere, LoadedAtmosphere, LoadedWind};
 use edl_core::table::{Table1D, Table2D};
-use nalgebra::SVector;
+use nalgebra::{SVector, Vector3};
 
-use crate::case::{AtmosphereChoice, BodyDrag};
+use crate::case::BodyDrag;
+use crate::geometry::{Geometry, Place};
 use crate::opening::{AreaLaw, paper_load_multiplier};
 
-/// State vector.
-pub(crate) type State = SVector<f64, 4>;
+/// State vector: ECI position \[m\], inertial velocity \[m/s\].
+pub(crate) type State = SVector<f64, 6>;
 
-/// The atmosphere, resolved (cheap to clone: a sounding is shared).
+/// The position of a state.
+#[inline]
+pub(crate) fn position(y: &State) -> Vector3<f64> {
+    Vector3::new(y[0], y[1], y[2])
+}
+
+/// The inertial velocity of a state.
+#[inline]
+pub(crate) fn velocity(y: &State) -> Vector3<f64> {
+    Vector3::new(y[3], y[4], y[5])
+}
+
+/// The atmosphere and wind of a run, loaded once (cheap to clone: files are shared).
 #[derive(Clone, Debug)]
-pub(crate) enum Air {
-    Us76(edl_atmos::Us76),
-    Constant { rho: f64, a: f64 },
-    Model(edl_atmos::LoadedAtmosphere),
+pub(crate) struct Air {
+    pub atmosphere: LoadedAtmosphere,
+    pub wind: LoadedWind,
+    /// `wind.is_calm()`, kept to skip the wind terms.
+    pub calm: bool,
+    /// Ground altitude \[m\]: below it (trial stages of the step crossing it) an atmosphere
+    /// failure is answered with the air at the ground.
+    pub ground: f64,
 }
 
 impl Air {
-    /// Resolves the choice (reads a sounding file, relative to `base_dir` if given, else to the
-    /// working directory).
-    pub(crate) fn new(choice: &AtmosphereChoice, base_dir: Option<&Path>) -> Result<Self, String> {
-        Ok(match choice {
-            AtmosphereChoice::Us76 => {
-                Air::Us76(edl_atmos::Us76::with_policy(edl_atmos::OutOfRange::Clamp))
-            }
-            AtmosphereChoice::Constant {
-                density_kg_m3,
-                speed_of_sound_m_s,
-            } => Air::Constant {
-                rho: *density_kg_m3,
-                a: *speed_of_sound_m_s,
-            },
-            AtmosphereChoice::Model(m) => Air::Model(m.load(base_dir).map_err(|e| e.to_string())?),
-        })
-    }
-
-    /// (density, speed of sound) at geometric altitude `h`.
+    /// (density, speed of sound) at altitude `h`.
     #[inline]
     pub(crate) fn eval(&self, h: f64) -> Result<(f64, f64), String> {
-        match self {
-            Air::Us76(m) => m
-                .state(h)
-                .map(|s| (s.density_kg_m3, s.speed_of_sound_m_s))
-                .map_err(|e| e.to_string()),
-            Air::Constant { rho, a } => Ok((*rho, *a)),
-            Air::Model(m) => m
-                .state(h)
-                .map(|s| (s.density_kg_m3, s.speed_of_sound_m_s))
-                .map_err(|e| e.to_string()),
-        }
-    }
-}
-
-/// Planet geometry and gravity.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum Planet {
-    Spherical { radius: f64, mu: f64 },
-    Flat { g: f64 },
-}
-
-/// Position-derived quantities.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Geometry {
-    pub altitude: f64,
-    /// Polar angle θ (spherical) or x (flat): range = radius·theta or theta.
-    pub theta: f64,
-    pub up: [f64; 2],
-    pub east: [f64; 2],
-}
-
-impl Planet {
-    #[inline]
-    pub(crate) fn geometry(&self, y: &State) -> Geometry {
-        match *self {
-            Planet::Spherical { radius, .. } => {
-                let r = (y[0] * y[0] + y[1] * y[1]).sqrt();
-                let (ux, uz) = if r > 0.0 {
-                    (y[0] / r, y[1] / r)
-                } else {
-                    (0.0, 1.0)
-                };
-                Geometry {
-                    altitude: r - radius,
-                    theta: y[0].atan2(y[1]),
-                    up: [ux, uz],
-                    east: [uz, -ux],
+        match self.atmosphere.state(h) {
+            Ok(s) => Ok((s.density_kg_m3, s.speed_of_sound_m_s)),
+            Err(e) => {
+                if h < self.ground {
+                    if let Ok(s) = self.atmosphere.state(self.ground) {
+                        return Ok((s.density_kg_m3, s.speed_of_sound_m_s));
+                    }
                 }
+                Err(e.to_string())
             }
-            Planet::Flat { .. } => Geometry {
-                altitude: y[1],
-                theta: y[0],
-                up: [0.0, 1.0],
-                east: [1.0, 0.0],
-            },
-        }
-    }
-
-    /// Altitude only (no angles).
-    #[inline]
-    pub(crate) fn altitude(&self, y: &State) -> f64 {
-        match *self {
-            Planet::Spherical { radius, .. } => (y[0] * y[0] + y[1] * y[1]).sqrt() - radius,
-            Planet::Flat { .. } => y[1],
-        }
-    }
-
-    /// Range \[m\] from an (unwrapped) θ.
-    #[inline]
-    pub(crate) fn range(&self, theta: f64) -> f64 {
-        match *self {
-            Planet::Spherical { radius, .. } => radius * theta,
-            Planet::Flat { .. } => theta,
-        }
-    }
-
-    /// Unwraps θ next to a reference value (spherical only).
-    #[inline]
-    pub(crate) fn unwrap(&self, theta: f64, reference: f64) -> f64 {
-        match *self {
-            Planet::Spherical { .. } => {
-                let tau = std::f64::consts::TAU;
-                theta + tau * ((reference - theta) / tau).round()
-            }
-            Planet::Flat { .. } => theta,
-        }
-    }
-
-    #[inline]
-    fn gravity(&self, y: &State) -> [f64; 2] {
-        match *self {
-            Planet::Spherical { mu, .. } => {
-                let r2 = y[0] * y[0] + y[1] * y[1];
-                let r = r2.sqrt();
-                let k = -mu / (r2 * r);
-                [k * y[0], k * y[1]]
-            }
-            Planet::Flat { g } => [0.0, -g],
-        }
-    }
-
-    /// Initial state from altitude, range, speed and flight-path angle.
-    pub(crate) fn initial_state(&self, h: f64, range: f64, v: f64, gamma: f64) -> State {
-        let (sg, cg) = gamma.sin_cos();
-        match *self {
-            Planet::Spherical { radius, .. } => {
-                let theta = range / radius;
-                let (st, ct) = theta.sin_cos();
-                let r = radius + h;
-                let up = [st, ct];
-                let east = [ct, -st];
-                State::new(
-                    r * st,
-                    r * ct,
-                    v * (cg * east[0] + sg * up[0]),
-                    v * (cg * east[1] + sg * up[1]),
-                )
-            }
-            Planet::Flat { .. } => State::new(range, h, v * cg, v * sg),
         }
     }
 }
@@ -313,7 +201,7 @@ pub(crate) struct PhaseConfig {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct RawRow {
     pub t: f64,
-    pub y: [f64; 4],
+    pub y: [f64; 6],
     pub phase: u32,
     pub config: u32,
 }
@@ -323,11 +211,21 @@ pub(crate) struct RawRow {
 pub(crate) struct Diag {
     pub t: f64,
     pub altitude: f64,
+    /// Unwrapped downrange angle (or the flat distance).
     pub theta: f64,
+    /// Earth-relative speed.
     pub speed: f64,
+    /// Horizontal Earth-relative speed (the ground speed).
     pub v_h: f64,
+    /// Vertical speed, positive up.
     pub v_v: f64,
     pub fpa_deg: f64,
+    pub airspeed: f64,
+    /// Course over ground \[deg\], [0, 360).
+    pub heading_deg: f64,
+    pub wind_north: f64,
+    pub wind_east: f64,
+    pub place: Place,
     pub mach: f64,
     pub q: f64,
     pub rho: f64,
@@ -361,8 +259,10 @@ pub(crate) const Q_STAGE0: usize = 7;
 /// The ODE system of one phase.
 #[derive(Debug)]
 pub(crate) struct Model<'a> {
-    pub planet: Planet,
+    pub geo: &'a Geometry,
     pub air: &'a Air,
+    /// ω of the planet (0: no rotation terms).
+    omega: f64,
     pub mass: f64,
     pub body_area: f64,
     pub body_on: bool,
@@ -376,19 +276,27 @@ pub(crate) struct Model<'a> {
     pub air_message: std::cell::RefCell<String>,
 }
 
+/// Course \[deg\] in [0, 360) of a horizontal (north, east) vector (0 for a zero vector).
+fn course_deg(north: f64, east: f64) -> f64 {
+    let d = east.atan2(north).to_degrees();
+    let d = if d < 0.0 { d + 360.0 } else { d };
+    if d >= 360.0 { 0.0 } else { d }
+}
+
 impl<'a> Model<'a> {
     /// The model of one phase.
     pub(crate) fn new(
         body: &'a crate::case::Body,
-        planet: Planet,
+        geo: &'a Geometry,
         air: &'a Air,
         canopies: &'a [CanopyAero<'a>],
         mass: f64,
         cfg: &PhaseConfig,
     ) -> Self {
         Model {
-            planet,
+            geo,
             air,
+            omega: geo.planet.omega_rad_s(),
             mass,
             body_area: body.area_m2(),
             body_on: cfg.body_on,
@@ -435,30 +343,64 @@ impl<'a> Model<'a> {
     /// The altitude at a state.
     #[inline]
     pub(crate) fn altitude(&self, y: &State) -> f64 {
-        self.planet.altitude(y)
+        self.geo.planet.height(&position(y))
     }
 
-    /// (Mach, dynamic pressure) at a state.
+    /// Earth-relative velocity (inertial axes).
+    #[inline]
+    fn v_rel(&self, r: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        if self.omega == 0.0 {
+            *v
+        } else {
+            self.geo.planet.earth_relative_velocity(r, v)
+        }
+    }
+
+    /// (altitude, Earth-relative velocity, air-relative velocity) at a state: the wind's
+    /// local frame only when there is wind.
+    #[inline]
+    fn velocities(&self, y: &State) -> (f64, Vector3<f64>, Vector3<f64>) {
+        let r = position(y);
+        let v_rel = self.v_rel(&r, &velocity(y));
+        if self.air.calm {
+            (self.geo.planet.height(&r), v_rel, v_rel)
+        } else {
+            let l = self.geo.planet.local(&r);
+            let w = self.air.wind.wind_ned(l.height_m);
+            (l.height_m, v_rel, v_rel - l.horizontal(w.x, w.y))
+        }
+    }
+
+    /// (Mach, dynamic pressure) at a state, from the airspeed.
     #[inline]
     pub(crate) fn mach_q(&self, y: &State) -> (f64, f64) {
-        let h = self.altitude(y);
+        let (h, _, va) = self.velocities(y);
         let (rho, a) = self.air_at(h);
-        let v2 = y[2] * y[2] + y[3] * y[3];
+        let v2 = va.norm_squared();
         (v2.sqrt() / a, 0.5 * rho * v2)
     }
 
     /// All outputs at (t, y); the canopies' reported loads go to `loads`.
     pub(crate) fn diag(&self, t: f64, y: &State, theta_ref: f64, loads: &mut [f64]) -> Diag {
-        let g = self.planet.geometry(y);
-        let v = [y[2], y[3]];
-        let speed = (v[0] * v[0] + v[1] * v[1]).sqrt();
-        let f = self.flow(t, g.altitude, speed, loads);
-        let v_h = v[0] * g.east[0] + v[1] * g.east[1];
-        let v_v = v[0] * g.up[0] + v[1] * g.up[1];
+        let r = position(y);
+        let l = self.geo.planet.local(&r);
+        let v_rel = self.v_rel(&r, &velocity(y));
+        let w = if self.air.calm {
+            Vector3::zeros()
+        } else {
+            self.air.wind.wind_ned(l.height_m)
+        };
+        let v_air = v_rel - l.horizontal(w.x, w.y);
+        let speed = v_rel.norm();
+        let airspeed = v_air.norm();
+        let (vn, ve) = l.north_east(&v_rel);
+        let v_h = vn.hypot(ve);
+        let v_v = v_rel.dot(&l.up);
+        let f = self.flow(t, l.height_m, airspeed, loads);
         Diag {
             t,
-            altitude: g.altitude,
-            theta: self.planet.unwrap(g.theta, theta_ref),
+            altitude: l.height_m,
+            theta: self.geo.downrange_angle(t, &r, theta_ref),
             speed,
             v_h,
             v_v,
@@ -467,6 +409,11 @@ impl<'a> Model<'a> {
             } else {
                 0.0
             },
+            airspeed,
+            heading_deg: course_deg(vn, ve),
+            wind_north: w.x,
+            wind_east: w.y,
+            place: self.geo.place(t, &r),
             mach: f.mach,
             q: f.q,
             rho: f.rho,
@@ -477,14 +424,13 @@ impl<'a> Model<'a> {
         }
     }
 
-    /// The summary quantities only (no angles, no range) at (t, y), into `out`; returns the
+    /// The summary quantities only (no angles, no place) at (t, y), into `out`; returns the
     /// altitude. The hot path of the maxima search.
     #[inline]
     pub(crate) fn quantities(&self, t: f64, y: &State, loads: &mut [f64], out: &mut [f64]) -> f64 {
-        let altitude = self.altitude(y);
-        let speed = (y[2] * y[2] + y[3] * y[3]).sqrt();
-        let f = self.flow(t, altitude, speed, loads);
-        out[Q_SPEED] = speed;
+        let (altitude, v_rel, v_air) = self.velocities(y);
+        let f = self.flow(t, altitude, v_air.norm(), loads);
+        out[Q_SPEED] = v_rel.norm();
         out[Q_MACH] = f.mach;
         out[Q_DYNP] = f.q;
         out[Q_HEAT] = f.heat_flux;
@@ -494,8 +440,7 @@ impl<'a> Model<'a> {
         out[Q_STAGE0..].copy_from_slice(loads);
         altitude
     }
-
-    /// Air data, forces and heating at `altitude` and `speed` (time `t` for the canopies); the
+    /// Air data, forces and heating at `altitude` and airspeed `speed` (time `t` for the canopies); the
     /// canopies' reported loads go to `loads`.
     #[inline]
     fn flow(&self, t: f64, altitude: f64, speed: f64, loads: &mut [f64]) -> Flow {
@@ -550,16 +495,22 @@ impl<'a> Model<'a> {
     }
 }
 
-impl edl_ode::OdeSystem<4> for Model<'_> {
+impl edl_ode::OdeSystem<6> for Model<'_> {
     #[inline]
     fn rhs(&self, t: f64, y: &State) -> State {
-        let h = self.altitude(y);
+        let (h, _, va) = self.velocities(y);
         let (rho, a) = self.air_at(h);
-        let v2 = y[2] * y[2] + y[3] * y[3];
-        let speed = v2.sqrt();
+        let speed = va.norm();
         let mach = if a > 0.0 { speed / a } else { 0.0 };
         let k = 0.5 * rho * speed * self.drag_area(t, mach) / self.mass;
-        let g = self.planet.gravity(y);
-        State::new(y[2], y[3], g[0] - k * y[2], g[1] - k * y[3])
+        let g = self.geo.planet.gravity(&position(y));
+        State::new(
+            y[3],
+            y[4],
+            y[5],
+            g.x - k * va.x,
+            g.y - k * va.y,
+            g.z - k * va.z,
+        )
     }
 }

@@ -36,6 +36,14 @@ pub struct StateAt {
     /// Dynamic pressure \[Pa\].
     #[serde(rename = "dynamic_pressure_Pa")]
     pub dynamic_pressure_pa: f64,
+    /// Geodetic latitude \[deg\].
+    pub latitude_deg: f64,
+    /// Longitude \[deg\], (−180, 180].
+    pub longitude_deg: f64,
+    /// North of the launch site \[m\] (azimuthal equidistant, crate documentation).
+    pub north_m: f64,
+    /// East of the launch site \[m\].
+    pub east_m: f64,
 }
 
 /// A maximum of the speed.
@@ -73,6 +81,21 @@ pub struct Landing {
     pub horizontal_speed_m_s: f64,
     /// Flight-path angle \[deg\].
     pub flight_path_angle_deg: f64,
+    /// Airspeed at ground contact \[m/s\].
+    pub airspeed_m_s: f64,
+    /// Geodetic latitude of the landing point \[deg\].
+    pub latitude_deg: f64,
+    /// Longitude of the landing point \[deg\], (−180, 180].
+    pub longitude_deg: f64,
+    /// North of the launch site \[m\].
+    pub north_m: f64,
+    /// East of the launch site \[m\].
+    pub east_m: f64,
+    /// Distance from the launch site along the surface (the geodesic) \[m\].
+    pub drift_m: f64,
+    /// Azimuth of the landing point from the launch site, clockwise from north \[deg\],
+    /// [0, 360).
+    pub bearing_deg: f64,
 }
 
 /// The initial conditions as run.
@@ -285,8 +308,19 @@ pub struct Event {
     pub dynamic_pressure_pa: f64,
     /// Density \[kg/m³\].
     pub density_kg_m3: f64,
-    /// State vector x, z, v_x, v_z (Earth-centred, trajectory plane) [m, m/s].
-    pub state: [f64; 4],
+    /// Airspeed \[m/s\].
+    pub airspeed_m_s: f64,
+    /// Geodetic latitude \[deg\].
+    pub latitude_deg: f64,
+    /// Longitude \[deg\].
+    pub longitude_deg: f64,
+    /// North of the launch site \[m\].
+    pub north_m: f64,
+    /// East of the launch site \[m\].
+    pub east_m: f64,
+    /// State vector: ECI position x, y, z and inertial velocity v_x, v_y, v_z [m, m/s] (ENU
+    /// at the origin for the flat planet).
+    pub state: [f64; 6],
 }
 
 /// The result of [`crate::run`].
@@ -300,7 +334,7 @@ pub struct RunOutput {
     pub(crate) stage_names: Vec<String>,
     pub(crate) raw: Vec<crate::model::RawRow>,
     pub(crate) configs: Vec<crate::model::PhaseConfig>,
-    /// The atmosphere of the run, for deriving the trajectory columns.
+    /// The atmosphere and wind of the run, for deriving the trajectory columns.
     pub(crate) air: crate::model::Air,
     pub(crate) table: std::sync::OnceLock<(Vec<Row>, Vec<f64>)>,
     pub(crate) phases: Vec<String>,
@@ -322,7 +356,19 @@ const HEAD: [&str; 11] = [
     "density_kg_m3",
     "body_drag_N",
 ];
-const TAIL: [&str; 4] = ["total_force_N", "deceleration_g", "heat_flux_W_m2", "phase"];
+const TAIL: [&str; 3] = ["total_force_N", "deceleration_g", "heat_flux_W_m2"];
+/// The columns of the 3-D model, after [`TAIL`] and before `phase`.
+const PLACE: [&str; 9] = [
+    "latitude_deg",
+    "longitude_deg",
+    "north_m",
+    "east_m",
+    "ground_speed_m_s",
+    "airspeed_m_s",
+    "heading_deg",
+    "wind_north_m_s",
+    "wind_east_m_s",
+];
 
 impl Row {
     fn head(&self) -> [f64; 11] {
@@ -339,6 +385,25 @@ impl Row {
             d.q,
             d.rho,
             d.body_drag,
+        ]
+    }
+
+    fn tail(&self) -> [f64; 3] {
+        [self.d.total_force, self.d.decel_g, self.d.heat_flux]
+    }
+
+    fn place(&self) -> [f64; 9] {
+        let d = &self.d;
+        [
+            d.place.latitude_deg,
+            d.place.longitude_deg,
+            d.place.north,
+            d.place.east,
+            d.v_h,
+            d.airspeed,
+            d.heading_deg,
+            d.wind_north,
+            d.wind_east,
         ]
     }
 }
@@ -361,12 +426,12 @@ fn non_finite_error(column: &str, t: f64) -> std::io::Error {
 /// `Err` if a value of the row is not finite.
 #[inline]
 fn non_finite_row(r: &Row, loads: &[f64], columns: &[String]) -> std::io::Result<()> {
-    let tail = [r.d.total_force, r.d.decel_g, r.d.heat_flux];
     let values = r
         .head()
         .into_iter()
         .chain(loads.iter().copied())
-        .chain(tail);
+        .chain(r.tail())
+        .chain(r.place());
     for (k, v) in values.enumerate() {
         if !v.is_finite() {
             let name = columns.get(k).map_or("value", String::as_str);
@@ -414,13 +479,16 @@ impl RunOutput {
     /// The trajectory CSV header, in order: time_s, altitude_m, range_m, speed_m_s,
     /// horizontal_speed_m_s, vertical_speed_m_s, flight_path_angle_deg, mach,
     /// dynamic_pressure_Pa, density_kg_m3, body_drag_N, `force_<stage>_N` per stage,
-    /// total_force_N, deceleration_g, heat_flux_W_m2, phase.
+    /// total_force_N, deceleration_g, heat_flux_W_m2, latitude_deg, longitude_deg, north_m,
+    /// east_m, ground_speed_m_s, airspeed_m_s, heading_deg, wind_north_m_s, wind_east_m_s,
+    /// phase.
     pub fn trajectory_columns(&self) -> Vec<String> {
         let mut c: Vec<String> = HEAD.iter().map(|s| s.to_string()).collect();
         for n in &self.stage_names {
             c.push(format!("force_{n}_N"));
         }
-        c.extend(TAIL.iter().map(|s| s.to_string()));
+        c.extend(TAIL.iter().chain(&PLACE).map(|s| s.to_string()));
+        c.push("phase".to_string());
         c
     }
 
@@ -438,13 +506,11 @@ impl RunOutput {
         {
             return Some((0..rows.len()).map(|i| loads[i * n + k]).collect());
         }
-        let f: fn(&Row) -> f64 = match column {
-            "total_force_N" => |r| r.d.total_force,
-            "deceleration_g" => |r| r.d.decel_g,
-            "heat_flux_W_m2" => |r| r.d.heat_flux,
-            _ => return None,
-        };
-        Some(rows.iter().map(f).collect())
+        if let Some(i) = TAIL.iter().position(|&c| c == column) {
+            return Some(rows.iter().map(|r| r.tail()[i]).collect());
+        }
+        let i = PLACE.iter().position(|&c| c == column)?;
+        Some(rows.iter().map(|r| r.place()[i]).collect())
     }
 
     /// The `phase` column.
@@ -478,11 +544,10 @@ impl RunOutput {
             for k in 0..n {
                 write!(w, ",{}", loads[i * n + k])?;
             }
-            writeln!(
-                w,
-                ",{},{},{},{}",
-                r.d.total_force, r.d.decel_g, r.d.heat_flux, self.phases[r.phase as usize]
-            )?;
+            for v in r.tail().into_iter().chain(r.place()) {
+                write!(w, ",{v}")?;
+            }
+            writeln!(w, ",{}", self.phases[r.phase as usize])?;
         }
         w.flush()
     }
@@ -492,12 +557,12 @@ impl RunOutput {
         let mut w = std::io::BufWriter::new(w);
         writeln!(
             w,
-            "event,stage,time_s,altitude_m,range_m,speed_m_s,horizontal_speed_m_s,vertical_speed_m_s,flight_path_angle_deg,mach,dynamic_pressure_Pa,density_kg_m3,x_m,z_m,vx_m_s,vz_m_s"
+            "event,stage,time_s,altitude_m,range_m,speed_m_s,horizontal_speed_m_s,vertical_speed_m_s,flight_path_angle_deg,mach,dynamic_pressure_Pa,density_kg_m3,airspeed_m_s,latitude_deg,longitude_deg,north_m,east_m,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s"
         )?;
         for e in &self.events {
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 e.kind,
                 e.stage,
                 e.time_s,
@@ -510,10 +575,17 @@ impl RunOutput {
                 e.mach,
                 e.dynamic_pressure_pa,
                 e.density_kg_m3,
+                e.airspeed_m_s,
+                e.latitude_deg,
+                e.longitude_deg,
+                e.north_m,
+                e.east_m,
                 e.state[0],
                 e.state[1],
                 e.state[2],
-                e.state[3]
+                e.state[3],
+                e.state[4],
+                e.state[5]
             )?;
         }
         w.flush()
@@ -574,10 +646,23 @@ impl RunOutput {
                 }
             }
         }
+        let l = &s.landing;
         let _ = writeln!(
             o,
             "  landing: t = {:.1} s, {:.2} m/s, range {:.0} m",
-            s.landing.time_s, s.landing.speed_m_s, s.landing.range_m
+            l.time_s, l.speed_m_s, l.range_m
+        );
+        let _ = writeln!(
+            o,
+            "  landing point: {:.6}° {}, {:.6}° {}; {:.1} m north, {:.1} m east of the launch site (drift {:.1} m, bearing {:.1}°)",
+            l.latitude_deg.abs(),
+            if l.latitude_deg < 0.0 { "S" } else { "N" },
+            l.longitude_deg.abs(),
+            if l.longitude_deg < 0.0 { "W" } else { "E" },
+            l.north_m,
+            l.east_m,
+            l.drift_m,
+            l.bearing_deg
         );
         for v in &s.mass_variants {
             let _ = writeln!(

@@ -16,9 +16,11 @@
 use edl_core::limits::{Bounds, format_number};
 use edl_core::table::Table1D;
 
-use crate::case::{
-    AtmosphereChoice, BodyDrag, EarthModel, Envelope, Inflation, ParSimCase, Range, Trigger,
-};
+use std::path::Path;
+
+use edl_atmos::{AtmosError, Atmosphere, LoadedAtmosphere};
+
+use crate::case::{BodyDrag, EarthModel, Envelope, Inflation, ParSimCase, Range, Trigger};
 use crate::error::{CaseError, ValueText};
 
 type R = Result<(), CaseError>;
@@ -29,10 +31,17 @@ pub(crate) const EARTH_RADIUS: Bounds = Bounds::closed(1e5, 1e8, "m");
 pub(crate) const EARTH_MU: Bounds = Bounds::closed(1e9, 1e18, "m³/s²");
 /// `earth.flat_g_m_s2`.
 pub(crate) const FLAT_G: Bounds = Bounds::closed(0.01, 100.0, "m/s²");
-/// `atmosphere: Constant(density_kg_m3:)` (0: vacuum).
-pub(crate) const DENSITY: Bounds = Bounds::closed(0.0, 1e3, "kg/m³");
-/// `atmosphere: Constant(speed_of_sound_m_s:)`.
-pub(crate) const SPEED_OF_SOUND: Bounds = Bounds::closed(1.0, 1e4, "m/s");
+/// `earth.rotation_rad_s` (Venus turns backwards: negative allowed; Jupiter 1.8e-4).
+pub(crate) const ROTATION: Bounds = Bounds::closed(-1e-3, 1e-3, "rad/s");
+/// Latitudes (`initial.latitude_deg`, `launch_site.latitude_deg`).
+pub(crate) const LATITUDE: Bounds = Bounds::closed(-90.0, 90.0, "deg");
+/// Longitudes (`initial.longitude_deg`, `launch_site.longitude_deg`).
+pub(crate) const LONGITUDE: Bounds = Bounds::below(-180.0, 360.0, "deg");
+/// `initial.heading_deg`.
+pub(crate) const HEADING: Bounds = Bounds::below(0.0, 360.0, "deg");
+/// The flat planet's latitude–longitude mapping is singular at the poles: `initial` and
+/// `launch_site` latitudes with `earth.model: Flat` lie within this of the equator.
+pub(crate) const FLAT_LATITUDE: Bounds = Bounds::closed(-89.0, 89.0, "deg");
 /// `ground_altitude_m` (Dead Sea to beyond Olympus Mons).
 pub(crate) const GROUND_ALTITUDE: Bounds = Bounds::closed(-2e4, 1e5, "m");
 /// `initial.altitude_m` and trigger altitudes.
@@ -40,10 +49,6 @@ pub(crate) const ALTITUDE: Bounds = Bounds::closed(-2e4, 1e7, "m");
 /// The smallest height of the release above the ground \[m\]: a start closer to the ground
 /// than that is a landing, not a case (the ground crossing could not be located from it).
 const MIN_HEIGHT_ABOVE_GROUND_M: f64 = 1e-3;
-/// The top of US76 \[m\]: `initial.altitude_m` with `atmosphere: Us76`.
-const US76_TOP_M: f64 = 1e6;
-/// The bottom of US76 \[m\]: `ground_altitude_m` with `atmosphere: Model(Us76)`.
-const US76_BOTTOM_M: f64 = -5e3;
 /// `initial.range_m`.
 pub(crate) const RANGE: Bounds = Bounds::closed(-1e9, 1e9, "m");
 /// `initial.speed_m_s` (0: a drop from rest).
@@ -230,45 +235,157 @@ fn earth(case: &ParSimCase) -> R {
     let e = &case.earth;
     within("earth.radius_m", e.radius_m, EARTH_RADIUS)?;
     within("earth.mu_m3_s2", e.mu_m3_s2, EARTH_MU)?;
-    if e.model == EarthModel::Flat {
-        within("earth.flat_g_m_s2", e.flat_g_m_s2, FLAT_G)?;
+    match e.model {
+        EarthModel::Flat => within("earth.flat_g_m_s2", e.flat_g_m_s2, FLAT_G)?,
+        EarthModel::RotatingSphere => within("earth.rotation_rad_s", e.rotation_rad_s, ROTATION)?,
+        EarthModel::Wgs84 => {
+            within("earth.rotation_rad_s", e.rotation_rad_s, ROTATION)?;
+            gravity(&e.gravity)?;
+        }
+        EarthModel::Spherical => {}
     }
     Ok(())
 }
 
-fn atmosphere(case: &ParSimCase) -> R {
-    match &case.atmosphere {
-        AtmosphereChoice::Us76 => Ok(()),
-        // A sounding file is read when the run starts (relative to the case's folder with
-        // `run_in`); the other models are checked here.
-        AtmosphereChoice::Model(edl_atmos::AtmosphereModel::Table { path }) => {
-            if path.trim().is_empty() {
-                return Err(CaseError::invalid(
-                    "atmosphere.path",
-                    format!("{path:?}"),
-                    "is empty",
-                ));
-            }
-            Ok(())
+/// `earth.gravity` of `Wgs84`: the sphere's ranges for μ and the radius, J2 in [−0.1, 0.1].
+fn gravity(g: &edl_core::gravity::GravityModel) -> R {
+    use edl_core::gravity::GravityModel;
+    const J2: Bounds = Bounds::closed(-0.1, 0.1, "");
+    match *g {
+        GravityModel::PointMass { mu_m3_s2 } => {
+            within("earth.gravity.PointMass.mu_m3_s2", mu_m3_s2, EARTH_MU)
         }
-        AtmosphereChoice::Model(m) => m.validate().map_err(|e| match e.parameter() {
-            Some((field, value, reason)) => {
-                CaseError::invalid(format!("atmosphere.{field}"), value, &reason)
-            }
-            None => CaseError::invalid("atmosphere", format!("{m:?}"), &e.to_string()),
-        }),
-        AtmosphereChoice::Constant {
-            density_kg_m3,
-            speed_of_sound_m_s,
+        GravityModel::J2 {
+            mu_m3_s2,
+            j2,
+            radius_m,
         } => {
-            within("atmosphere.density_kg_m3", *density_kg_m3, DENSITY)?;
-            within(
-                "atmosphere.speed_of_sound_m_s",
-                *speed_of_sound_m_s,
-                SPEED_OF_SOUND,
-            )
+            within("earth.gravity.J2.mu_m3_s2", mu_m3_s2, EARTH_MU)?;
+            within("earth.gravity.J2.j2", j2, J2)?;
+            within("earth.gravity.J2.radius_m", radius_m, EARTH_RADIUS)
+        }
+        GravityModel::Wgs84Normal => Ok(()),
+    }
+}
+
+/// An edl-atmos error of the `atmosphere` or `wind` field as a validation error: a parameter
+/// error names `<prefix>.<its field>`; a file's content error keeps the file and its line
+/// (in the reason and the location); anything else names `<prefix>`.
+pub(crate) fn atmos_error(prefix: &str, e: &AtmosError) -> CaseError {
+    if let Some((field, value, reason)) = e.parameter() {
+        return CaseError::invalid(format!("{prefix}.{field}"), value, &reason);
+    }
+    match e {
+        AtmosError::InvalidSounding { path, line, reason } => CaseError::Invalid {
+            location: Box::new(crate::error::Location {
+                file: path.clone(),
+                line: (*line > 0).then_some(*line),
+                column: None,
+            }),
+            field: format!("{prefix}.path"),
+            value: format!("{path:?}"),
+            reason: format!("line {line}: {reason}"),
+        },
+        AtmosError::Io { path, .. } => {
+            CaseError::invalid(format!("{prefix}.path"), format!("{path:?}"), &e.to_string())
+        }
+        _ => CaseError::invalid(prefix, "", &e.to_string()),
+    }
+}
+
+/// Whether the atmosphere model reads a file (checked by [`files`], not by [`validate`]).
+fn reads_file(m: &edl_atmos::AtmosphereModel) -> bool {
+    !matches!(
+        m,
+        edl_atmos::AtmosphereModel::Us76
+            | edl_atmos::AtmosphereModel::Exponential(..)
+            | edl_atmos::AtmosphereModel::Constant { .. }
+    )
+}
+
+/// The models without files: loaded (their parameters checked) and their range checked.
+fn atmosphere(case: &ParSimCase) -> R {
+    if reads_file(&case.atmosphere) {
+        return Ok(());
+    }
+    let air = case
+        .atmosphere
+        .load(None)
+        .map_err(|e| atmos_error("atmosphere", &e))?;
+    atmosphere_range(case, &air)
+}
+
+/// The one out-of-range policy (crate documentation): the atmosphere must cover the release
+/// altitude and the ground; in between a failure ends the run naming the altitude.
+pub(crate) fn atmosphere_range(case: &ParSimCase, air: &LoadedAtmosphere) -> R {
+    for (field, h) in [
+        ("initial.altitude_m", case.initial.altitude_m),
+        ("ground_altitude_m", case.ground_altitude_m),
+    ] {
+        if let Err(e) = air.state(h) {
+            return Err(CaseError::invalid(
+                field,
+                h,
+                &format!("lies outside the atmosphere model: {e}"),
+            ));
         }
     }
+    Ok(())
+}
+
+/// What needs the case file's folder: the atmosphere's and the wind's files.
+pub(crate) fn files(case: &ParSimCase, base_dir: Option<&Path>) -> R {
+    let air = case
+        .atmosphere
+        .load(base_dir)
+        .map_err(|e| atmos_error("atmosphere", &e))?;
+    atmosphere_range(case, &air)?;
+    case.wind
+        .load(base_dir, &case.wind_perturbation)
+        .map_err(|e| atmos_error("wind", &e))?;
+    Ok(())
+}
+
+/// The wind and its perturbation without files (a file-reading profile is checked by
+/// [`files`]).
+fn wind(case: &ParSimCase) -> R {
+    case.wind_perturbation
+        .validate()
+        .map_err(|e| atmos_error("wind_perturbation", &e))?;
+    use edl_atmos::WindProfile;
+    if matches!(
+        case.wind,
+        WindProfile::None | WindProfile::Constant { .. } | WindProfile::Table { .. }
+    ) {
+        case.wind.validate().map_err(|e| atmos_error("wind", &e))?;
+    }
+    Ok(())
+}
+
+fn geography(case: &ParSimCase) -> R {
+    let i = &case.initial;
+    let lat_bounds = if case.earth.model == EarthModel::Flat {
+        FLAT_LATITUDE
+    } else {
+        LATITUDE
+    };
+    within("initial.latitude_deg", i.latitude_deg, lat_bounds)?;
+    within("initial.longitude_deg", i.longitude_deg, LONGITUDE)?;
+    within("initial.heading_deg", i.heading_deg, HEADING)?;
+    if let Some(site) = &case.launch_site {
+        within("launch_site.latitude_deg", site.latitude_deg, lat_bounds)?;
+        within("launch_site.longitude_deg", site.longitude_deg, LONGITUDE)?;
+        within("launch_site.altitude_m", site.altitude_m, GROUND_ALTITUDE)?;
+        if i.range_m != 0.0 {
+            return Err(CaseError::invalid(
+                "initial.range_m",
+                i.range_m,
+                "must be 0 with launch_site: range_m places the launch site range_m back along \
+                 the heading (the 2-D meaning), which launch_site already gives",
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn initial(case: &ParSimCase) -> R {
@@ -285,35 +402,6 @@ fn initial(case: &ParSimCase) -> R {
                 format_number(case.ground_altitude_m)
             ),
         ));
-    }
-    if matches!(case.atmosphere, AtmosphereChoice::Us76) && i.altitude_m > US76_TOP_M {
-        return Err(CaseError::invalid(
-            "initial.altitude_m",
-            i.altitude_m,
-            "lies above the 1e6 m top of US76",
-        ));
-    }
-    // edl-atmos's US76 (`Model(Us76)`, unlike the clamped `Us76`) is an error outside its
-    // range: the run would fail at the start above it or on the way down below it.
-    if matches!(
-        case.atmosphere,
-        AtmosphereChoice::Model(edl_atmos::AtmosphereModel::Us76)
-    ) {
-        if i.altitude_m > US76_TOP_M {
-            return Err(CaseError::invalid(
-                "initial.altitude_m",
-                i.altitude_m,
-                "lies above the 1e6 m top of Model(Us76) (use `Us76`, clamped, to start higher)",
-            ));
-        }
-        if case.ground_altitude_m < US76_BOTTOM_M {
-            return Err(CaseError::invalid(
-                "ground_altitude_m",
-                case.ground_altitude_m,
-                "lies below the -5000 m bottom of Model(Us76): the descent would leave the \
-                 atmosphere before landing",
-            ));
-        }
     }
     within("initial.range_m", i.range_m, RANGE)?;
     within("initial.speed_m_s", i.speed_m_s, SPEED)?;
@@ -654,8 +742,10 @@ fn budget(case: &ParSimCase) -> R {
 
 pub(crate) fn validate(case: &ParSimCase) -> R {
     earth(case)?;
-    atmosphere(case)?;
     initial(case)?;
+    geography(case)?;
+    atmosphere(case)?;
+    wind(case)?;
     body(case)?;
     stages(case)?;
     mass_margin(case)?;

@@ -16,7 +16,8 @@
 use edl_core::limits::format_number;
 use edl_core::warning::Warning;
 
-use crate::case::{EarthModel, ParSimCase, Trigger};
+use crate::case::{ParSimCase, Trigger};
+use crate::geometry::Geometry;
 use crate::model::Air;
 
 /// Margin of the `landing_faster_than_steady_descent` warning over the steady descent speed.
@@ -108,6 +109,7 @@ fn highest_altitude(trigger: &Trigger) -> Option<f64> {
 /// What a finished run knows for its warnings.
 pub(crate) struct RunFacts<'a> {
     pub case: &'a ParSimCase,
+    pub geo: &'a Geometry,
     pub air: &'a Air,
     /// Mass of this run \[kg\].
     pub mass_kg: f64,
@@ -172,13 +174,10 @@ fn fast_landing(f: &RunFacts<'_>) -> Option<Warning> {
     let case = f.case;
     let ground = case.ground_altitude_m;
     let (rho, _) = f.air.eval(ground).ok()?;
-    let g = match case.earth.model {
-        EarthModel::Spherical => {
-            let r = case.earth.radius_m + ground;
-            case.earth.mu_m3_s2 / (r * r)
-        }
-        EarthModel::Flat => case.earth.flat_g_m_s2,
-    };
+    // gravitation at the ground below the launch site
+    let mut below_site = f.geo.site;
+    below_site.height_m = ground;
+    let g = f.geo.planet.gravity(&f.geo.planet.position(&below_site)).norm();
     let steady = case
         .stages
         .iter()

@@ -1,0 +1,132 @@
+//! The case's planet, release point and launch site: the edl-core [`Planet`] of
+//! `earth.model`, the initial ECI state, and where a state lies (latitude, longitude, north
+//! and east of the launch site, downrange).
+//!
+//! - `Spherical`: [`Planet::Sphere`] with ω = 0; `RotatingSphere`: the same sphere at
+//!   `earth.rotation_rad_s`; `Wgs84`: [`Planet::Ellipsoid`] (WGS-84, `earth.rotation_rad_s`,
+//!   `earth.gravity`); `Flat`: [`Planet::Flat`] with `earth.flat_g_m_s2`, its East-North-Up
+//!   origin at the launch site when one is given, else at the ground point below the release.
+//! - ECI and ECEF coincide at the release (t = `initial.time_s`): the planet's time is
+//!   t − `initial.time_s`.
+//! - The launch site is `launch_site` or, without it, the ground point `initial.range_m` back
+//!   from the release point along the great circle of the initial heading
+//!   ([`Downrange::point_along`]), so that the downrange at release is `initial.range_m`, as in
+//!   the 2-D cases.
+
+use edl_core::geodesy::Geodetic;
+use edl_core::planet::{Downrange, Planet};
+use nalgebra::Vector3;
+
+use crate::case::{EarthModel, ParSimCase};
+
+/// Where a state lies.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Place {
+    pub latitude_deg: f64,
+    pub longitude_deg: f64,
+    pub north: f64,
+    pub east: f64,
+}
+
+/// The planet and the reference points of a case.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Geometry {
+    pub planet: Planet,
+    /// Release time (ECI = ECEF then) \[s\].
+    pub t0: f64,
+    pub release: Geodetic,
+    pub heading: f64,
+    pub site: Geodetic,
+    pub downrange: Downrange,
+}
+
+impl Geometry {
+    /// The geometry of a (validated) case.
+    pub(crate) fn of(case: &ParSimCase) -> Self {
+        let i = &case.initial;
+        let e = &case.earth;
+        let release = Geodetic::from_degrees(i.latitude_deg, i.longitude_deg, i.altitude_m);
+        let heading = i.heading_deg.to_radians();
+        let given_site = case
+            .launch_site
+            .as_ref()
+            .map(|s| Geodetic::from_degrees(s.latitude_deg, s.longitude_deg, s.altitude_m));
+        let planet = match e.model {
+            EarthModel::Spherical => Planet::Sphere {
+                radius_m: e.radius_m,
+                mu_m3_s2: e.mu_m3_s2,
+                omega_rad_s: 0.0,
+            },
+            EarthModel::RotatingSphere => Planet::Sphere {
+                radius_m: e.radius_m,
+                mu_m3_s2: e.mu_m3_s2,
+                omega_rad_s: e.rotation_rad_s,
+            },
+            EarthModel::Wgs84 => Planet::Ellipsoid {
+                ellipsoid: edl_core::geodesy::Ellipsoid::WGS84,
+                omega_rad_s: e.rotation_rad_s,
+                gravity: e.gravity,
+            },
+            EarthModel::Flat => {
+                let origin = given_site.unwrap_or(release);
+                Planet::Flat {
+                    gravity_m_s2: e.flat_g_m_s2,
+                    origin_latitude_rad: origin.latitude_rad,
+                    origin_longitude_rad: origin.longitude_rad,
+                }
+            }
+        };
+        let site = given_site.unwrap_or_else(|| {
+            if i.range_m == 0.0 {
+                Geodetic::new(release.latitude_rad, release.longitude_rad, 0.0)
+            } else {
+                Downrange::point_along(&planet, &release, heading, -i.range_m)
+            }
+        });
+        Geometry {
+            planet,
+            t0: i.time_s,
+            release,
+            heading,
+            site,
+            downrange: Downrange::new(&planet, &release, heading, &site),
+        }
+    }
+
+    /// The initial state (ECI position and velocity) from the case's release point, speed,
+    /// flight-path angle and heading relative to the rotating planet.
+    pub(crate) fn initial_state(&self, case: &ParSimCase) -> [f64; 6] {
+        let i = &case.initial;
+        let (r, v) = self.planet.initial_state(
+            &self.release,
+            i.speed_m_s,
+            i.flight_path_angle_deg.to_radians(),
+            self.heading,
+        );
+        [r.x, r.y, r.z, v.x, v.y, v.z]
+    }
+
+    /// Latitude, longitude, north and east of the launch site at time `t` of ECI position `r`.
+    pub(crate) fn place(&self, t: f64, r: &Vector3<f64>) -> Place {
+        let g = self.planet.geodetic(t - self.t0, r);
+        let (north, east) = self.planet.north_east(&self.site, &g);
+        Place {
+            latitude_deg: g.latitude_rad.to_degrees(),
+            longitude_deg: g.longitude_rad.to_degrees(),
+            north,
+            east,
+        }
+    }
+
+    /// The unwrapped downrange angle of ECI position `r` at time `t` next to `reference`.
+    #[inline]
+    pub(crate) fn downrange_angle(&self, t: f64, r: &Vector3<f64>, reference: f64) -> f64 {
+        self.downrange.angle(t - self.t0, r, reference)
+    }
+
+    /// The downrange \[m\] of an unwrapped angle.
+    #[inline]
+    pub(crate) fn range(&self, angle: f64) -> f64 {
+        self.downrange.distance(angle)
+    }
+}

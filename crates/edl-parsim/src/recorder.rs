@@ -1,0 +1,319 @@
+//! The recorder of a run: output rows on the `output_step_s` grid, the maxima found on every
+//! accepted step's dense output, and the heat load.
+//!
+//! Maxima: every step's end value is a candidate; where the one-sided finite-difference slopes
+//! at the two ends of a step change sign from + to −, a golden-section search on the step's
+//! interpolant locates the interior maximum (to 1e-7 of the step, at most
+//! [`MAX_GOLDEN_ITERATIONS`] iterations). Heat load: the end-corrected trapezoidal rule
+//! h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') per step. The recorder never stores more than
+//! [`MAX_TRAJECTORY_SAMPLES`] rows; the first non-finite quantity is remembered for the error.
+
+use edl_ode::DenseStep;
+
+use crate::model::{Model, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State, position};
+use crate::output::MAX_TRAJECTORY_SAMPLES;
+
+/// Most iterations of the golden-section search: 0.618^100 ≈ 1e-21, far below its tolerance
+/// (1e-7 of the step, reached after 34), so the count ends only a search whose tolerance has
+/// underflowed (a step of 1e-300 s) or that rounding keeps from shrinking.
+const MAX_GOLDEN_ITERATIONS: u32 = 100;
+
+/// Golden-section search for the maximum of `f` on `[a, b]`; `f(t)` gives (value, altitude).
+/// Ends when the bracket is below `1e-7·(b − a)` or after [`MAX_GOLDEN_ITERATIONS`]; returns
+/// (t, value, altitude) of the better inner point.
+pub(crate) fn golden_max(mut f: impl FnMut(f64) -> (f64, f64), a: f64, b: f64) -> (f64, f64, f64) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut lo, mut hi) = (a, b);
+    let mut x1 = hi - INV_PHI * (hi - lo);
+    let mut x2 = lo + INV_PHI * (hi - lo);
+    let (mut f1, mut h1) = f(x1);
+    let (mut f2, mut h2) = f(x2);
+    let tol = 1e-7 * (b - a);
+    let mut iterations = 0;
+    while hi - lo > tol && iterations < MAX_GOLDEN_ITERATIONS {
+        iterations += 1;
+        if f1 < f2 {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            h1 = h2;
+            x2 = lo + INV_PHI * (hi - lo);
+            (f2, h2) = f(x2);
+        } else {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            h2 = h1;
+            x1 = hi - INV_PHI * (hi - lo);
+            (f1, h1) = f(x1);
+        }
+    }
+    if f1 >= f2 { (x1, f1, h1) } else { (x2, f2, h2) }
+}
+
+/// Maxima bookkeeping: value, time, altitude.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Best {
+    pub(crate) value: f64,
+    pub(crate) t: f64,
+    pub(crate) altitude: f64,
+}
+
+/// Records rows, maxima (on the dense output) and the heat load.
+pub(crate) struct Recorder {
+    pub(crate) nq: usize,
+    pub(crate) best: Vec<Best>,
+    pub(crate) prev_vals: Vec<f64>,
+    pub(crate) heat_at: Option<(f64, f64)>,
+    pub(crate) heat_load: f64,
+    pub(crate) theta_ref: f64,
+    pub(crate) keep_rows: bool,
+    pub(crate) rows: Vec<RawRow>,
+    /// Index of the current phase configuration (for the rows).
+    pub(crate) config: u32,
+    pub(crate) grid_t0: f64,
+    pub(crate) grid_dt: f64,
+    pub(crate) phase: u32,
+    pub(crate) tmp_loads: Vec<f64>,
+    pub(crate) va: Vec<f64>,
+    pub(crate) vb: Vec<f64>,
+    pub(crate) vc: Vec<f64>,
+    pub(crate) vg: Vec<f64>,
+    /// d(heat flux)/dt at the end of the last step (at the start of the next).
+    pub(crate) heat_slope: Option<f64>,
+    pub(crate) rising: Vec<bool>,
+    pub(crate) slope_known: bool,
+    /// The last accepted state (time, state) before any non-finite value: the "last good
+    /// state" of error messages.
+    pub(crate) last: (f64, State),
+    /// The first non-finite quantity seen: (time, quantity index, value).
+    pub(crate) bad: Option<(f64, usize, f64)>,
+    /// The trajectory reached [`MAX_TRAJECTORY_SAMPLES`] rows.
+    pub(crate) overflow: bool,
+}
+
+impl Recorder {
+    pub(crate) fn new(n_stages: usize, keep_rows: bool, grid_t0: f64, grid_dt: f64, theta0: f64) -> Self {
+        let nq = Q_STAGE0 + n_stages;
+        Recorder {
+            nq,
+            best: vec![
+                Best {
+                    value: f64::NEG_INFINITY,
+                    t: grid_t0,
+                    altitude: 0.0,
+                };
+                nq
+            ],
+            prev_vals: vec![0.0; nq],
+            heat_at: None,
+            heat_load: 0.0,
+            theta_ref: theta0,
+            keep_rows,
+            rows: Vec::new(),
+            config: 0,
+            grid_t0,
+            grid_dt,
+            phase: 0,
+            tmp_loads: vec![0.0; n_stages],
+            va: vec![0.0; nq],
+            vb: vec![0.0; nq],
+            vc: vec![0.0; nq],
+            vg: vec![0.0; nq],
+            heat_slope: None,
+            rising: vec![false; nq],
+            slope_known: false,
+            last: (grid_t0, State::zeros()),
+            bad: None,
+            overflow: false,
+        }
+    }
+
+    #[inline]
+    fn candidate(&mut self, k: usize, v: f64, t: f64, altitude: f64) {
+        if v > self.best[k].value {
+            self.best[k] = Best {
+                value: v,
+                t,
+                altitude,
+            };
+        }
+    }
+
+    #[inline]
+    fn push_row(&mut self, t: f64, y: &State) {
+        if self.keep_rows {
+            if self.rows.len() >= MAX_TRAJECTORY_SAMPLES {
+                self.overflow = true;
+                return;
+            }
+            // No finite check here: a row is interpolated between accepted states, which
+            // edl-ode checks (`OdeError::NonFinite`), and the trajectory writer refuses any
+            // non-finite value of the columns derived from it.
+            self.rows.push(RawRow {
+                t,
+                y: [y[0], y[1], y[2], y[3], y[4], y[5]],
+                phase: self.phase,
+                config: self.config,
+            });
+        }
+    }
+
+    /// A phase start (or the landing): a row, candidates for the maxima, the heat load.
+    pub(crate) fn point(&mut self, model: &Model<'_>, t: f64, y: &State) {
+        let mut loads = std::mem::take(&mut self.tmp_loads);
+        let mut vals = std::mem::take(&mut self.prev_vals);
+        let altitude = model.quantities(t, y, &mut loads, &mut vals);
+        for (k, &v) in vals.iter().enumerate() {
+            self.candidate(k, v, t, altitude);
+        }
+        self.check_finite(t, &vals);
+        if self.bad.is_none() {
+            self.last = (t, *y);
+        }
+        self.heat_at = Some((t, vals[Q_HEAT]));
+        self.theta_ref = model.geo.downrange_angle(t, &position(y), self.theta_ref);
+        self.push_row(t, y);
+        self.tmp_loads = loads;
+        self.prev_vals = vals;
+        self.slope_known = false;
+    }
+
+    /// The first non-finite value of `vals` at `t`, remembered for the error (cheap: a few
+    /// comparisons per accepted step; never inside the right-hand side).
+    #[inline]
+    fn check_finite(&mut self, t: f64, vals: &[f64]) {
+        // v·0 is 0 for a finite v and NaN otherwise: one branch-free sum for the usual case.
+        let all_finite = vals.iter().map(|v| v * 0.0).sum::<f64>() == 0.0;
+        if self.bad.is_none() && !all_finite {
+            // Name the cause rather than what follows from it: the stage loads and the body
+            // drag before the total force and the deceleration they make up.
+            let order = (Q_STAGE0..vals.len())
+                .chain([Q_BODY, Q_SPEED, Q_MACH, Q_DYNP, Q_HEAT, Q_TOTAL, Q_DECEL]);
+            if let Some(k) = order.into_iter().find(|&k| !vals[k].is_finite()) {
+                self.bad = Some((t, k, vals[k]));
+            }
+        }
+    }
+
+    /// The maximum of quantity `k` on [a, b] of the step's interpolant ([`golden_max`]).
+    fn golden(&mut self, model: &Model<'_>, step: &DenseStep<'_, 6>, k: usize, a: f64, b: f64) {
+        let mut loads = std::mem::take(&mut self.tmp_loads);
+        let mut vals = std::mem::take(&mut self.vg);
+        let f = |t: f64| -> (f64, f64) {
+            let y = step.interpolate(t);
+            let h = model.quantities(t, &y, &mut loads, &mut vals);
+            (vals[k], h)
+        };
+        let (t, v, h) = golden_max(f, a, b);
+        self.tmp_loads = loads;
+        self.vg = vals;
+        self.candidate(k, v, t, h);
+    }
+
+    /// One accepted step: maxima (endpoint values, and a golden-section search where the
+    /// one-sided finite-difference slopes at the two ends change sign from + to −), output
+    /// samples, heat load. The slope at a step's start is the previous step's end slope (the
+    /// solution is smooth inside a phase); only a phase's first step differences forward.
+    pub(crate) fn step(&mut self, model: &Model<'_>, step: &DenseStep<'_, 6>, phase_end: f64) {
+        let ts = step.t_start();
+        let te = step.t_end();
+        let h = te - ts;
+        if h <= 0.0 {
+            return;
+        }
+        let delta = 1e-6 * h;
+        let mut loads = std::mem::take(&mut self.tmp_loads);
+        let mut va = std::mem::take(&mut self.va);
+        let mut vb = std::mem::take(&mut self.vb);
+        let mut vc = std::mem::take(&mut self.vc);
+        if !self.slope_known {
+            let ya = step.interpolate(ts + delta);
+            model.quantities(ts + delta, &ya, &mut loads, &mut va);
+            for ((r, a), p) in self.rising.iter_mut().zip(&va).zip(&self.prev_vals) {
+                *r = a > p;
+            }
+            self.heat_slope = Some((va[Q_HEAT] - self.prev_vals[Q_HEAT]) / delta);
+            self.slope_known = true;
+        }
+        let yb = step.interpolate(te - delta);
+        model.quantities(te - delta, &yb, &mut loads, &mut vb);
+        let alt_e = model.quantities(te, step.y_end(), &mut loads, &mut vc);
+        self.tmp_loads = loads;
+        // heat load: the corrected trapezoidal rule (Euler–Maclaurin with the end slopes,
+        // fourth order like Simpson's): h/2·(f0 + f1) + h²/12·(f0' − f1')
+        let q_start = self.heat_at.map_or(self.prev_vals[Q_HEAT], |(_, q)| q);
+        let slope_e = (vc[Q_HEAT] - vb[Q_HEAT]) / delta;
+        let slope_s = self.heat_slope.unwrap_or(slope_e);
+        self.heat_load += 0.5 * h * (q_start + vc[Q_HEAT]) + h * h / 12.0 * (slope_s - slope_e);
+        self.heat_slope = Some(slope_e);
+        self.heat_at = Some((te, vc[Q_HEAT]));
+        self.theta_ref = model
+            .geo
+            .downrange_angle(te, &position(step.y_end()), self.theta_ref);
+        self.check_finite(te, &vc);
+        if self.bad.is_none() {
+            self.last = (te, *step.y_end());
+        }
+        for k in 0..self.nq {
+            if self.rising[k] && vc[k] < vb[k] {
+                self.golden(model, step, k, ts, te);
+            }
+            self.candidate(k, vc[k], te, alt_e);
+            self.rising[k] = vc[k] > vb[k];
+        }
+        // output samples on the grid t0 + i·dt inside (ts, te), and at te unless te ends the
+        // phase (the phase's event row follows); none without rows to keep. The index starts
+        // at most a rounding or two below the step: a few skips, bounded, and at most
+        // MAX_TRAJECTORY_SAMPLES rows in all.
+        if self.keep_rows {
+            let dt = self.grid_dt;
+            let mut i = ((ts - self.grid_t0) / dt).floor() as i64 + 1;
+            let last_ok = te < phase_end - 1e-9;
+            let mut skips = 0;
+            while !self.overflow {
+                let t = self.grid_t0 + i as f64 * dt;
+                if t <= ts {
+                    i = i.saturating_add(1);
+                    skips += 1;
+                    if skips > 8 {
+                        break;
+                    }
+                    continue;
+                }
+                if t > te || (t >= te - 1e-12 && !last_ok) {
+                    break;
+                }
+                let y = step.interpolate(t.min(te));
+                self.push_row(t, &y);
+                i = i.saturating_add(1);
+            }
+        }
+        self.prev_vals.copy_from_slice(&vc);
+        self.va = va;
+        self.vb = vb;
+        self.vc = vc;
+    }
+}
+
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A bracket whose tolerance cannot be reached (two adjacent doubles: 1e-7 of their
+    /// distance is below their spacing) used to loop for ever.
+    #[test]
+    fn golden_search_ends_when_its_tolerance_underflows() {
+        let a = 1.0_f64;
+        let b = a.next_up();
+        let (t, v, _) = golden_max(|t| (-(t - a).powi(2), 0.0), a, b);
+        assert!(t == a || t == b);
+        assert!(v <= 0.0);
+        let (t, v, h) = golden_max(|t| (1.0 - (t - 0.3).powi(2), 7.0), 0.0, 1.0);
+        assert!((t - 0.3).abs() < 1e-7 && (v - 1.0).abs() < 1e-14 && h == 7.0);
+        // a zero-width bracket and a non-finite one end too
+        assert_eq!(golden_max(|_| (1.0, 0.0), 5.0, 5.0).1, 1.0);
+        let _ = golden_max(|t| (t, 0.0), 0.0, f64::INFINITY);
+    }
+}

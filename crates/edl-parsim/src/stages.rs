@@ -1,0 +1,378 @@
+//! The stage state machine of a run: arming (stage 0 at release, stage k when stage k − 1
+//! fires), triggers (now, a timer, or an event condition for [`crate::events`]), the delay to
+//! line stretch, the opening (area law and reported-load triangle), full open, the end of an
+//! over-inflation, the release of the previous stage, and the event log with the full state
+//! at each of them.
+
+use crate::case::{Inflation, ParSimCase, Trigger};
+use crate::error::{SimError, StateReached};
+use crate::events::Cond;
+use crate::geometry::Geometry;
+use crate::model::{Air, CanopyAero, Diag, Model, PhaseConfig, Shock, State};
+use crate::opening::AreaLaw;
+use crate::output::{Event, StateAt};
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Timer {
+    Trigger(usize),
+    LineStretch(usize),
+    FullOpen(usize),
+    DecayEnd(usize),
+}
+
+#[derive(Clone, Debug, Default)]
+pub(crate) struct StageRt {
+    pub(crate) trigger: Option<StateAt>,
+    pub(crate) line_stretch: Option<StateAt>,
+    pub(crate) full_open: Option<StateAt>,
+    pub(crate) released: Option<f64>,
+    pub(crate) inflation_time: Option<f64>,
+    pub(crate) steady_at_open: Option<f64>,
+}
+
+/// Pending outcome of arming a trigger.
+pub(crate) enum Armed {
+    Now,
+    Later { times: Vec<f64>, conds: Vec<Cond> },
+}
+
+pub(crate) struct Sim<'c> {
+    pub(crate) case: &'c ParSimCase,
+    pub(crate) geo: Geometry,
+    pub(crate) air: Air,
+    pub(crate) canopies: Vec<CanopyAero<'c>>,
+    pub(crate) mass: f64,
+    pub(crate) t0: f64,
+    pub(crate) t: f64,
+    pub(crate) y: State,
+    pub(crate) cfg: PhaseConfig,
+    pub(crate) configs: Vec<PhaseConfig>,
+    pub(crate) rt: Vec<StageRt>,
+    pub(crate) timers: Vec<(f64, Timer)>,
+    pub(crate) conds: Vec<Cond>,
+    pub(crate) events: Vec<Event>,
+    pub(crate) phases: Vec<String>,
+    pub(crate) theta_ref: f64,
+    /// Stages (k ≥ 1) whose altitude trigger was already true when they were armed.
+    pub(crate) armed_now: Vec<usize>,
+}
+
+impl<'c> Sim<'c> {
+    pub(crate) fn model(&self) -> Model<'_> {
+        Model::new(
+            &self.case.body,
+            &self.geo,
+            &self.air,
+            &self.canopies,
+            self.mass,
+            &self.cfg,
+        )
+    }
+
+    /// The state reached for an error message: `(t, y)`, the last accepted state.
+    pub(crate) fn reached_at(&self, (t, y): (f64, State)) -> StateReached {
+        let m = self.model();
+        let mut loads = vec![0.0; self.canopies.len()];
+        let d = m.diag(t, &y, self.theta_ref, &mut loads);
+        StateReached {
+            time_s: t,
+            altitude_m: d.altitude,
+            range_m: self.geo.range(d.theta),
+            speed_m_s: d.speed,
+        }
+    }
+
+    pub(crate) fn diag_now(&self) -> (Diag, Vec<f64>) {
+        let m = self.model();
+        let mut loads = vec![0.0; self.canopies.len()];
+        let d = m.diag(self.t, &self.y, self.theta_ref, &mut loads);
+        (d, loads)
+    }
+
+    pub(crate) fn state_at(&self) -> StateAt {
+        let (d, _) = self.diag_now();
+        StateAt {
+            time_s: d.t,
+            altitude_m: d.altitude,
+            range_m: self.geo.range(d.theta),
+            speed_m_s: d.speed,
+            flight_path_angle_deg: d.fpa_deg,
+            mach: d.mach,
+            dynamic_pressure_pa: d.q,
+            latitude_deg: d.place.latitude_deg,
+            longitude_deg: d.place.longitude_deg,
+            north_m: d.place.north,
+            east_m: d.place.east,
+        }
+    }
+
+    pub(crate) fn event(&mut self, kind: &str, stage: Option<usize>) {
+        let (d, _) = self.diag_now();
+        self.events.push(Event {
+            kind: kind.to_string(),
+            stage: stage.map_or(String::new(), |k| self.case.stages[k].name.clone()),
+            time_s: d.t,
+            altitude_m: d.altitude,
+            range_m: self.geo.range(d.theta),
+            speed_m_s: d.speed,
+            horizontal_speed_m_s: d.v_h,
+            vertical_speed_m_s: d.v_v,
+            flight_path_angle_deg: d.fpa_deg,
+            mach: d.mach,
+            dynamic_pressure_pa: d.q,
+            density_kg_m3: d.rho,
+            airspeed_m_s: d.airspeed,
+            latitude_deg: d.place.latitude_deg,
+            longitude_deg: d.place.longitude_deg,
+            north_m: d.place.north,
+            east_m: d.place.east,
+            state: [self.y[0], self.y[1], self.y[2], self.y[3], self.y[4], self.y[5]],
+        });
+    }
+
+    pub(crate) fn label(&mut self) -> u32 {
+        let mut name = "free_fall".to_string();
+        for (k, rt) in self.rt.iter().enumerate().rev() {
+            if rt.trigger.is_some() {
+                let s = &self.case.stages[k].name;
+                name = match self.cfg.laws[k] {
+                    AreaLaw::Off if rt.released.is_some() => format!("{s}_released"),
+                    AreaLaw::Off => format!("{s}_deploying"),
+                    AreaLaw::Ramp { .. } => format!("{s}_inflating"),
+                    AreaLaw::Decay { .. } => format!("{s}_overinflated"),
+                    AreaLaw::Open => format!("{s}_open"),
+                };
+                break;
+            }
+        }
+        self.label_index(name)
+    }
+
+    pub(crate) fn label_index(&mut self, name: String) -> u32 {
+        if let Some(i) = self.phases.iter().position(|p| *p == name) {
+            i as u32
+        } else {
+            self.phases.push(name);
+            (self.phases.len() - 1) as u32
+        }
+    }
+
+    /// A trigger firing at time `at`: now if that has passed.
+    pub(crate) fn arm_at(&self, at: f64) -> Armed {
+        if at <= self.t {
+            Armed::Now
+        } else {
+            Armed::Later {
+                times: vec![at],
+                conds: vec![],
+            }
+        }
+    }
+
+    pub(crate) fn arm_trigger(&self, trig: &Trigger, prev_time: f64) -> Armed {
+        match trig {
+            Trigger::AltitudeBelow { altitude_m } => {
+                if self.model().altitude(&self.y) <= *altitude_m {
+                    Armed::Now
+                } else {
+                    Armed::Later {
+                        times: vec![],
+                        conds: vec![Cond::Altitude(*altitude_m)],
+                    }
+                }
+            }
+            Trigger::TimeAfterRelease { time_s } => self.arm_at(self.t0 + time_s),
+            Trigger::TimeAfterPrevious { time_s } => self.arm_at(prev_time + time_s),
+            Trigger::MachBelow { mach } => Armed::Later {
+                times: vec![],
+                conds: vec![Cond::Mach(*mach)],
+            },
+            Trigger::DynamicPressureBelow {
+                dynamic_pressure_pa,
+            } => Armed::Later {
+                times: vec![],
+                conds: vec![Cond::DynamicPressure(*dynamic_pressure_pa)],
+            },
+            Trigger::FirstOf { triggers } => {
+                let mut times = vec![];
+                let mut conds = vec![];
+                for t in triggers {
+                    match self.arm_trigger(t, prev_time) {
+                        Armed::Now => return Armed::Now,
+                        Armed::Later { times: a, conds: c } => {
+                            times.extend(a);
+                            conds.extend(c);
+                        }
+                    }
+                }
+                Armed::Later { times, conds }
+            }
+        }
+    }
+
+    pub(crate) fn arm(&mut self, k: usize) -> Result<(), SimError> {
+        let prev_time = if k == 0 {
+            self.t0
+        } else {
+            self.rt[k - 1].trigger.map_or(self.t, |s| s.time_s)
+        };
+        match self.arm_trigger(&self.case.stages[k].trigger, prev_time) {
+            Armed::Now => {
+                if k > 0 && crate::warnings::has_altitude_condition(&self.case.stages[k].trigger) {
+                    self.armed_now.push(k);
+                }
+                self.fire(k)
+            }
+            Armed::Later { times, conds } => {
+                for at in times {
+                    self.timers.push((at, Timer::Trigger(k)));
+                }
+                self.conds = conds;
+                Ok(())
+            }
+        }
+    }
+
+    pub(crate) fn fire(&mut self, k: usize) -> Result<(), SimError> {
+        self.rt[k].trigger = Some(self.state_at());
+        self.event("trigger", Some(k));
+        self.conds.clear();
+        self.timers.retain(|(_, x)| *x != Timer::Trigger(k));
+        let delay = self.case.stages[k].delay_s;
+        if delay == 0.0 {
+            self.line_stretch(k)?;
+        } else {
+            self.timers.push((self.t + delay, Timer::LineStretch(k)));
+        }
+        if k + 1 < self.case.stages.len() {
+            self.arm(k + 1)?;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn line_stretch(&mut self, k: usize) -> Result<(), SimError> {
+        let stage = &self.case.stages[k];
+        self.rt[k].line_stretch = Some(self.state_at());
+        self.event("line_stretch", Some(k));
+        if stage.release_previous && k > 0 {
+            let p = k - 1;
+            self.cfg.laws[p] = AreaLaw::Off;
+            self.cfg.shocks[p] = None;
+            self.timers.retain(|(_, x)| {
+                !matches!(x, Timer::LineStretch(j) | Timer::FullOpen(j) | Timer::DecayEnd(j) if *j == p)
+            });
+            self.rt[p].released = Some(self.t);
+            self.event("released", Some(p));
+        }
+        if let Some(a) = stage.body_alpha_after_deg {
+            self.cfg.body_alpha = a;
+        }
+        if !self.case.body.drag_under_canopy {
+            self.cfg.body_on = false;
+        }
+        match &stage.inflation {
+            Inflation::Instant => {
+                self.cfg.laws[k] = AreaLaw::Open;
+                self.rt[k].inflation_time = Some(0.0);
+                self.full_open(k);
+            }
+            Inflation::Paper {
+                inflation_time_s,
+                shock_load_factor,
+            } => {
+                self.cfg.laws[k] = AreaLaw::Ramp {
+                    t0: self.t,
+                    duration: *inflation_time_s,
+                    exponent: 1.0,
+                    peak: 1.0,
+                };
+                self.cfg.shocks[k] = Some(Shock {
+                    t_line_stretch: self.t,
+                    inflation_time: *inflation_time_s,
+                    factor: *shock_load_factor,
+                });
+                self.rt[k].inflation_time = Some(*inflation_time_s);
+                self.timers
+                    .push((self.t + inflation_time_s, Timer::FullOpen(k)));
+            }
+            Inflation::FillTime {
+                fill_time_s,
+                fill_constant,
+                exponent,
+                overinflation,
+            } => {
+                let tf = match (fill_time_s, fill_constant) {
+                    (Some(t), _) => *t,
+                    (None, Some(n)) => {
+                        // the airspeed at line stretch
+                        let v = self.diag_now().0.airspeed;
+                        if v <= 1e-9 {
+                            return Err(SimError::FillTimeUndefined {
+                                stage: stage.name.clone(),
+                                speed_m_s: v,
+                            });
+                        }
+                        crate::opening::fill_time_from_constant(*n, stage.nominal_diameter(), v)
+                    }
+                    (None, None) => 0.0,
+                };
+                self.cfg.laws[k] = AreaLaw::Ramp {
+                    t0: self.t,
+                    duration: tf,
+                    exponent: *exponent,
+                    peak: overinflation.as_ref().map_or(1.0, |o| o.factor),
+                };
+                self.rt[k].inflation_time = Some(tf);
+                self.timers.push((self.t + tf, Timer::FullOpen(k)));
+            }
+        }
+        Ok(())
+    }
+
+    pub(crate) fn full_open(&mut self, k: usize) {
+        let st = self.state_at();
+        self.rt[k].full_open = Some(st);
+        self.rt[k].steady_at_open = Some(st.dynamic_pressure_pa * self.canopies[k].cds(st.mach));
+        self.event("full_open", Some(k));
+        match &self.case.stages[k].inflation {
+            Inflation::FillTime {
+                overinflation: Some(o),
+                ..
+            } if o.factor > 1.0 => {
+                self.cfg.laws[k] = AreaLaw::Decay {
+                    t0: self.t,
+                    duration: o.decay_time_s,
+                    from: o.factor,
+                };
+                self.timers
+                    .push((self.t + o.decay_time_s, Timer::DecayEnd(k)));
+            }
+            _ => self.cfg.laws[k] = AreaLaw::Open,
+        }
+    }
+
+    /// Runs every timer due at the current time (in time order, then insertion order).
+    pub(crate) fn process_timers(&mut self) -> Result<(), SimError> {
+        loop {
+            let due = self
+                .timers
+                .iter()
+                .enumerate()
+                .filter(|(_, (at, _))| *at <= self.t + 1e-9)
+                .min_by(|a, b| a.1.0.total_cmp(&b.1.0).then(a.0.cmp(&b.0)))
+                .map(|(i, _)| i);
+            let Some(i) = due else { return Ok(()) };
+            let (_, timer) = self.timers.remove(i);
+            match timer {
+                Timer::Trigger(k) => self.fire(k)?,
+                Timer::LineStretch(k) => self.line_stretch(k)?,
+                Timer::FullOpen(k) => self.full_open(k),
+                Timer::DecayEnd(k) => {
+                    self.cfg.laws[k] = AreaLaw::Open;
+                    self.event("overinflation_end", Some(k));
+                }
+            }
+        }
+    }
+}
+
