@@ -30,6 +30,14 @@ use crate::recorder::Recorder;
 use crate::stages::{Sim, StageRt};
 use crate::warnings::{RunFacts, run_warnings};
 
+/// Factor on `integration.rtol` and `atol` handed to Dopri5: √(4/6). Dopri5's error norm is the
+/// root mean square over the state's components; a trajectory in a plane through the centre
+/// (every 2-D case) has two components that stay zero, so the norm over six would be √(4/6) of
+/// the norm over the four of the plane. Scaling both tolerances by √(4/6) makes the norm of the
+/// 3-D state of a planar trajectory the 2-D norm: the paper's tolerances keep their meaning and
+/// the 2-D cases take the 2-D steps (a 3-D trajectory gets a slightly tighter control).
+const TOLERANCE_SCALE: f64 = 0.816_496_580_927_726;
+
 /// Names of the state components, for messages.
 const STATE_NAMES: [&str; 6] = ["x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s"];
 
@@ -185,7 +193,7 @@ pub(crate) fn run_once(
                 reached: sim.reached_at(rec.last),
             });
         }
-        let mut options = Options::<6>::new(ig.rtol, ig.atol)
+        let mut options = Options::<6>::new(TOLERANCE_SCALE * ig.rtol, TOLERANCE_SCALE * ig.atol)
             .with_h_max(h_max)
             .with_max_steps(usize::try_from(remaining).unwrap_or(usize::MAX))
             .with_deadline(budget.deadline);
