@@ -562,6 +562,7 @@ fn canopies_of(case: &ParSimCase) -> Vec<CanopyAero<'_>> {
 mod tests {
     //! Runs past validation: cases `validate` rejects must still end, and end cleanly.
     use super::*;
+    use crate::case::Inflation;
 
     fn stratos3() -> ParSimCase {
         let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

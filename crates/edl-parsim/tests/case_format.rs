@@ -282,6 +282,15 @@ fn trajectory_columns_summary_keys_and_csv() {
         "total_force_N",
         "deceleration_g",
         "heat_flux_W_m2",
+        "latitude_deg",
+        "longitude_deg",
+        "north_m",
+        "east_m",
+        "ground_speed_m_s",
+        "airspeed_m_s",
+        "heading_deg",
+        "wind_north_m_s",
+        "wind_east_m_s",
         "phase",
     ];
     assert_eq!(cols, expected);
@@ -304,7 +313,7 @@ fn trajectory_columns_summary_keys_and_csv() {
     assert_eq!(lines.next().unwrap(), expected.join(","));
     let first: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(first.len(), expected.len());
-    assert_eq!(first[16], "free_fall");
+    assert_eq!(first[25], "free_fall");
     assert!(csv.contains(",main_open\n"));
     let mut ev = Vec::new();
     out.write_events_csv(&mut ev).unwrap();
@@ -444,9 +453,9 @@ fn run_in_reads_a_sounding_relative_to_the_case_folder() {
     }
     std::fs::write(dir.join("sounding.csv"), csv).unwrap();
     let mut case = parse("stratos2plus.ron");
-    case.atmosphere = edl_parsim::AtmosphereChoice::Model(edl_atmos::AtmosphereModel::Table {
+    case.atmosphere = edl_atmos::AtmosphereModel::Table {
         path: "sounding.csv".into(),
-    });
+    };
     let case_path = dir.join("case.ron");
     std::fs::write(&case_path, case.to_ron_string()).unwrap();
 
@@ -455,9 +464,9 @@ fn run_in_reads_a_sounding_relative_to_the_case_folder() {
     let out = edl_parsim::run_in(&case, case_path.parent()).unwrap();
     // The same as naming the file by its absolute path and running from anywhere.
     let mut absolute = case.clone();
-    absolute.atmosphere = edl_parsim::AtmosphereChoice::Model(edl_atmos::AtmosphereModel::Table {
+    absolute.atmosphere = edl_atmos::AtmosphereModel::Table {
         path: dir.join("sounding.csv").display().to_string(),
-    });
+    };
     let reference = run(&absolute).unwrap();
     assert_eq!(
         serde_json::to_value(out.summary()).unwrap(),
@@ -475,10 +484,11 @@ fn run_in_reads_a_sounding_relative_to_the_case_folder() {
     );
     assert!((a / b - 1.0).abs() < 1e-3, "{a} vs {b}");
     // `run` resolves the relative path against the working directory (the crate's), where
-    // there is no such file.
-    assert!(matches!(
-        run(&case),
-        Err(edl_parsim::SimError::Atmosphere { .. })
-    ));
+    // there is no such file: an input error naming the field.
+    match run(&case) {
+        Err(edl_parsim::SimError::Case(e)) => assert_eq!(e.field(), Some("atmosphere.path")),
+        Err(e) => panic!("expected a case error, got {e}"),
+        Ok(_) => panic!("ran without its sounding"),
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

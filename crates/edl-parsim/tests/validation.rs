@@ -8,7 +8,7 @@ mod common;
 use common::example;
 
 use edl_parsim::{
-    AtmosphereChoice, Body, BodyDrag, Earth, EarthModel, Inflation, Initial, Integration,
+    Body, BodyDrag, Earth, EarthModel, Inflation, Initial, Integration,
     ParSimCase, Stage, Trigger, run,
 };
 
@@ -285,16 +285,22 @@ fn flat_case(rho: f64, mass: f64, cd: f64, diameter: f64, h0: f64) -> ParSimCase
             model: EarthModel::Flat,
             ..Earth::default()
         },
-        atmosphere: AtmosphereChoice::Constant {
+        atmosphere: edl_atmos::AtmosphereModel::Constant {
             density_kg_m3: rho,
             speed_of_sound_m_s: 340.0,
         },
+        wind: edl_atmos::WindProfile::None,
+        wind_perturbation: edl_atmos::WindPerturbation::default(),
+        launch_site: None,
         initial: Initial {
             altitude_m: h0,
             range_m: 0.0,
             speed_m_s: 0.0,
             flight_path_angle_deg: 0.0,
             time_s: 0.0,
+            latitude_deg: 0.0,
+            longitude_deg: 0.0,
+            heading_deg: 90.0,
         },
         body: Body {
             mass_kg: mass,
