@@ -170,3 +170,46 @@ fn range_with_a_launch_site_is_rejected() {
         Ok(_) => panic!("accepted heading 360"),
     }
 }
+
+/// examples/stratos3_wind.ron: below the drogue's deployment the body follows the air (its
+/// velocity relaxes to the wind's within seconds, against a two-minute descent), so the wind
+/// moves the landing point, relative to the deployment point, by about the time integral of the
+/// wind met below it: within 10 % of that shift (the remainder is the relaxation lag).
+#[test]
+fn the_wind_example_drifts_by_the_integral_of_its_wind() {
+    let case = example("stratos3_wind.ron");
+    let out = run(&case);
+    let Some(deploy) = out.summary().stages[0].deploy else {
+        panic!("drogue not deployed")
+    };
+    let t = column(&out, "time_s");
+    let wn = column(&out, "wind_north_m_s");
+    let we = column(&out, "wind_east_m_s");
+    let (mut dn, mut de) = (0.0, 0.0);
+    for i in 1..t.len() {
+        if t[i - 1] >= deploy.time_s {
+            let h = t[i] - t[i - 1];
+            dn += 0.5 * h * (wn[i] + wn[i - 1]);
+            de += 0.5 * h * (we[i] + we[i - 1]);
+        }
+    }
+    let mut calm = case.clone();
+    calm.wind = edl_atmos::WindProfile::None;
+    let still = run(&calm);
+    let Some(still_deploy) = still.summary().stages[0].deploy else {
+        panic!("drogue not deployed")
+    };
+    let (a, b) = (&out.summary().landing, &still.summary().landing);
+    let sn = (a.north_m - deploy.north_m) - (b.north_m - still_deploy.north_m);
+    let se = (a.east_m - deploy.east_m) - (b.east_m - still_deploy.east_m);
+    let shift = dn.hypot(de);
+    assert!(shift > 300.0, "{shift}");
+    assert!(
+        (sn - dn).hypot(se - de) < 0.1 * shift,
+        "landing shift ({sn}, {se}) m vs wind integral ({dn}, {de}) m"
+    );
+    // the drift and bearing are those of the north/east coordinates
+    assert!((a.drift_m - a.north_m.hypot(a.east_m)).abs() < 1e-6 * a.drift_m);
+    let bearing = a.east_m.atan2(a.north_m).to_degrees().rem_euclid(360.0);
+    assert!((a.bearing_deg - bearing).abs() < 1e-9, "{} vs {bearing}", a.bearing_deg);
+}
