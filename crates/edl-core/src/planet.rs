@@ -260,7 +260,9 @@ impl Planet {
     #[inline]
     pub fn local(&self, r: &Vector3<f64>) -> Local {
         match *self {
-            Planet::Sphere { radius_m, .. } => fast_geodetic(&Ellipsoid::sphere(radius_m), r).local(),
+            Planet::Sphere { radius_m, .. } => {
+                fast_geodetic(&Ellipsoid::sphere(radius_m), r).local()
+            }
             Planet::Ellipsoid { ellipsoid, .. } => fast_geodetic(&ellipsoid, r).local(),
             Planet::Flat { .. } => Local {
                 height_m: r.z,
@@ -376,7 +378,8 @@ impl Planet {
         let l = self.local_at(p);
         let (sg, cg) = flight_path_angle_rad.sin_cos();
         let (sh, ch) = heading_rad.sin_cos();
-        let v_rel = l.horizontal(speed_m_s * cg * ch, speed_m_s * cg * sh) + l.up * (speed_m_s * sg);
+        let v_rel =
+            l.horizontal(speed_m_s * cg * ch, speed_m_s * cg * sh) + l.up * (speed_m_s * sg);
         let w = self.omega_rad_s();
         let v = Vector3::new(v_rel.x - w * r.y, v_rel.y + w * r.x, v_rel.z);
         (r, v)
@@ -445,7 +448,11 @@ fn sphere_inverse(radius_m: f64, p1: &Geodetic, p2: &Geodetic) -> (f64, f64) {
     let sigma = u1.cross(&u2).norm().atan2(u1.dot(&u2));
     let y = sd * c2;
     let x = c1 * s2 - s1 * c2 * cd;
-    let az = if y == 0.0 && x == 0.0 { 0.0 } else { y.atan2(x) };
+    let az = if y == 0.0 && x == 0.0 {
+        0.0
+    } else {
+        y.atan2(x)
+    };
     (radius_m * sigma, wrap_2pi(az))
 }
 
@@ -503,7 +510,8 @@ pub fn geodesic_inverse(e: &Ellipsoid, p1: &Geodetic, p2: &Geodetic) -> (f64, f6
             let cos_sigma = su1 * su2 + cu1 * cu2 * cl;
             let sigma = sin_sigma.atan2(cos_sigma);
             let u2_ = cos2_alpha * (a * a - b * b) / (b * b);
-            let big_a = 1.0 + u2_ / 16384.0 * (4096.0 + u2_ * (-768.0 + u2_ * (320.0 - 175.0 * u2_)));
+            let big_a =
+                1.0 + u2_ / 16384.0 * (4096.0 + u2_ * (-768.0 + u2_ * (320.0 - 175.0 * u2_)));
             let big_b = u2_ / 1024.0 * (256.0 + u2_ * (-128.0 + u2_ * (74.0 - 47.0 * u2_)));
             let d_sigma = big_b
                 * sin_sigma
@@ -515,7 +523,11 @@ pub fn geodesic_inverse(e: &Ellipsoid, p1: &Geodetic, p2: &Geodetic) -> (f64, f6
                                 * (-3.0 + 4.0 * sin_sigma * sin_sigma)
                                 * (-3.0 + 4.0 * cos_2sm * cos_2sm)));
             let s = b * big_a * (sigma - d_sigma);
-            let az = if y == 0.0 && x == 0.0 { 0.0 } else { y.atan2(x) };
+            let az = if y == 0.0 && x == 0.0 {
+                0.0
+            } else {
+                y.atan2(x)
+            };
             return (s, wrap_2pi(az));
         }
     }
@@ -540,7 +552,11 @@ pub struct Downrange {
 impl Downrange {
     /// The in-plane basis (towards the release point's ground position, along the heading)
     /// and the radius of the great circle (0 when flat).
-    fn plane(planet: &Planet, release: &Geodetic, heading_rad: f64) -> (Vector3<f64>, Vector3<f64>, f64) {
+    fn plane(
+        planet: &Planet,
+        release: &Geodetic,
+        heading_rad: f64,
+    ) -> (Vector3<f64>, Vector3<f64>, f64) {
         let h = planet.horizontal_direction(release, heading_rad);
         match planet.surface() {
             Some(e) => {
@@ -591,8 +607,11 @@ impl Downrange {
                 Geodetic::new(g.latitude_rad, g.longitude_rad, 0.0)
             }
             None => {
-                let r = planet.position(&Geodetic::new(release.latitude_rad, release.longitude_rad, 0.0))
-                    + e2 * distance_m;
+                let r = planet.position(&Geodetic::new(
+                    release.latitude_rad,
+                    release.longitude_rad,
+                    0.0,
+                )) + e2 * distance_m;
                 let g = planet.geodetic(0.0, &Vector3::new(r.x, r.y, 0.0));
                 Geodetic::new(g.latitude_rad, g.longitude_rad, 0.0)
             }
@@ -710,8 +729,17 @@ mod tests {
         let (r, v) = sphere(0.0).initial_state(&p, 200.0, 30f64.to_radians(), 90f64.to_radians());
         assert!((r - Vector3::new(r0, 0.0, 0.0)).norm() < 1e-9);
         assert!((v - Vector3::new(100.0, 200.0 * 30f64.to_radians().cos(), 0.0)).norm() < 1e-9);
-        let (_, v) = sphere(WGS84_OMEGA).initial_state(&p, 200.0, 30f64.to_radians(), 90f64.to_radians());
-        assert!((v - Vector3::new(100.0, 200.0 * 30f64.to_radians().cos() + WGS84_OMEGA * r0, 0.0)).norm() < 1e-9);
+        let (_, v) =
+            sphere(WGS84_OMEGA).initial_state(&p, 200.0, 30f64.to_radians(), 90f64.to_radians());
+        assert!(
+            (v - Vector3::new(
+                100.0,
+                200.0 * 30f64.to_radians().cos() + WGS84_OMEGA * r0,
+                0.0
+            ))
+            .norm()
+                < 1e-9
+        );
         let p = Geodetic::from_degrees(45.0, 0.0, 0.0);
         let (r, v) = sphere(0.0).initial_state(&p, 200.0, 0.0, 0.0);
         let s = 0.5f64.sqrt();
@@ -752,7 +780,10 @@ mod tests {
         assert!((d - 10_001_965.729).abs() < 1e-3, "{d}");
         assert!(az.abs() < 1e-12);
         let (n, e) = w.north_east(&site, &Geodetic::from_degrees(0.0, 1.0, 0.0));
-        assert!(n.abs() < 1e-6 && (e - 6_378_137.0 * deg).abs() < 1e-6, "{n} {e}");
+        assert!(
+            n.abs() < 1e-6 && (e - 6_378_137.0 * deg).abs() < 1e-6,
+            "{n} {e}"
+        );
         // small offsets: north = M Δφ, east = N cos φ Δλ (to second order)
         let site = Geodetic::from_degrees(37.1, -6.73, 0.0);
         let e2 = Ellipsoid::WGS84.eccentricity_squared();
@@ -762,7 +793,11 @@ mod tests {
         let dd = 1e-5;
         let p = Geodetic::new(site.latitude_rad + dd, site.longitude_rad, 0.0);
         let (n, e) = w.north_east(&site, &p);
-        assert!((n - m * dd).abs() < 1e-4 && e.abs() < 1e-6, "{n} {}", m * dd);
+        assert!(
+            (n - m * dd).abs() < 1e-4 && e.abs() < 1e-6,
+            "{n} {}",
+            m * dd
+        );
         let p = Geodetic::new(site.latitude_rad, site.longitude_rad + dd, 0.0);
         let (_, e) = w.north_east(&site, &p);
         assert!((e - nn * site.latitude_rad.cos() * dd).abs() < 1e-4);

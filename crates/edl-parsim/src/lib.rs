@@ -1,11 +1,12 @@
 //! # edl-parsim: ParSim, 3DOF parachute descent
 //!
 //! ParSim is the conceptual-design descent simulator of the source paper ("Flight Simulations
-//! of the Stratos III Parachute Recovery System", DARE, IAC 2018, section II), done properly: a
-//! point mass in the plane of its trajectory over a spherical non-rotating Earth, the US
-//! Standard Atmosphere 1976, a body with C_D over Mach per angle of attack, any number of
-//! parachute stages with triggers, opening-load models and envelopes, stagnation heating, and
-//! the paper's 10 % mass contingency as an option. One case is a RON file:
+//! of the Stratos III Parachute Recovery System", DARE, IAC 2018, section II), done properly and
+//! in three dimensions: a point mass over the Earth models TumSim uses (the paper's spherical
+//! non-rotating Earth, a rotating sphere, the rotating WGS-84 ellipsoid), in an atmosphere of
+//! edl-atmos with wind, a body with C_D over Mach per angle of attack, any number of parachute
+//! stages with triggers, opening-load models and envelopes, stagnation heating, the paper's 10 %
+//! mass contingency as an option, and the landing point. One case is a RON file:
 //!
 //! ```no_run
 //! let case = edl_parsim::ParSimCase::from_path("examples/stratos3_alpha0.ron".as_ref())?;
@@ -18,26 +19,97 @@
 //!
 //! ## Model
 //!
-//! The paper's assumptions (section II), kept: 2-D trajectory; US76 (COESA); homogeneous
-//! spherical non-rotating Earth, gravity μ/r²; no wind; angle of attack constant per phase;
-//! C_D a function of Mach and α only; canopy drag parallel to the free stream and added to the
-//! body's drag; the canopy's C_D constant during inflation (only the area changes). Equation 1
-//! of the paper (forces in the local horizon frame) is integrated in Earth-centred Cartesian
-//! coordinates of the trajectory plane, state (x, z, v_x, v_z), which has no singularity at
-//! zero speed, in vertical flight or at orbital speed (equations below). A flat-Earth,
-//! constant-g option (`earth.model: Flat`) exists for comparisons and the analytic tests.
+//! The paper's assumptions (section II), kept where it does not say otherwise: US76 (COESA) by
+//! default; angle of attack constant per phase; C_D a function of Mach and α only; canopy drag
+//! parallel to the free stream and added to the body's drag; the canopy's C_D constant during
+//! inflation (only the area changes). Its 2-D trajectory, non-rotating sphere and still air are
+//! now the special case `earth.model: Spherical` (the default), `wind: None` (the default)
+//! of the 3-D model below; there is no second code path.
+//!
+//! ### Frames and state
+//! State y = (r, v), 6 components: position and velocity in an Earth-centred inertial frame
+//! (ECI) that coincides with the Earth-fixed frame (ECEF: z along the rotation axis, x through
+//! longitude 0) at the release, t = `initial.time_s`; the Earth turns about +z at ω (0 for the
+//! non-rotating models). The flat planet's frame is East-North-Up with its origin on the ground
+//! at the launch site (or, without `launch_site`, below the release point). The geometry (height,
+//! local North/East/Up frame, gravity, initial state, distances) is edl-core's
+//! [`edl_core::planet`], shared with TumSim.
 //!
 //! ### Equations of motion
-//! With r = |(x, z)|, altitude h = r − R, up û = (x, z)/r, downrange ê = (z, −x)/r:
+//! With g(r) the planet's gravitation, h(r) the height above the reference surface, n̂, ê, û the
+//! local north, east and up unit vectors at r, and w = (w_n, w_e) the wind at h (relative to the
+//! ground, where the air moves to):
 //!
-//! ÿ = −μ·r/r³ − (ρ(h)·V·C_DA(t, M)/(2m))·v,  C_DA = C_D,body(M, α)·A_ref·[body drag on]
-//! + Σ_i C_D0,i·f_i(M)·S_0,i·a_i(t),
+//! v_rel = v − ω ẑ × r,  v_air = v_rel − (w_n n̂ + w_e ê),
+//!
+//! r̈ = g(r) − (ρ(h)·|v_air|·C_DA(t, M)/(2m))·v_air,  M = |v_air|/a(h),
+//! C_DA = C_D,body(M, α)·A_ref·[body drag on] + Σ_i C_D0,i·f_i(M)·S_0,i·a_i(t),
 //!
 //! where a_i(t) is stage i's drag-area fraction (0 before line stretch and after release, the
-//! opening law while inflating, 1 open; [`opening`]). Derived outputs: range R·θ,
-//! θ = atan2(x, z) unwrapped; horizontal speed v·ê, vertical speed v·û (positive up);
-//! flight-path angle atan2(v·û, v·ê); Mach V/a(h); q = ½ρV²; heat flux
-//! q̇ = k·√(ρ/r_n)·V³ (Sutton–Graves, k = 1.7415e-4 SI for Earth, edl-core); heat load ∫q̇ dt.
+//! opening law while inflating, 1 open; [`opening`]). Every drag acts along −v_air; Mach,
+//! dynamic pressure q = ½ρ|v_air|², the forces and the heat flux q̇ = k·√(ρ/r_n)·|v_air|³
+//! (Sutton–Graves, k = 1.7415e-4 SI for Earth, edl-core) come from the airspeed. The wind terms
+//! are skipped when the wind is calm and the rotation terms when ω = 0, so the paper's cases
+//! cost what they cost in 2-D; the right-hand side allocates nothing and reads no file.
+//!
+//! ### Earth models (`earth.model`)
+//! - `Spherical` (default, the paper's): a non-rotating sphere of radius `radius_m`, gravity
+//!   −μ r/|r|³; height h = |r| − R (closed form).
+//! - `RotatingSphere`: the same sphere turning at `rotation_rad_s` (default 7.292115e-5 rad/s,
+//!   WGS-84).
+//! - `Wgs84`: the WGS-84 ellipsoid turning at `rotation_rad_s`, gravitation `gravity`
+//!   (edl-core's `GravityModel`, default J2 with the WGS-84 constants, as TumSim; `Wgs84Normal`
+//!   and `PointMass(mu_m3_s2:)` too); altitudes are geodetic heights above the ellipsoid, from
+//!   one Bowring step in the right-hand side (1e-8 m) and the converged routine in the outputs.
+//! - `Flat`: flat ground, constant gravity `flat_g_m_s2` along −z, not rotating; latitude and
+//!   longitude by the equirectangular mapping about the origin on a 6371 km sphere (as TumSim's
+//!   flat Earth), within ±89° latitude.
+//!
+//! ### Initial state and the 2-D cases
+//! `initial` gives the release point (geodetic latitude, longitude, altitude) and the velocity
+//! *relative to the rotating Earth*: speed, flight-path angle above the local horizontal and
+//! heading (azimuth clockwise from north); the inertial velocity adds ω ẑ × r. A 2-D case file
+//! (no latitude, longitude or heading) is released at latitude 0, longitude 0, heading east, on
+//! the non-rotating sphere in still air: its trajectory lies in the equatorial plane and every
+//! figure is the 2-D one (tests/reproduces_2d.rs; measured against the 2-D implementation at
+//! rtol = atol = 1e-12: the figures within 2e-9 relative, event times within 2e-8 s, except the
+//! heat load and the times and altitudes of the maxima, which depend on the step sequence:
+//! within 2e-7 relative and 6e-5 s; at the default tolerances, whose steps are limited by the
+//! maximum step, within 1e-11 relative and 1e-10 s, most figures bit for bit). Dopri5's tolerances
+//! are `integration.rtol` and `atol` times √(4/6): its error norm is the root mean square over
+//! the state's components, and this makes the norm of a planar 3-D state (two components zero)
+//! the norm of the 2-D state, so that the paper's tolerances keep their meaning.
+//!
+//! ### Launch site, north/east, range
+//! - The launch site is `launch_site` (latitude, longitude, height) or, without it, the ground
+//!   point `initial.range_m` back from the release along the great circle of the initial heading
+//!   (the 2-D meaning of `range_m`; giving both is rejected: they would say the same twice).
+//! - `north_m`, `east_m`: azimuthal equidistant coordinates about the launch site, s·(cos α,
+//!   sin α) with s the length of the geodesic from the site to the point's ground position
+//!   (its latitude and longitude) and α its azimuth at the site: on the sphere the great circle
+//!   (closed form, R·central angle); on WGS-84 the ellipsoid's geodesic by Vincenty's inverse
+//!   method (0.5 mm), chosen over spherical formulas on a mean sphere (whose scale is off by up
+//!   to 0.3 % in one direction); on the flat planet the plane coordinates. `drift_m` = s,
+//!   `bearing_deg` = α in [0, 360).
+//! - `range_m`: the downrange distance from the launch site along the great circle of the
+//!   initial heading through the release point: the angle of the Earth-fixed position projected
+//!   onto that great circle's plane, unwrapped over revolutions, times the sphere's radius (on
+//!   WGS-84 the mean radius of curvature √(M N) at the release point); R·θ of the 2-D cases.
+//! - Ground: the landing is where the height above the reference surface (the sphere, or the
+//!   WGS-84 ellipsoid) falls through `ground_altitude_m`.
+//!
+//! ### Atmosphere and wind
+//! One atmosphere type, edl-atmos's `AtmosphereModel`, loaded once before the run (a file
+//! relative to the case file's folder with [`run_in`]); no file is read during the run. One
+//! out-of-range policy for every model: the model must cover the release altitude and the
+//! ground (checked by validation: US76 covers −5 km … 1000 km); a failure during the run between
+//! them (a trajectory climbing out of a table, say) ends it with [`SimError::Atmosphere`]
+//! naming the altitude; below the ground (only trial stages of the step that crosses it go
+//! there) the air at the ground is used. The 2-D spellings `Constant(density_kg_m3:,
+//! speed_of_sound_m_s:)` and `Model(<AtmosphereModel>)` are still read ([`AtmosphereSpelling`]);
+//! `Us76` is no longer clamped (no 2-D case left its range). The wind is edl-atmos's
+//! `WindProfile` with its `WindPerturbation`, loaded once as
+//! `wind.load(base_dir, &wind_perturbation)?.with_ground(ground_altitude_m)`.
 //!
 //! ### Phases, events, integration
 //! The run is integrated with edl-ode's Dopri5 (the paper's `ode45`) phase by phase. A phase
@@ -85,12 +157,15 @@
 //! | `name` | string | `""` | | report name |
 //! | `description` | string | `""` | | provenance, assumptions |
 //! | `earth` | [`Earth`] | spherical | below | planet |
-//! | `atmosphere` | `Us76` \| `Constant(density_kg_m3:, speed_of_sound_m_s:)` \| `Model(<edl-atmos AtmosphereModel>)` | `Us76` | below | US76 is clamped outside −5 … 1000 km; a `Model(Table(path:))` sounding is read when the run starts, relative to the case file's folder with [`run_in`] (the working directory with [`run`]) |
+//! | `atmosphere` | an edl-atmos `AtmosphereModel`: `Us76` \| `Constant(density_kg_m3:, speed_of_sound_m_s:)` \| `Exponential(..)` \| `Table(path:)` \| ...; also `Model(<AtmosphereModel>)` | `Us76` | the model's own; it must cover `initial.altitude_m` and `ground_altitude_m` | loaded before the run, files relative to the case file's folder with [`run_in`] (the working directory with [`run`]) |
+//! | `wind` | edl-atmos `WindProfile`: `None` \| `Constant(north_m_s:, east_m_s:)` \| `Table(altitude_m:, north_m_s:, east_m_s:)` \| the wind helper's other variants | `None` | components [−1000, 1000] m/s, altitudes [−20 000, 1e7] m, increasing | wind relative to the ground, where the air moves to |
+//! | `wind_perturbation` | `(speed_factor:, rotation_deg:)` | `(1, 0)` | [0, 100], [−360, 360] deg | factor on the speed, rotation clockwise from north |
 //! | `initial` | [`Initial`] | required | below | state at release |
+//! | `launch_site` | `Some((latitude_deg:, longitude_deg:, altitude_m:))` | the point `range_m` back along the heading | [−90, 90] deg, [−180, 360) deg, [−20 000, 100 000] m (default 0); ±89° with `Flat`; not with a non-zero `initial.range_m` | drift is measured from it |
 //! | `body` | [`Body`] | required | below | the descending body |
 //! | `stages` | list of [`Stage`] | `[]` | at most 100 | canopies in deployment order |
 //! | `ballistic` | bool | `false` | | allows an empty `stages` (a free fall) |
-//! | `ground_altitude_m` | m | 0 | [−20 000, 100 000]; ≥ −5000 with `Model(Us76)` | landing altitude |
+//! | `ground_altitude_m` | m above the reference surface (sphere or WGS-84 ellipsoid) | 0 | [−20 000, 100 000], inside the atmosphere (≥ −5000 with `Us76`) | landing altitude |
 //! | `mass_margin` | fraction | none | [0, 0.9], and (1 ± m)·mass in `body.mass_kg`'s range | also runs (1 ± m)·mass (the paper's 0.1) |
 //! | `integration` | [`Integration`] | paper's | below | tolerances, steps, output |
 //! | `budget` | `(max_steps:, max_wall_time_s:)` | 2 000 000 steps, 120 s | [1, 1e9] steps, [0.001, 86 400] s | work budget of the run ([`edl_core::budget`]) |
@@ -99,25 +174,31 @@
 //!
 //! | field | unit | default | allowed |
 //! |---|---|---|---|
-//! | `model` | `Spherical` \| `Flat` | `Spherical` | |
-//! | `radius_m` | m | 6 371 000 | [1e5, 1e8] |
-//! | `mu_m3_s2` | m³/s² | 3.986004418e14 | [1e9, 1e18] |
+//! | `model` | `Spherical` \| `RotatingSphere` \| `Wgs84` \| `Flat` | `Spherical` | |
+//! | `radius_m` | m | 6 371 000 | [1e5, 1e8] (the spheres) |
+//! | `mu_m3_s2` | m³/s² | 3.986004418e14 | [1e9, 1e18] (the spheres) |
 //! | `flat_g_m_s2` | m/s² | 9.80665 | [0.01, 100] (`Flat` only) |
+//! | `rotation_rad_s` | rad/s | 7.292115e-5 | [−1e-3, 1e-3] (`RotatingSphere`, `Wgs84`) |
+//! | `gravity` | `J2(mu_m3_s2:, j2:, radius_m:)` \| `PointMass(mu_m3_s2:)` \| `Wgs84Normal` | J2, WGS-84 constants | μ [1e9, 1e18] m³/s², J2 [−0.1, 0.1], radius [1e5, 1e8] m (`Wgs84` only) |
 //!
 //! `atmosphere`: `Constant(density_kg_m3:` [0, 1000] kg/m³`, speed_of_sound_m_s:` [1, 10 000]
-//! m/s`)`; `Model(Exponential((surface_density_kg_m3:` [1e-9, 1000]`, scale_height_m:` [100,
-//! 1e6]`, temperature_k:` [1, 10 000]`, molar_mass_kg_mol:` [0.001, 1]`)))`; with `Model(Us76)`
-//! (not clamped) `initial.altitude_m` ≤ 1e6 m and `ground_altitude_m` ≥ −5000 m.
+//! m/s`)`; `Exponential((surface_density_kg_m3:` [1e-9, 1000]`, scale_height_m:` [100,
+//! 1e6]`, temperature_k:` [1, 10 000]`, molar_mass_kg_mol:` [0.001, 1]`))`; an error of a
+//! parameter names `atmosphere.<parameter>` (`wind.<field>` for the wind); a file's content
+//! error keeps the file and its line.
 //!
 //! `initial`:
 //!
 //! | field | unit | default | allowed |
 //! |---|---|---|---|
-//! | `altitude_m` | m | required | [−20 000, 1e7], at least 0.001 m above `ground_altitude_m`; ≤ 1e6 with `Us76` |
-//! | `range_m` | m | 0 | [−1e9, 1e9] |
-//! | `speed_m_s` | m/s | required | [0, 30 000] (0: a drop from rest) |
-//! | `flight_path_angle_deg` | deg | 0 | [−90, 90], above the horizontal |
+//! | `altitude_m` | m | required | [−20 000, 1e7], at least 0.001 m above `ground_altitude_m`, inside the atmosphere (≤ 1e6 with `Us76`) |
+//! | `range_m` | m | 0 | [−1e9, 1e9]; 0 with `launch_site` |
+//! | `speed_m_s` | m/s, relative to the rotating Earth | required | [0, 30 000] (0: a drop from rest) |
+//! | `flight_path_angle_deg` | deg | 0 | [−90, 90], above the local horizontal |
 //! | `time_s` | s | 0 | [−1e6, 1e6] |
+//! | `latitude_deg` | deg, geodetic | 0 | [−90, 90] (±89 with `Flat`) |
+//! | `longitude_deg` | deg | 0 | [−180, 360) |
+//! | `heading_deg` | deg, azimuth of the Earth-relative velocity, clockwise from north | 90 (east) | [0, 360) |
 //!
 //! `integration`:
 //!
@@ -208,25 +289,36 @@
 //! (for a case built or overridden in code) names the field path and value. Rejected besides
 //! the ranges above: a never-firing trigger; an empty stage list without `ballistic: true`; a
 //! body angle without a drag table; duplicate stage names; `release_previous` on the first
-//! stage; an initial state at or below the ground; an output grid over its size budget. A
-//! sounding file (`Model(Table(path:))`) is read when the run starts: a missing or bad one is a
-//! [`SimError::Atmosphere`].
+//! stage; an initial state at or below the ground; an output grid over its size budget;
+//! `initial.range_m` with `launch_site`. [`ParSimCase::validate_in`] also reads the atmosphere's
+//! and the wind's files; a run reads them before it starts, and a missing or bad one is the
+//! same input error ([`SimError::Case`]: `atmosphere.path`, `wind.path`, or the file and line).
 //!
 //! ## Outputs ([`RunOutput`])
 //! - Trajectory (`trajectory_columns`, `series`, `write_trajectory_csv`): a row every
 //!   `output_step_s` and at every event (the row at an event has the configuration after it),
 //!   columns `time_s, altitude_m, range_m, speed_m_s, horizontal_speed_m_s,
 //!   vertical_speed_m_s, flight_path_angle_deg, mach, dynamic_pressure_Pa, density_kg_m3,
-//!   body_drag_N, force_<stage>_N…, total_force_N, deceleration_g, heat_flux_W_m2, phase`.
+//!   body_drag_N, force_<stage>_N…, total_force_N, deceleration_g, heat_flux_W_m2,
+//!   latitude_deg, longitude_deg, north_m, east_m, ground_speed_m_s, airspeed_m_s, heading_deg,
+//!   wind_north_m_s, wind_east_m_s, phase`. Speeds are Earth-relative (`speed_m_s` its
+//!   magnitude, `horizontal_speed_m_s` = `ground_speed_m_s` its horizontal part, vertical
+//!   positive up; the flight-path angle atan2(vertical, horizontal)); `heading_deg` is the
+//!   course over ground in [0, 360) (0 at zero ground speed); `airspeed_m_s` = |v_air|;
+//!   `wind_*` the wind at the point; latitude, longitude (in (−180, 180]), north and east as
+//!   above.
 //!   `force_<stage>_N` is the stage's *reported* load (for the `paper` model, with the C_k
 //!   triangle); `total_force_N` = body drag + Σ reported loads; `deceleration_g` =
 //!   total_force_N/(m·g0); `phase` is `free_fall`, `<stage>_deploying`, `<stage>_inflating`,
 //!   `<stage>_overinflated`, `<stage>_open` (the latest stage), or `landed`. The columns are
 //!   derived from the recorded states when first asked for.
 //! - Events (`events`, `write_events_csv`): `release`, `trigger`, `line_stretch`, `full_open`,
-//!   `overinflation_end`, `released`, `landing`, with the full state (and the Cartesian state
-//!   vector).
-//! - [`Summary`] (`summary.json`): `initial`, `landing.{time_s, speed_m_s, range_m, ..}`,
+//!   `overinflation_end`, `released`, `landing`, with the full state, the airspeed, the place
+//!   (latitude, longitude, north, east) and the ECI state vector (x, y, z, v_x, v_y, v_z).
+//! - [`Summary`] (`summary.json`): `initial`, `landing.{time_s, speed_m_s, range_m,
+//!   airspeed_m_s, latitude_deg, longitude_deg, north_m, east_m, drift_m, bearing_deg, ..}`
+//!   (every `StateAt` — `deploy`, `line_stretch`, `full_open` — also has `latitude_deg`,
+//!   `longitude_deg`, `north_m`, `east_m`),
 //!   `max_speed.{speed_m_s, time_s, altitude_m}`, `max_mach`, `max_dynamic_pressure_Pa`,
 //!   `max_heat_flux_W_m2`, `heat_load_J_m2`, `max_deceleration_g` (each `*_at` with time and
 //!   altitude), `stages[]` in deployment order with `name`, `deploy.{time_s, altitude_m,
@@ -325,9 +417,9 @@ mod validate;
 mod warnings;
 
 pub use case::{
-    AlphaTable, AtmosphereSpelling, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2,
-    DEFAULT_EARTH_RADIUS_M, DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial,
-    Integration, LaunchSite, Overinflation, ParSimCase, Range, Stage, Trigger,
+    AlphaTable, AtmosphereSpelling, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2, DEFAULT_EARTH_RADIUS_M,
+    DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial, Integration, LaunchSite,
+    Overinflation, ParSimCase, Range, Stage, Trigger,
 };
 pub use error::{CaseError, Location, SimError, StateReached};
 pub use output::{

@@ -27,12 +27,18 @@ fn tight(name: &str) -> Summary {
 
 fn close(what: &str, value: f64, reference: f64) {
     let rel = (value - reference).abs() / reference.abs();
-    assert!(rel <= REL, "{what}: {value} vs 2-D {reference} (relative {rel:e})");
+    assert!(
+        rel <= REL,
+        "{what}: {value} vs 2-D {reference} (relative {rel:e})"
+    );
 }
 
 fn same_time(what: &str, value: f64, reference: f64) {
     let d = (value - reference).abs();
-    assert!(d <= EVENT_TIME_S, "{what}: {value} s vs 2-D {reference} s ({d:e} s)");
+    assert!(
+        d <= EVENT_TIME_S,
+        "{what}: {value} s vs 2-D {reference} s ({d:e} s)"
+    );
 }
 
 #[test]

@@ -35,7 +35,10 @@ fn release_state_by_hand() {
     let c = 30f64.to_radians().cos();
     let expected = [r, 0.0, 0.0, 100.0, 200.0 * c, 0.0];
     for (k, (a, b)) in e.state.iter().zip(expected).enumerate() {
-        assert!((a - b).abs() < 1e-9 * r.max(1.0), "component {k}: {a} vs {b}");
+        assert!(
+            (a - b).abs() < 1e-9 * r.max(1.0),
+            "component {k}: {a} vs {b}"
+        );
     }
     // heading north from latitude 45°: r = (R+h)(cos 45°, 0, sin 45°), v level towards the pole
     case.initial.latitude_deg = 45.0;
@@ -64,8 +67,15 @@ fn a_northward_run_stays_in_its_meridian_plane() {
     let east = column(&out, "east_m");
     assert!(east.iter().all(|e| e.abs() < 1e-9));
     let l = &out.summary().landing;
-    assert!(l.north_m > 1000.0 && (l.bearing_deg.abs() < 1e-9 || (l.bearing_deg - 360.0).abs() < 1e-9));
-    assert!((l.north_m - l.range_m).abs() < 1e-6, "{} vs {}", l.north_m, l.range_m);
+    assert!(
+        l.north_m > 1000.0 && (l.bearing_deg.abs() < 1e-9 || (l.bearing_deg - 360.0).abs() < 1e-9)
+    );
+    assert!(
+        (l.north_m - l.range_m).abs() < 1e-6,
+        "{} vs {}",
+        l.north_m,
+        l.range_m
+    );
 }
 
 /// Coriolis: a body dropped from rest (relative to the rotating sphere) at latitude φ in
@@ -107,7 +117,12 @@ fn a_drop_on_the_rotating_earth_lands_east_by_the_coriolis_deflection() {
     // horizontal part ω² R sin φ cos φ towards the equator: ½ ω² R sin φ cos φ t² south.
     let (s, c) = 30f64.to_radians().sin_cos();
     let south = 0.5 * omega * omega * r * s * c * t * t;
-    assert!((l.north_m + south).abs() < 0.01 * south, "north {} vs {}", l.north_m, -south);
+    assert!(
+        (l.north_m + south).abs() < 0.01 * south,
+        "north {} vs {}",
+        l.north_m,
+        -south
+    );
 }
 
 /// The wind terms: in a constant wind in a uniform atmosphere under one open canopy, every
@@ -137,13 +152,25 @@ fn the_airspeed_is_the_ground_velocity_less_the_wind() {
     assert!(va.len() > 100);
     for i in 0..va.len() {
         assert_eq!((wn[i], we[i]), (3.0, -7.0));
-        let (n, e) = (gs[i] * hd[i].to_radians().cos(), gs[i] * hd[i].to_radians().sin());
+        let (n, e) = (
+            gs[i] * hd[i].to_radians().cos(),
+            gs[i] * hd[i].to_radians().sin(),
+        );
         let expected = ((n - 3.0).powi(2) + (e + 7.0).powi(2) + vv[i].powi(2)).sqrt();
-        assert!((va[i] - expected).abs() < 1e-9 * expected.max(1.0), "row {i}: {} vs {expected}", va[i]);
+        assert!(
+            (va[i] - expected).abs() < 1e-9 * expected.max(1.0),
+            "row {i}: {} vs {expected}",
+            va[i]
+        );
     }
     // drift: once steady, the ground track moves with the wind, towards the north-west
     let l = &out.summary().landing;
-    assert!(l.north_m > 0.0 && l.east_m < 0.0, "{} {}", l.north_m, l.east_m);
+    assert!(
+        l.north_m > 0.0 && l.east_m < 0.0,
+        "{} {}",
+        l.north_m,
+        l.east_m
+    );
     assert!(l.bearing_deg > 270.0 && l.bearing_deg < 360.0);
 }
 
@@ -152,11 +179,13 @@ fn the_airspeed_is_the_ground_velocity_less_the_wind() {
 fn range_with_a_launch_site_is_rejected() {
     let base = std::fs::read_to_string(common::root().join("examples/stratos3_alpha0.ron"))
         .unwrap_or_default();
-    let text = base.replacen(
-        "range_m: 0.0,",
-        "range_m: 5.0, heading_deg: 90.0,",
-        1,
-    ).replacen("atmosphere: Us76,", "atmosphere: Us76, launch_site: Some((latitude_deg: 0.0, longitude_deg: 0.0)),", 1);
+    let text = base
+        .replacen("range_m: 0.0,", "range_m: 5.0, heading_deg: 90.0,", 1)
+        .replacen(
+            "atmosphere: Us76,",
+            "atmosphere: Us76, launch_site: Some((latitude_deg: 0.0, longitude_deg: 0.0)),",
+            1,
+        );
     match ParSimCase::from_ron_str(&text, "x.ron") {
         Err(e) => {
             assert_eq!(e.field(), Some("initial.range_m"));
@@ -211,5 +240,9 @@ fn the_wind_example_drifts_by_the_integral_of_its_wind() {
     // the drift and bearing are those of the north/east coordinates
     assert!((a.drift_m - a.north_m.hypot(a.east_m)).abs() < 1e-6 * a.drift_m);
     let bearing = a.east_m.atan2(a.north_m).to_degrees().rem_euclid(360.0);
-    assert!((a.bearing_deg - bearing).abs() < 1e-9, "{} vs {bearing}", a.bearing_deg);
+    assert!(
+        (a.bearing_deg - bearing).abs() < 1e-9,
+        "{} vs {bearing}",
+        a.bearing_deg
+    );
 }

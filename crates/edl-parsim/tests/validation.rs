@@ -8,8 +8,8 @@ mod common;
 use common::example;
 
 use edl_parsim::{
-    Body, BodyDrag, Earth, EarthModel, Inflation, Initial, Integration,
-    ParSimCase, Stage, Trigger, run,
+    Body, BodyDrag, Earth, EarthModel, Inflation, Initial, Integration, ParSimCase, Stage, Trigger,
+    run,
 };
 
 fn rel(a: f64, b: f64) -> f64 {
