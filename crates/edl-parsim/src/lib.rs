@@ -505,10 +505,5 @@ pub(crate) fn load_air(case: &ParSimCase, base_dir: Option<&Path>) -> Result<mod
         .load(base_dir, &case.wind_perturbation)
         .map_err(|e| validate::atmos_error("wind", &e))?
         .with_ground(case.ground_altitude_m);
-    Ok(model::Air {
-        atmosphere,
-        calm: wind.is_calm(),
-        wind,
-        ground: case.ground_altitude_m,
-    })
+    Ok(model::Air::new(atmosphere, wind, case.ground_altitude_m))
 }

@@ -44,6 +44,9 @@ pub(crate) fn velocity(y: &State) -> Vector3<f64> {
 #[derive(Clone, Debug)]
 pub(crate) struct Air {
     pub atmosphere: LoadedAtmosphere,
+    /// The same model when it is US76, called directly: inlined into the right-hand side, the
+    /// state's unused fields (the viscosity's power law) are not computed (same values).
+    pub us76: Option<edl_atmos::Us76>,
     pub wind: LoadedWind,
     /// `wind.is_calm()`, kept to skip the wind terms.
     pub calm: bool,
@@ -53,14 +56,36 @@ pub(crate) struct Air {
 }
 
 impl Air {
+    /// The air of a loaded atmosphere and wind over the ground at `ground`.
+    pub(crate) fn new(atmosphere: LoadedAtmosphere, wind: LoadedWind, ground: f64) -> Self {
+        Air {
+            us76: match &atmosphere {
+                LoadedAtmosphere::Us76(u) => Some(*u),
+                _ => None,
+            },
+            atmosphere,
+            calm: wind.is_calm(),
+            wind,
+            ground,
+        }
+    }
+
+    #[inline(always)]
+    fn state(&self, h: f64) -> Result<edl_atmos::AtmosphereState, edl_atmos::AtmosError> {
+        match &self.us76 {
+            Some(u) => u.state(h),
+            None => self.atmosphere.state(h),
+        }
+    }
+
     /// (density, speed of sound) at altitude `h`.
     #[inline]
     pub(crate) fn eval(&self, h: f64) -> Result<(f64, f64), String> {
-        match self.atmosphere.state(h) {
+        match self.state(h) {
             Ok(s) => Ok((s.density_kg_m3, s.speed_of_sound_m_s)),
             Err(e) => {
                 if h < self.ground {
-                    if let Ok(s) = self.atmosphere.state(self.ground) {
+                    if let Ok(s) = self.state(self.ground) {
                         return Ok((s.density_kg_m3, s.speed_of_sound_m_s));
                     }
                 }
@@ -263,6 +288,9 @@ pub(crate) struct Model<'a> {
     pub air: &'a Air,
     /// ω of the planet (0: no rotation terms).
     omega: f64,
+    /// (R, μ) of a sphere: the right-hand side's height and gravity share |r| (the same values
+    /// as [`edl_core::planet::Planet::height`] and `gravity`, one square root fewer).
+    sphere: Option<(f64, f64)>,
     pub mass: f64,
     pub body_area: f64,
     pub body_on: bool,
@@ -297,6 +325,12 @@ impl<'a> Model<'a> {
             geo,
             air,
             omega: geo.planet.omega_rad_s(),
+            sphere: match geo.planet {
+                edl_core::planet::Planet::Sphere {
+                    radius_m, mu_m3_s2, ..
+                } => Some((radius_m, mu_m3_s2)),
+                _ => None,
+            },
             mass,
             body_area: body.area_m2(),
             body_on: cfg.body_on,
@@ -340,10 +374,19 @@ impl<'a> Model<'a> {
         cda
     }
 
+    /// The height of a position (inlined on the sphere).
+    #[inline]
+    fn height(&self, r: &Vector3<f64>) -> f64 {
+        match self.sphere {
+            Some((radius, _)) => r.norm() - radius,
+            None => self.geo.planet.height(r),
+        }
+    }
+
     /// The altitude at a state.
     #[inline]
     pub(crate) fn altitude(&self, y: &State) -> f64 {
-        self.geo.planet.height(&position(y))
+        self.height(&position(y))
     }
 
     /// Earth-relative velocity (inertial axes).
@@ -361,9 +404,17 @@ impl<'a> Model<'a> {
     #[inline]
     fn velocities(&self, y: &State) -> (f64, Vector3<f64>, Vector3<f64>) {
         let r = position(y);
+        let h = if self.air.calm { self.height(&r) } else { 0.0 };
+        self.velocities_at(y, h)
+    }
+
+    /// [`Model::velocities`] with the height `h` already known when the wind is calm.
+    #[inline]
+    fn velocities_at(&self, y: &State, h: f64) -> (f64, Vector3<f64>, Vector3<f64>) {
+        let r = position(y);
         let v_rel = self.v_rel(&r, &velocity(y));
         if self.air.calm {
-            (self.geo.planet.height(&r), v_rel, v_rel)
+            (h, v_rel, v_rel)
         } else {
             let l = self.geo.planet.local(&r);
             let w = self.air.wind.wind_ned(l.height_m);
@@ -498,12 +549,25 @@ impl<'a> Model<'a> {
 impl edl_ode::OdeSystem<6> for Model<'_> {
     #[inline]
     fn rhs(&self, t: f64, y: &State) -> State {
-        let (h, _, va) = self.velocities(y);
+        let r = position(y);
+        let (h_sphere, g) = match self.sphere {
+            Some((radius, mu)) => {
+                let r2 = r.norm_squared();
+                let rn = r2.sqrt();
+                let g = if r2 == 0.0 {
+                    Vector3::zeros()
+                } else {
+                    r * (-mu / (r2 * rn))
+                };
+                (rn - radius, g)
+            }
+            None => (self.geo.planet.height(&r), self.geo.planet.gravity(&r)),
+        };
+        let (h, _, va) = self.velocities_at(y, h_sphere);
         let (rho, a) = self.air_at(h);
         let speed = va.norm();
         let mach = if a > 0.0 { speed / a } else { 0.0 };
         let k = 0.5 * rho * speed * self.drag_area(t, mach) / self.mass;
-        let g = self.geo.planet.gravity(&position(y));
         State::new(
             y[3],
             y[4],
