@@ -561,7 +561,15 @@ impl edl_ode::OdeSystem<6> for Model<'_> {
                 };
                 (rn - radius, g)
             }
-            None => (self.geo.planet.height(&r), self.geo.planet.gravity(&r)),
+            // with wind, `velocities_at` finds the height with the local frame
+            None => (
+                if self.air.calm {
+                    self.geo.planet.height(&r)
+                } else {
+                    0.0
+                },
+                self.geo.planet.gravity(&r),
+            ),
         };
         let (h, _, va) = self.velocities_at(y, h_sphere);
         let (rho, a) = self.air_at(h);
