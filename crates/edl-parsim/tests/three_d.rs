@@ -246,3 +246,44 @@ fn the_wind_example_drifts_by_the_integral_of_its_wind() {
         a.bearing_deg
     );
 }
+
+/// Wind errors from edl-atmos name `wind.<field>` (and `wind_perturbation.<field>`) with the
+/// line of the case file.
+#[test]
+fn wind_errors_name_the_field_and_line() {
+    let base = std::fs::read_to_string(common::root().join("examples/stratos3_wind.ron"))
+        .unwrap_or_default();
+    let cases = [
+        (
+            "altitude_m: [0.0, 1000.0, 3000.0,",
+            "altitude_m: [0.0, 1000.0, 900.0,",
+            "wind.altitude_m[2]",
+        ),
+        (
+            "east_m_s:   [4.9,",
+            "east_m_s:   [4000.0,",
+            "wind.east_m_s[0]",
+        ),
+        (
+            "    launch_site:",
+            "    wind_perturbation: (speed_factor: -1.0),\n    launch_site:",
+            "wind_perturbation.speed_factor",
+        ),
+    ];
+    for (from, to, field) in cases {
+        assert!(base.contains(from), "{from}");
+        let text = base.replacen(from, to, 1);
+        match ParSimCase::from_ron_str(&text, "w.ron") {
+            Err(e) => {
+                assert_eq!(e.field(), Some(field), "{e}");
+                // the line of the field's own key (`altitude_m`, `east_m_s`, `speed_factor`)
+                let key = field.rsplit('.').next().unwrap_or(field);
+                let key = key.split('[').next().unwrap_or(key);
+                let line = e.location().and_then(|l| l.line).unwrap_or(0);
+                let text_line = text.lines().nth(line.saturating_sub(1)).unwrap_or("");
+                assert!(text_line.contains(key), "{e}: line {line} is {text_line:?}");
+            }
+            Ok(_) => panic!("accepted {to}"),
+        }
+    }
+}
