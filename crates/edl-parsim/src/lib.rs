@@ -72,10 +72,13 @@
 //! (no latitude, longitude or heading) is released at latitude 0, longitude 0, heading east, on
 //! the non-rotating sphere in still air: its trajectory lies in the equatorial plane and every
 //! figure is the 2-D one (tests/reproduces_2d.rs; measured against the 2-D implementation at
-//! rtol = atol = 1e-12: the figures within 2e-9 relative, event times within 2e-8 s, except the
-//! heat load and the times and altitudes of the maxima, which depend on the step sequence:
-//! within 2e-7 relative and 6e-5 s; at the default tolerances, whose steps are limited by the
-//! maximum step, within 1e-11 relative and 1e-10 s, most figures bit for bit). Dopri5's tolerances
+//! rtol = atol = 1e-12, nine cases: the figures within 1.9e-9 relative (1e-9 but for three
+//! maxima of a `mass_margin` variant), event times within 2e-8 s, except what depends on the
+//! step sequence, which rounding changes at such tolerances: the heat load (a quadrature on the
+//! steps, within 1.8e-7 relative) and where the maxima lie (altitudes within 4.3e-7 relative,
+//! times within 5.4e-5 s: a maximum's location is ill-conditioned); at the cases' own
+//! tolerances, whose steps are mostly limited by the maximum step, within 1e-11 relative and
+//! 1e-10 s, most figures bit for bit). Dopri5's tolerances
 //! are `integration.rtol` and `atol` times √(4/6): its error norm is the root mean square over
 //! the state's components, and this makes the norm of a planar 3-D state (two components zero)
 //! the norm of the 2-D state, so that the paper's tolerances keep their meaning.
@@ -394,11 +397,16 @@
 //!   to the rotating Earth); edl reports the difference rather than fitting it.
 //!
 //! ## Speed
-//! One Stratos III α = 0 run with its summary (538 steps, 3234 right-hand sides, 3180 recorded
-//! output times) takes about 0.39 ms of CPU time (benches/benches/parsim.rs; figures and
-//! conditions in benches/README.md), against the 0.5 ms. About 40 % of it is the US76
-//! evaluation. The hot path allocates nothing per step; the trajectory columns are derived
-//! only when read, so a study that keeps only summaries does not pay for them.
+//! One Stratos III α = 0 run with its summary (538 steps, 3234 right-hand sides) took 0.39 ms
+//! of CPU time in the 2-D implementation (benches/benches/parsim.rs, benches/README.md). The
+//! 3-D model executes 7.6 % more instructions on it (callgrind, 103 runs: 401.9 M against
+//! 373.4 M): the six-component integrator, the airspeed and the place. On a loaded 2-core
+//! machine, timed in a loop beside the 2-D code: 0.49–0.58 ms against 0.37–0.49 ms; in a
+//! sounding-like wind table on the sphere 0.54 ms, on the rotating WGS-84 Earth with J2 and
+//! wind 0.73 ms (the same machine; the benches give the quiet-machine figures). The wind terms
+//! are skipped in calm air and the rotation terms at ω = 0; the sphere's height and gravity
+//! share |r|; US76 is called directly; the hot path allocates nothing per step; the trajectory
+//! columns (place, projection) are derived only when read.
 #![warn(missing_docs)]
 
 use std::path::Path;

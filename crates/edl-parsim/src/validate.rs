@@ -11,7 +11,11 @@
 //! enough that no arithmetic of the simulator can overflow, underflow to a hang or produce a
 //! NaN from them. Cross-field rules: a trigger that can never fire, a time trigger at or after
 //! the time limit, the mass contingency taking the mass out of its range, and the trajectory's
-//! size budget ([`MAX_SAMPLES`] rows over `integration.max_time_s`).
+//! size budget ([`MAX_SAMPLES`] rows over `integration.max_time_s`), `initial.range_m` together
+//! with `launch_site`, and the atmosphere's cover of the release altitude and the ground (the
+//! one out-of-range policy, crate documentation). Atmosphere and wind parameter errors from
+//! edl-atmos are named `atmosphere.<field>`, `wind.<field>`, `wind_perturbation.<field>`; a
+//! file's content error keeps the file and line ([`files`], with `validate_in`).
 
 use edl_core::limits::{Bounds, format_number};
 use edl_core::table::Table1D;

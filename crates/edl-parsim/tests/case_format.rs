@@ -419,6 +419,9 @@ fn other_atmospheres_parse_round_trip_and_run() {
         "Constant(density_kg_m3: 1.2, speed_of_sound_m_s: 340.0)",
         "Model(Exponential((surface_density_kg_m3: 1.225, scale_height_m: 7200.0, temperature_k: 288.15)))",
         "Model(Us76)",
+        // the edl-atmos spelling of the same models (issue 13: one atmosphere type)
+        "Exponential((surface_density_kg_m3: 1.225, scale_height_m: 7200.0, temperature_k: 288.15))",
+        "Model(Constant(density_kg_m3: 1.2, speed_of_sound_m_s: 340.0))",
     ] {
         let t = replace_once(
             &text("stratos3_alpha0.ron"),
