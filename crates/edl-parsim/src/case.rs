@@ -139,23 +139,50 @@ pub enum EarthModel {
 }
 
 /// The spellings of `atmosphere` a case file may use: every [`edl_atmos::AtmosphereModel`]
-/// as itself (`Us76`, `Exponential(..)`, `Table(path:)`, `Constant(density_kg_m3:,
-/// speed_of_sound_m_s:)`, ...), and the 2-D ParSim spelling `Model(<AtmosphereModel>)`. All
-/// mean the model they name; `Us76` is one model with one out-of-range policy (crate
-/// documentation) whichever way it is written.
+/// variant as itself (`Us76`, `Exponential(..)`, `Table(path:)`, `Constant(density_kg_m3:,
+/// speed_of_sound_m_s:)`), and the 2-D ParSim spelling `Model(<AtmosphereModel>)`, which takes
+/// any variant. All mean the model they name; `Us76` is one model with one out-of-range policy
+/// (crate documentation) whichever way it is written. The variants are listed (not an
+/// untagged fallback) so that an unknown or missing field inside one is reported at its own
+/// line and column; a variant edl-atmos adds is written `Model(<it>)` until it is listed here.
 #[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum AtmosphereSpelling {
+    /// `Us76`.
+    Us76,
+    /// `Exponential((surface_density_kg_m3:, scale_height_m:, temperature_k:, ..))`.
+    Exponential(edl_atmos::Exponential),
+    /// `Table(path:)`.
+    Table {
+        /// The CSV file.
+        path: String,
+    },
+    /// `Constant(density_kg_m3:, speed_of_sound_m_s:)`.
+    Constant {
+        /// Density \[kg/m³\].
+        density_kg_m3: f64,
+        /// Speed of sound \[m/s\].
+        speed_of_sound_m_s: f64,
+    },
     /// `Model(<AtmosphereModel>)`, as 2-D ParSim files wrote it.
     Model(edl_atmos::AtmosphereModel),
-    /// The model itself.
-    #[serde(untagged)]
-    Direct(edl_atmos::AtmosphereModel),
 }
 
 impl From<AtmosphereSpelling> for edl_atmos::AtmosphereModel {
     fn from(s: AtmosphereSpelling) -> Self {
+        use edl_atmos::AtmosphereModel as M;
         match s {
-            AtmosphereSpelling::Model(m) | AtmosphereSpelling::Direct(m) => m,
+            AtmosphereSpelling::Us76 => M::Us76,
+            AtmosphereSpelling::Exponential(e) => M::Exponential(e),
+            AtmosphereSpelling::Table { path } => M::Table { path },
+            AtmosphereSpelling::Constant {
+                density_kg_m3,
+                speed_of_sound_m_s,
+            } => M::Constant {
+                density_kg_m3,
+                speed_of_sound_m_s,
+            },
+            AtmosphereSpelling::Model(m) => m,
         }
     }
 }
