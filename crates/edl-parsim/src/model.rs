@@ -40,13 +40,23 @@ pub(crate) fn velocity(y: &State) -> Vector3<f64> {
     Vector3::new(y[3], y[4], y[5])
 }
 
+/// The direct evaluation of the common atmospheres (see [`Air::fast`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum FastAir {
+    Us76(edl_atmos::Us76),
+    /// (density, speed of sound) of a uniform atmosphere.
+    Uniform(f64, f64),
+    General,
+}
+
 /// The atmosphere and wind of a run, loaded once (cheap to clone: files are shared).
 #[derive(Clone, Debug)]
 pub(crate) struct Air {
     pub atmosphere: LoadedAtmosphere,
-    /// The same model when it is US76, called directly: inlined into the right-hand side, the
-    /// state's unused fields (the viscosity's power law) are not computed (same values).
-    pub us76: Option<edl_atmos::Us76>,
+    /// The same model when it is US76 or uniform, evaluated directly: inlined into the
+    /// right-hand side, the state's unused fields (the viscosity's power law, the uniform air's
+    /// temperature and pressure) are not computed (same values).
+    pub fast: FastAir,
     pub wind: LoadedWind,
     /// `wind.is_calm()`, kept to skip the wind terms.
     pub calm: bool,
@@ -59,9 +69,12 @@ impl Air {
     /// The air of a loaded atmosphere and wind over the ground at `ground`.
     pub(crate) fn new(atmosphere: LoadedAtmosphere, wind: LoadedWind, ground: f64) -> Self {
         Air {
-            us76: match &atmosphere {
-                LoadedAtmosphere::Us76(u) => Some(*u),
-                _ => None,
+            fast: match &atmosphere {
+                LoadedAtmosphere::Us76(u) => FastAir::Us76(*u),
+                LoadedAtmosphere::Constant(c) => {
+                    FastAir::Uniform(c.density_kg_m3, c.speed_of_sound_m_s)
+                }
+                _ => FastAir::General,
             },
             atmosphere,
             calm: wind.is_calm(),
@@ -71,22 +84,24 @@ impl Air {
     }
 
     #[inline(always)]
-    fn state(&self, h: f64) -> Result<edl_atmos::AtmosphereState, edl_atmos::AtmosError> {
-        match &self.us76 {
-            Some(u) => u.state(h),
-            None => self.atmosphere.state(h),
-        }
+    fn state(&self, h: f64) -> Result<(f64, f64), edl_atmos::AtmosError> {
+        let s = match &self.fast {
+            FastAir::Uniform(rho, a) if h.is_finite() => return Ok((*rho, *a)),
+            FastAir::Us76(u) => u.state(h),
+            _ => self.atmosphere.state(h),
+        }?;
+        Ok((s.density_kg_m3, s.speed_of_sound_m_s))
     }
 
     /// (density, speed of sound) at altitude `h`.
     #[inline]
     pub(crate) fn eval(&self, h: f64) -> Result<(f64, f64), String> {
         match self.state(h) {
-            Ok(s) => Ok((s.density_kg_m3, s.speed_of_sound_m_s)),
+            Ok(v) => Ok(v),
             Err(e) => {
                 if h < self.ground {
-                    if let Ok(s) = self.state(self.ground) {
-                        return Ok((s.density_kg_m3, s.speed_of_sound_m_s));
+                    if let Ok(v) = self.state(self.ground) {
+                        return Ok(v);
                     }
                 }
                 Err(e.to_string())
