@@ -400,13 +400,14 @@
 //! One Stratos III α = 0 run with its summary (538 steps, 3234 right-hand sides) took 0.39 ms
 //! of CPU time in the 2-D implementation (benches/benches/parsim.rs, benches/README.md). The
 //! 3-D model executes 7.6 % more instructions on it (callgrind, 103 runs: 401.9 M against
-//! 373.4 M): the six-component integrator, the airspeed and the place. On a loaded 2-core
-//! machine, timed in a loop beside the 2-D code: 0.49–0.58 ms against 0.37–0.49 ms; in a
-//! sounding-like wind table on the sphere 0.54 ms, on the rotating WGS-84 Earth with J2 and
-//! wind 0.73 ms (the same machine; the benches give the quiet-machine figures). The wind terms
-//! are skipped in calm air and the rotation terms at ω = 0; the sphere's height and gravity
-//! share |r|; US76 is called directly; the hot path allocates nothing per step; the trajectory
-//! columns (place, projection) are derived only when read.
+//! 373.4 M): the six-component integrator, the airspeed and the place. Timed in a loop on a
+//! shared 2-core machine beside the 2-D code (best of 5 × 400 runs, load average 1.8): 0.43 ms
+//! against 0.36 ms for the 2-D code; Stratos III in a wind table (the El Arenosillo example's) on
+//! the non-rotating sphere 0.46 ms, on the rotating WGS-84 Earth with J2 0.64 ms
+//! (examples/stratos3_wind.ron). The wind terms are skipped in calm air and the rotation terms
+//! at ω = 0; the sphere's height and gravity share |r|; US76 and a uniform atmosphere are
+//! evaluated directly; the hot path allocates nothing per step; the trajectory columns
+//! (place, projection) are derived only when read.
 #![warn(missing_docs)]
 
 use std::path::Path;
