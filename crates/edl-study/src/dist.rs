@@ -11,6 +11,21 @@
 //! | `Uniform` | low a, high b | a + u (b − a) |
 //! | `Triangular` | low a, mode c, high b | a + √(u (b−a)(c−a)) for u < (c−a)/(b−a), else b − √((1−u)(b−a)(b−c)) |
 //! | `LogNormal` | median m, σ of ln | m exp(σ Φ⁻¹(u)) |
+//! | `Choice` | values v₀ … vₙ₋₁ | v_k with k = min(⌊u n⌋, n − 1) |
+//!
+//! `Choice(values: [..])` draws one element of a list, each with probability 1/n (to within
+//! 2⁻⁵², the resolution of u), from the same single uniform as every other distribution, so
+//! it is reproducible from (seed, run index) exactly like them. The values are all numbers
+//! (`Choice(values: [0.5, 0.8, 1.2])`: the drawn number is the parameter's value) or all
+//! strings (`Choice(values: ["soundings/a.txt", "soundings/b.txt"])`: the drawn string is
+//! written into the case, for a string-valued field such as `wind.Sounding.path`). A Choice
+//! needs mode `Absolute` (the value is the drawn element), at least one value, and cannot be
+//! part of a correlation (a copula needs an ordered variable); a list of strings needs a
+//! string field and a list of numbers a numeric one. Relative file paths among the strings
+//! mean what they mean in the base case: relative to the base case file's folder (to the study
+//! file's folder for an inline base case), since they are written into the case verbatim.
+//! [`Distribution::quantile`] of a Choice gives the drawn number, or for strings the drawn
+//! string's position k in the list (the study maps it to the string).
 //!
 //! Correlated parameters use a Gaussian copula: the standard normal scores z = Φ⁻¹(u) of the
 //! correlated group are mixed, z' = L z, with L the Cholesky factor of the correlation matrix
@@ -162,6 +177,50 @@ pub enum Distribution {
         /// Standard deviation of the logarithm, > 0.
         sigma_ln: f64,
     },
+    /// One element of `values`, each with probability 1/n (mode `Absolute` only).
+    Choice {
+        /// The values: all numbers or all strings, at least one.
+        values: Vec<ChoiceValue>,
+    },
+}
+
+/// One value of a [`Distribution::Choice`]: a number or a string (written as such in RON).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ChoiceValue {
+    /// A number.
+    Number(f64),
+    /// A string (a file path, a name).
+    Text(String),
+}
+
+impl ChoiceValue {
+    /// The number, for a numeric value.
+    pub fn as_number(&self) -> Option<f64> {
+        match self {
+            ChoiceValue::Number(x) => Some(*x),
+            ChoiceValue::Text(_) => None,
+        }
+    }
+
+    /// The string, for a string value.
+    pub fn as_text(&self) -> Option<&str> {
+        match self {
+            ChoiceValue::Number(_) => None,
+            ChoiceValue::Text(s) => Some(s),
+        }
+    }
+}
+
+/// The position drawn by a `Choice` of `n` values from the uniform `u ∈ (0, 1)`:
+/// min(⌊u n⌋, n − 1) (the minimum guards the rounding of u n for u next to 1).
+pub fn choice_index(u: f64, n: usize) -> usize {
+    let k = (u * n as f64).floor();
+    if k >= 0.0 {
+        (k as usize).min(n.saturating_sub(1))
+    } else {
+        0
+    }
 }
 
 fn one() -> f64 {
@@ -263,14 +322,66 @@ impl Distribution {
                 within("median", median, SCALE)?;
                 within("sigma_ln", sigma_ln, Bounds::above(0.0, MAX_SIGMA_LN, ""))
             }
+            Distribution::Choice { ref values } => {
+                let Some(first) = values.first() else {
+                    return Err(("values", "the list of values is empty".into()));
+                };
+                let text = first.as_text().is_some();
+                for (k, v) in values.iter().enumerate() {
+                    match v {
+                        ChoiceValue::Number(x) if text => {
+                            return Err((
+                                "values",
+                                format!(
+                                    "value {k} is the number {}, but value 0 is a string: the values must all be strings or all numbers",
+                                    f(*x)
+                                ),
+                            ));
+                        }
+                        ChoiceValue::Text(s) if !text => {
+                            return Err((
+                                "values",
+                                format!(
+                                    "value {k} is the string \"{s}\", but value 0 is a number: the values must all be numbers or all strings"
+                                ),
+                            ));
+                        }
+                        ChoiceValue::Number(x) => {
+                            LOCATION.check(*x).map_err(|reason| {
+                                ("values", format!("value {k} = {} {reason}", f(*x)))
+                            })?;
+                        }
+                        ChoiceValue::Text(s) if s.is_empty() => {
+                            return Err(("values", format!("value {k} is an empty string")));
+                        }
+                        ChoiceValue::Text(_) => {}
+                    }
+                }
+                Ok(())
+            }
         }
+    }
+
+    /// Whether this is a `Choice` of strings (a string-valued parameter).
+    pub fn is_text_choice(&self) -> bool {
+        matches!(self, Distribution::Choice { values } if values.first().is_some_and(|v| v.as_text().is_some()))
     }
 
     /// The smallest and largest value a draw can take: the quantile at the ends of the
     /// uniforms a run can feed it (`unit_open` gives [2⁻⁵³, 1 − 2⁻⁵³]; a correlated
     /// parameter's copula can reach [`f64::MIN_POSITIVE`, 1 − ε/2], the wider range used here).
-    /// Every quantile function is monotone, so these bound every draw.
+    /// Every quantile function is monotone, so these bound every draw; a `Choice` (not
+    /// ordered) gives the smallest and largest of its numbers (of its positions, for strings).
     pub fn extremes(&self) -> (f64, f64) {
+        if let Distribution::Choice { values } = self {
+            return values
+                .iter()
+                .enumerate()
+                .map(|(k, v)| v.as_number().unwrap_or(k as f64))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                    (lo.min(x), hi.max(x))
+                });
+        }
         (
             self.quantile(f64::MIN_POSITIVE),
             self.quantile(1.0 - f64::EPSILON / 2.0),
@@ -311,6 +422,13 @@ impl Distribution {
             Distribution::LogNormal { median, sigma_ln } => {
                 median * (sigma_ln * normal_quantile(u)).exp()
             }
+            Distribution::Choice { ref values } => {
+                let k = choice_index(u, values.len());
+                match values.get(k) {
+                    Some(ChoiceValue::Number(x)) => *x,
+                    _ => k as f64,
+                }
+            }
         }
     }
 
@@ -345,6 +463,19 @@ impl Distribution {
                     median * (0.5 * s2).exp(),
                     median * median * s2.exp() * (s2.exp() - 1.0),
                 )
+            }
+            Distribution::Choice { ref values } => {
+                // Of the numbers, or of the positions 0 … n − 1 for strings.
+                let n = values.len().max(1) as f64;
+                let x = |k: usize, v: &ChoiceValue| v.as_number().unwrap_or(k as f64);
+                let mean = values.iter().enumerate().map(|(k, v)| x(k, v)).sum::<f64>() / n;
+                let var = values
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| (x(k, v) - mean).powi(2))
+                    .sum::<f64>()
+                    / n;
+                (mean, var)
             }
         }
     }

@@ -403,7 +403,12 @@ pub fn run_study(
         .iter()
         .map(|p| p.path.as_str().to_string())
         .collect();
-    let table = ResultTable::build(parameters, &nominal, &records);
+    let labels = study
+        .parameters()
+        .iter()
+        .map(|p| p.labels().map(<[String]>::to_vec))
+        .collect();
+    let table = ResultTable::build(parameters, &nominal, &records).with_labels(labels);
     let dir_of_study = Path::new(&study.file).parent().map(Path::to_path_buf);
     let provenance = Provenance::new(study.text.as_bytes(), study.seed(), dir_of_study.as_deref());
     let ctx = Context {

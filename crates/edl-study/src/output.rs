@@ -158,13 +158,21 @@ fn write_csvs(dir: &Path, ctx: &Context<'_>, table: &ResultTable) -> Result<(), 
     let line = ctx.provenance.line();
     let rows: Vec<&Row> = table.rows.iter().collect();
     let runs = dir.join("runs.csv");
-    let bytes = write_rows_csv(&line, &table.parameters, &table.metrics, &rows, None)
-        .map_err(|e| non_finite(&runs, e))?;
+    let bytes = write_rows_csv(
+        &line,
+        &table.parameters,
+        &table.labels,
+        &table.metrics,
+        &rows,
+        None,
+    )
+    .map_err(|e| non_finite(&runs, e))?;
     write_atomic(&runs, &bytes)?;
     let nominal = dir.join("nominal.csv");
     let bytes = write_rows_csv(
         &line,
         &table.parameters,
+        &table.labels,
         &table.metrics,
         &[&table.nominal],
         Some("nominal"),
@@ -325,7 +333,11 @@ pub fn analyse(spec: &StudyFile, table: &ResultTable) -> Analysis {
 
 fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
     let ok_rows: Vec<&Row> = table.rows.iter().filter(|r| r.is_ok()).collect();
-    let p = table.parameters.len();
+    // String parameters (a Choice of strings) have no order: they are left out of the fit.
+    let numeric: Vec<usize> = (0..table.parameters.len())
+        .filter(|&j| !table.is_text(j))
+        .collect();
+    let p = numeric.len();
     let candidates: Vec<usize> = (0..table.metrics.len())
         .filter(|&k| !table.checks[k])
         .collect();
@@ -338,8 +350,12 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
         if rows.len() < p + 2 || metrics.is_empty() {
             return;
         }
-        let inputs: Vec<Vec<f64>> = (0..p)
-            .map(|j| rows.iter().map(|r| r.inputs[j]).collect())
+        if p == 0 {
+            return;
+        }
+        let inputs: Vec<Vec<f64>> = numeric
+            .iter()
+            .map(|&j| rows.iter().map(|r| r.inputs[j]).collect())
             .collect();
         let outputs: Vec<Vec<f64>> = metrics
             .iter()
@@ -361,7 +377,7 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
                     .map(|j| {
                         (
                             k,
-                            j,
+                            numeric[j],
                             fit.coefficients[m][j],
                             stats::pearson(&input_ranks[j], &y_ranks),
                             fit.r_squared[m],
@@ -508,8 +524,15 @@ pub fn write_full(
     if matches!(ctx.spec.method, Method::Grid { .. }) {
         let rows: Vec<&Row> = analysis.feasible.iter().map(|&i| &table.rows[i]).collect();
         let path = dir.join("feasible.csv");
-        let bytes = write_rows_csv(&line, &table.parameters, &table.metrics, &rows, None)
-            .map_err(|e| non_finite(&path, e))?;
+        let bytes = write_rows_csv(
+            &line,
+            &table.parameters,
+            &table.labels,
+            &table.metrics,
+            &rows,
+            None,
+        )
+        .map_err(|e| non_finite(&path, e))?;
         write_atomic(&path, &bytes)?;
     }
     let mut analysis = analysis;
@@ -543,12 +566,21 @@ fn fmt_sig(x: f64) -> String {
     }
 }
 
+/// A parameter's value for the report: its string, or the number.
+fn input_text(table: &ResultTable, j: usize, x: f64) -> String {
+    match table.label(j, x) {
+        Some(text) => format!("\"{text}\""),
+        None => fmt_sig(x),
+    }
+}
+
 fn inputs_text(table: &ResultTable, row: &Row) -> String {
     table
         .parameters
         .iter()
         .zip(&row.inputs)
-        .map(|(p, x)| format!("`{p}` = {}", fmt_sig(*x)))
+        .enumerate()
+        .map(|(j, (p, x))| format!("`{p}` = {}", input_text(table, j, *x)))
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -603,8 +635,13 @@ fn report(ctx: &Context<'_>, table: &ResultTable, a: &Analysis, plots: &[String]
         );
     }
     let _ = writeln!(s, "## Parameters\n\n| parameter | nominal |\n|---|---|");
-    for (name, x) in table.parameters.iter().zip(&table.nominal.inputs) {
-        let _ = writeln!(s, "| `{name}` | {} |", fmt_sig(*x));
+    for (j, (name, x)) in table
+        .parameters
+        .iter()
+        .zip(&table.nominal.inputs)
+        .enumerate()
+    {
+        let _ = writeln!(s, "| `{name}` | {} |", input_text(table, j, *x));
     }
     let _ = writeln!(s, "\n## Nominal run\n");
     if table.nominal.is_ok() {
@@ -949,11 +986,25 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
         }
     }
     let spec = crate::load::parse_study_text(&text, "study.ron")?;
-    let parameters: Vec<String> = match &spec.method {
-        Method::Grid { axes } => axes.iter().map(|a| a.parameter.clone()).collect(),
-        Method::MonteCarlo { dispersions, .. } => {
-            dispersions.iter().map(|d| d.parameter.clone()).collect()
-        }
+    let (parameters, mut labels): (Vec<String>, Vec<Option<Vec<String>>>) = match &spec.method {
+        Method::Grid { axes } => axes.iter().map(|a| (a.parameter.clone(), None)).collect(),
+        Method::MonteCarlo { dispersions, .. } => dispersions
+            .iter()
+            .map(|d| {
+                let texts = match &d.distribution {
+                    crate::dist::Distribution::Choice { values }
+                        if d.distribution.is_text_choice() =>
+                    {
+                        values
+                            .iter()
+                            .map(|v| v.as_text().map(str::to_string))
+                            .collect::<Option<Vec<String>>>()
+                    }
+                    _ => None,
+                };
+                (d.parameter.clone(), texts)
+            })
+            .collect(),
     };
     let mut checks: Vec<String> = infos
         .iter()
@@ -968,7 +1019,13 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
             let bytes = verify_checksum(dir, info, name)?;
             verify_csv_provenance(&dir.join(name), &bytes, &first.provenance)?;
         }
-        let nom = read_rows_csv(&dir.join("nominal.csv"), &parameters, &checks)?;
+        let nom = read_rows_csv(
+            &dir.join("nominal.csv"),
+            &parameters,
+            &mut labels,
+            true,
+            &checks,
+        )?;
         let nom = match <[RunRecord; 1]>::try_from(nom) {
             Ok([n]) => n,
             Err(v) => {
@@ -990,7 +1047,13 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
                 )));
             }
         }
-        let rows = read_rows_csv(&dir.join("runs.csv"), &parameters, &checks)?;
+        let rows = read_rows_csv(
+            &dir.join("runs.csv"),
+            &parameters,
+            &mut labels,
+            false,
+            &checks,
+        )?;
         let expected = info.range[1] - info.range[0];
         if let Some((k, r)) = rows
             .iter()
@@ -1019,7 +1082,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
         records.extend(rows);
     }
     let nominal = nominal.ok_or_else(|| StudyError::Merge("no nominal run".into()))?;
-    let table = ResultTable::build(parameters, &nominal, &records);
+    let table = ResultTable::build(parameters, &nominal, &records).with_labels(labels);
     let ctx = Context {
         spec: &spec,
         text: &text,

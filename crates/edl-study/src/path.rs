@@ -16,8 +16,12 @@
 //! cd_over_mach.y[*]` addresses the whole list as one parameter, a *scale factor* (nominal 1)
 //! that multiplies every element (to disperse a drag table as a whole, say).
 //!
+//! A path may also end on a string, for a string-valued dispersion (`Choice` of strings, e.g.
+//! `wind.Sounding.path`): [`ParamPath::get_text`], [`ParamPath::set_text`].
+//!
 //! An unknown or non-numeric path is an error that names it and
-//! lists the nearest valid numeric paths by Levenshtein distance.
+//! lists the nearest valid numeric paths by Levenshtein distance (the nearest string-valued
+//! paths for a string parameter).
 
 use std::fmt;
 
@@ -79,6 +83,27 @@ pub enum PathError {
         /// The nearest valid numeric paths.
         suggestions: Vec<String>,
     },
+    /// A string parameter's path leads to something other than a string.
+    #[error("parameter `{path}` is {found}, not a string (the values of the Choice are strings){}", suggest(.suggestions))]
+    NotText {
+        /// The path given.
+        path: String,
+        /// What was found there (`a number`, `a structure`, ...).
+        found: String,
+        /// The nearest string-valued paths.
+        suggestions: Vec<String>,
+    },
+}
+
+fn describe(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null (an absent optional value)",
+        Value::Bool(_) => "a boolean",
+        Value::String(_) => "a string",
+        Value::Array(_) => "a list",
+        Value::Object(_) => "a structure",
+        Value::Number(_) => "a number",
+    }
 }
 
 fn suggest(suggestions: &[String]) -> String {
@@ -226,6 +251,31 @@ impl ParamPath {
         v.as_f64().ok_or_else(|| self.not_numeric(root, v))
     }
 
+    /// The string at this path in `root` (not a `[*]` path); errors name the path and suggest
+    /// the nearest string-valued paths.
+    pub fn get_text<'a>(&self, root: &'a Value) -> Result<&'a str, PathError> {
+        let suggestions = || nearest(&self.text, &text_leaves(root), 5);
+        let mut v = root;
+        for seg in &self.segments {
+            v = step(v, seg).ok_or_else(|| PathError::Unknown {
+                path: self.text.clone(),
+                missing: seg_text(seg),
+                suggestions: suggestions(),
+            })?;
+        }
+        v.as_str().ok_or_else(|| PathError::NotText {
+            path: self.text.clone(),
+            found: describe(v).to_string(),
+            suggestions: suggestions(),
+        })
+    }
+
+    /// Replaces the string at this path (which must hold a string) by `text`.
+    pub fn set_text(&self, root: &mut Value, text: &str) -> Result<(), PathError> {
+        self.get_text(root)?;
+        self.write_at(root, Value::String(text.to_string()))
+    }
+
     /// Sets the number at this path in `root` (the path must lead to a number already); for a
     /// `[*]` path, multiplies every element of the list by `x`.
     pub fn set(&self, root: &mut Value, x: f64) -> Result<(), PathError> {
@@ -337,28 +387,15 @@ impl ParamPath {
     }
 
     fn unknown(&self, root: &Value, k: usize) -> PathError {
-        let missing = match &self.segments[k] {
-            Segment::Key(key) => key.clone(),
-            Segment::Index(i) => format!("[{i}]"),
-            Segment::All => "[*]".to_string(),
-            Segment::Select { field, value } => format!("[{field}={value}]"),
-        };
         PathError::Unknown {
             path: self.text.clone(),
-            missing,
+            missing: seg_text(&self.segments[k]),
             suggestions: nearest(&self.text, &numeric_leaves(root), 5),
         }
     }
 
     fn not_numeric(&self, root: &Value, v: &Value) -> PathError {
-        let found = match v {
-            Value::Null => "null (an absent optional value)",
-            Value::Bool(_) => "a boolean",
-            Value::String(_) => "a string",
-            Value::Array(_) => "a list",
-            Value::Object(_) => "a structure",
-            Value::Number(_) => "a number",
-        };
+        let found = describe(v);
         let candidates: Vec<String> = numeric_leaves(root)
             .into_iter()
             .filter(|p| p.starts_with(&self.text))
@@ -373,6 +410,16 @@ impl ParamPath {
             found: found.to_string(),
             suggestions,
         }
+    }
+}
+
+/// A segment as written in a path.
+fn seg_text(seg: &Segment) -> String {
+    match seg {
+        Segment::Key(key) => key.clone(),
+        Segment::Index(i) => format!("[{i}]"),
+        Segment::All => "[*]".to_string(),
+        Segment::Select { field, value } => format!("[{field}={value}]"),
     }
 }
 
@@ -436,7 +483,14 @@ fn step_mut<'a>(v: &'a mut Value, seg: &Segment) -> Option<&'a mut Value> {
 /// or by `[name]` where the elements have a string `name`), in document order.
 pub fn numeric_leaves(root: &Value) -> Vec<String> {
     let mut out = Vec::new();
-    collect_leaves(root, String::new(), &mut out);
+    collect_leaves(root, String::new(), &mut out, false);
+    out
+}
+
+/// Every string leaf of `root` as a path (as [`numeric_leaves`]; a `name` field is a leaf too).
+pub fn text_leaves(root: &Value) -> Vec<String> {
+    let mut out = Vec::new();
+    collect_leaves(root, String::new(), &mut out, true);
     out
 }
 
@@ -448,20 +502,21 @@ fn join(prefix: &str, key: &str) -> String {
     }
 }
 
-fn collect_leaves(v: &Value, prefix: String, out: &mut Vec<String>) {
+fn collect_leaves(v: &Value, prefix: String, out: &mut Vec<String>, text: bool) {
     match v {
-        Value::Number(_) => out.push(prefix),
+        Value::Number(_) if !text => out.push(prefix),
+        Value::String(_) if text => out.push(prefix),
         Value::Object(map) => {
             if let Some(tag) = variant_key(map) {
-                collect_leaves(&map[tag], prefix, out);
+                collect_leaves(&map[tag], prefix, out, text);
             } else {
                 for (k, child) in map {
-                    collect_leaves(child, join(&prefix, k), out);
+                    collect_leaves(child, join(&prefix, k), out, text);
                 }
             }
         }
         Value::Array(items) => {
-            if items.len() > 1 && items.iter().all(Value::is_number) {
+            if !text && items.len() > 1 && items.iter().all(Value::is_number) {
                 out.push(format!("{prefix}[*]"));
             }
             for (i, child) in items.iter().enumerate() {
@@ -473,7 +528,7 @@ fn collect_leaves(v: &Value, prefix: String, out: &mut Vec<String>) {
                     }
                     _ => format!("{prefix}[{i}]"),
                 };
-                collect_leaves(child, label, out);
+                collect_leaves(child, label, out, text);
             }
         }
         _ => {}

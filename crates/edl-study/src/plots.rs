@@ -326,7 +326,14 @@ pub fn write_plots(
             order.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
             let mut chosen: Vec<usize> = order.iter().map(|e| e.0).take(SCATTER_INPUTS).collect();
             if chosen.is_empty() {
-                chosen = (0..table.parameters.len()).take(SCATTER_INPUTS).collect();
+                // String parameters (a Choice of strings) have no axis: never a panel.
+                chosen = (0..table.parameters.len())
+                    .filter(|&j| !table.is_text(j))
+                    .take(SCATTER_INPUTS)
+                    .collect();
+            }
+            if chosen.is_empty() {
+                return Ok(written);
             }
             let inputs: Vec<(String, Vec<f64>)> = chosen
                 .iter()

@@ -50,6 +50,12 @@ pub trait Simulator: Send + Sync + fmt::Debug {
     fn check(&self, case: &Value) -> Result<(), RunFailure>;
     /// Deserialises, validates and runs a case; returns its summary as a JSON value.
     fn run(&self, case: &Value) -> Result<Value, RunFailure>;
+    /// Like [`Simulator::check`], and also reads and checks the files the case names (a
+    /// sounding): what a study does once for each string a `Choice` can write into the case.
+    /// The default is [`Simulator::check`] (for simulators whose cases name no files).
+    fn check_files(&self, case: &Value) -> Result<(), RunFailure> {
+        self.check(case)
+    }
 }
 
 /// How a [`TypedSim`] runs a typed case.
@@ -72,6 +78,8 @@ impl<C> Copy for RunFn<C> {}
 pub struct TypedSim<C> {
     name: &'static str,
     validate: fn(&C) -> Result<(), String>,
+    /// The validation with files read, against the base folder (None: `validate`).
+    validate_in: Option<fn(&C, Option<&Path>) -> Result<(), String>>,
     run: RunFn<C>,
     base_dir: Option<PathBuf>,
     _case: PhantomData<fn() -> C>,
@@ -96,6 +104,7 @@ impl<C> TypedSim<C> {
         Self {
             name,
             validate,
+            validate_in: None,
             run: RunFn::Plain(run),
             base_dir: None,
             _case: PhantomData,
@@ -113,10 +122,22 @@ impl<C> TypedSim<C> {
         Self {
             name,
             validate,
+            validate_in: None,
             run: RunFn::InDir(run),
             base_dir: None,
             _case: PhantomData,
         }
+    }
+
+    /// The same simulator checking the files a case names with `validate_in` (the case's
+    /// validation with its files read, relative paths against the base folder), for
+    /// [`Simulator::check_files`].
+    pub fn with_file_check(
+        mut self,
+        validate_in: fn(&C, Option<&Path>) -> Result<(), String>,
+    ) -> Self {
+        self.validate_in = Some(validate_in);
+        self
     }
 
     /// The same simulator resolving relative paths in the case against `dir` (the folder of
@@ -151,6 +172,16 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
         self.typed(case).map(|_| ())
     }
 
+    fn check_files(&self, case: &Value) -> Result<(), RunFailure> {
+        let typed = self.typed(case)?;
+        match self.validate_in {
+            Some(validate_in) => {
+                validate_in(&typed, self.base_dir.as_deref()).map_err(RunFailure::Invalid)
+            }
+            None => Ok(()),
+        }
+    }
+
     fn run(&self, case: &Value) -> Result<Value, RunFailure> {
         let typed = self.typed(case)?;
         match self.run {
@@ -165,7 +196,7 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
 /// [`TypedSim::with_base_dir`]). A run computes only the summary
 /// ([`edl_parsim::run_summary_in`]: the same summary as a full run, without the trajectory).
 pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
-    TypedSim::new_in(
+    TypedSim::<edl_parsim::ParSimCase>::new_in(
         "parsim",
         |c| c.validate().map_err(|e| e.to_string()),
         |c, dir| {
@@ -173,12 +204,13 @@ pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
             crate::finite::to_value(&summary).map_err(|e| format!("the summary: {e}"))
         },
     )
+    .with_file_check(|c, dir| c.validate_in(dir).map_err(|e| e.to_string()))
 }
 
 /// The TumSim simulator (relative paths against the working directory; see
 /// [`TypedSim::with_base_dir`]).
 pub fn tumsim() -> TypedSim<edl_tumsim::TumSimCase> {
-    TypedSim::new_in(
+    TypedSim::<edl_tumsim::TumSimCase>::new_in(
         "tumsim",
         |c| c.validate().map_err(|e| e.to_string()),
         |c, dir| {
@@ -186,6 +218,7 @@ pub fn tumsim() -> TypedSim<edl_tumsim::TumSimCase> {
             crate::finite::to_value(out.summary()).map_err(|e| format!("the summary: {e}"))
         },
     )
+    .with_file_check(|c, dir| c.validate_in(dir).map_err(|e| e.to_string()))
 }
 
 pub mod toy {

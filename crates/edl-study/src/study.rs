@@ -6,6 +6,14 @@
 //! 128-bit state and stream are built by SplitMix64 from (seed, i). No generator is shared
 //! between runs, so results are bit-identical for any thread count and any execution order.
 //! The nominal run (the base case unchanged) comes on top of the indexed runs.
+//!
+//! A string-valued parameter (a `Choice` of strings, [`crate::dist`]) is carried among the
+//! numeric inputs as the position of its string in the parameter's [`Parameter::labels`]: the
+//! Choice's values in order, then the base case's own string if it is not among them (the
+//! nominal run's input). Its strings are written into the case by [`Parameter::apply`] and into
+//! runs.csv as text. Every distinct string is checked once, when the study is built (the
+//! simulator's [`Simulator::check_files`]: the case with that value is validated, its files
+//! read), so a missing sounding fails `edl check`, not run 137.
 
 use std::ops::Range;
 use std::sync::Arc;
@@ -23,7 +31,7 @@ use crate::hash::splitmix64;
 use crate::metrics::{Metric, flatten};
 use crate::path::ParamPath;
 use crate::sim::{RunFailure, Simulator};
-use crate::spec::{Constraint, MAX_GRID_POINTS, MAX_RUNS, Method, StudyFile};
+use crate::spec::{Constraint, Dispersion, MAX_GRID_POINTS, MAX_RUNS, Method, StudyFile};
 
 /// One varied parameter.
 #[derive(Clone, Debug)]
@@ -34,15 +42,48 @@ pub struct Parameter {
     pub nominal: f64,
     /// For a `[*]` path: the list's values in the base case.
     base_list: Option<Vec<f64>>,
+    /// For a string parameter: its strings (the input is a position in this list).
+    labels: Option<Vec<String>>,
 }
 
 impl Parameter {
     /// Writes the value `x` of this parameter into `case` (a copy of the base case, possibly
     /// holding other values at this path from a previous run: the result does not depend on them).
+    /// For a string parameter x is the position of the string in [`Parameter::labels`].
     pub fn apply(&self, case: &mut Value, x: f64) -> Result<(), crate::path::PathError> {
+        if let Some(labels) = &self.labels {
+            let text = self
+                .label(x)
+                .ok_or_else(|| crate::path::PathError::NotText {
+                    path: self.path.as_str().to_string(),
+                    found: format!(
+                        "being set to string number {} of {}",
+                        edl_core::limits::format_number(x),
+                        labels.len()
+                    ),
+                    suggestions: Vec::new(),
+                })?;
+            return self.path.set_text(case, text);
+        }
         match &self.base_list {
             Some(base) => self.path.set_scaled(case, base, x),
             None => self.path.set(case, x),
+        }
+    }
+
+    /// For a string parameter: its strings, the Choice's values then, if it is not among
+    /// them, the base case's string (None for a numeric parameter).
+    pub fn labels(&self) -> Option<&[String]> {
+        self.labels.as_deref()
+    }
+
+    /// For a string parameter: the string of input `x` (a position in [`Parameter::labels`]).
+    pub fn label(&self, x: f64) -> Option<&str> {
+        let labels = self.labels.as_ref()?;
+        if x >= 0.0 && x.fract() == 0.0 {
+            labels.get(x as usize).map(String::as_str)
+        } else {
+            None
         }
     }
 }
@@ -155,6 +196,42 @@ impl Study {
             let at = ["method", list, q.as_str()];
             let path =
                 ParamPath::parse(name).map_err(|e| fail(field.clone(), &at, e.to_string()))?;
+            if let Method::MonteCarlo { dispersions, .. } = &spec.method {
+                if let Some(d) = dispersions.get(k) {
+                    let texts = check_choice(d).map_err(|(sub, m)| {
+                        let sub_field = if sub == "mode" {
+                            format!("method.dispersions[{k}].mode")
+                        } else {
+                            format!("method.dispersions[{k}].distribution.{sub}")
+                        };
+                        fail(sub_field, &["method", "dispersions", q.as_str(), sub], m)
+                    })?;
+                    if let Some(texts) = texts {
+                        if params.iter().any(|p: &Parameter| p.path.as_str() == name) {
+                            return Err(fail(field, &at, format!("`{name}` is varied twice")));
+                        }
+                        let quoted_values: Vec<String> = texts.iter().map(|t| quoted(t)).collect();
+                        let param = text_parameter(&path, texts, &base, sim.as_ref()).map_err(
+                            |(j, m)| match j {
+                                Some(j) => fail(
+                                    format!("method.dispersions[{k}].distribution.values[{j}]"),
+                                    &[
+                                        "method",
+                                        "dispersions",
+                                        q.as_str(),
+                                        "values",
+                                        quoted_values[j].as_str(),
+                                    ],
+                                    m,
+                                ),
+                                None => fail(field.clone(), &at, m),
+                            },
+                        )?;
+                        params.push(param);
+                        continue;
+                    }
+                }
+            }
             let nominal = path
                 .get(&base)
                 .map_err(|e| fail(field.clone(), &at, e.to_string()))?;
@@ -177,6 +254,7 @@ impl Study {
                 path,
                 nominal,
                 base_list,
+                labels: None,
             });
         }
         let sampler = match &spec.method {
@@ -282,6 +360,15 @@ impl Study {
                                 })?;
                             if idx.contains(&i) {
                                 return Err(fail(field, &at, format!("`{name}` is listed twice")));
+                            }
+                            if matches!(dispersions[i].distribution, Distribution::Choice { .. }) {
+                                return Err(fail(
+                                    field,
+                                    &at,
+                                    format!(
+                                        "`{name}` is dispersed by a Choice, which cannot be correlated (a Gaussian copula needs an ordered variable)"
+                                    ),
+                                ));
                             }
                             idx.push(i);
                         }
@@ -529,6 +616,72 @@ impl Study {
         }
         Ok(())
     }
+}
+
+/// For a `Choice` dispersion: its values checked (not empty, all of one kind: the
+/// distribution's own validation) and its mode (`Absolute` only); then the strings of a
+/// Choice of strings (None for any other dispersion). Errors: (sub-field, message).
+fn check_choice(d: &Dispersion) -> Result<Option<Vec<String>>, (&'static str, String)> {
+    let Distribution::Choice { values } = &d.distribution else {
+        return Ok(None);
+    };
+    d.distribution.validate()?;
+    if d.mode != Mode::Absolute {
+        return Err((
+            "mode",
+            format!(
+                "a Choice needs mode Absolute (the value is the drawn element), not {:?}",
+                d.mode
+            ),
+        ));
+    }
+    Ok(values
+        .iter()
+        .map(|v| v.as_text().map(str::to_string))
+        .collect())
+}
+
+/// The parameter of a Choice of strings at `path`: the base case must hold a string there;
+/// each distinct string is written into a copy of the base case and checked with its files
+/// ([`Simulator::check_files`]) once. Errors: (Some(position of the first occurrence of the
+/// string at fault), message), or (None, message) for the path itself.
+fn text_parameter(
+    path: &ParamPath,
+    texts: Vec<String>,
+    base: &Value,
+    sim: &dyn Simulator,
+) -> Result<Parameter, (Option<usize>, String)> {
+    let nominal_text = path.get_text(base).map_err(|e| (None, e.to_string()))?;
+    let mut checked: Vec<&str> = Vec::new();
+    for (j, text) in texts.iter().enumerate() {
+        if checked.contains(&text.as_str()) {
+            continue;
+        }
+        checked.push(text);
+        let mut probe = base.clone();
+        path.set_text(&mut probe, text)
+            .map_err(|e| (Some(j), e.to_string()))?;
+        sim.check_files(&probe).map_err(|e| {
+            (
+                Some(j),
+                format!("`{}` cannot be \"{text}\": {}", path.as_str(), e.message()),
+            )
+        })?;
+    }
+    let mut labels = texts;
+    let nominal = match labels.iter().position(|t| t == nominal_text) {
+        Some(k) => k,
+        None => {
+            labels.push(nominal_text.to_string());
+            labels.len() - 1
+        }
+    };
+    Ok(Parameter {
+        path: path.clone(),
+        nominal: nominal as f64,
+        base_list: None,
+        labels: Some(labels),
+    })
 }
 
 /// Checks that every value a dispersion can give its parameter is finite and within

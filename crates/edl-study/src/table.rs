@@ -11,6 +11,11 @@
 //! ([`write_rows_csv`]), and so is reading one back ([`read_rows_csv`], which also checks the
 //! index, the statuses and that only `ok` rows hold metric values).
 //!
+//! A string parameter (a `Choice` of strings) is written as its string, e.g.
+//! `soundings/a.txt`, and read back to its position among the parameter's strings
+//! ([`ResultTable::labels`]); reading nominal.csv may add the base case's string to them (it
+//! is the last label when it is not among the Choice's values), reading runs.csv may not.
+//!
 //! Metric columns: the nominal run's metrics in summary order, then any metric that only other
 //! runs produced, sorted by name (a pure function of the set of names, so shards agree).
 
@@ -52,6 +57,9 @@ impl Row {
 pub struct ResultTable {
     /// Parameter (column) names.
     pub parameters: Vec<String>,
+    /// For each parameter, its strings if it is string-valued (inputs are positions in the
+    /// list), None for a numeric one ([`crate::study::Parameter::labels`]).
+    pub labels: Vec<Option<Vec<String>>>,
     /// Metric (column) names.
     pub metrics: Vec<String>,
     /// Whether each metric is a pass/fail check.
@@ -153,11 +161,36 @@ impl ResultTable {
             .collect();
         let nominal = to_row(nominal, &metrics, &column);
         Self {
+            labels: vec![None; parameters.len()],
             parameters,
             metrics,
             checks,
             nominal,
             rows,
+        }
+    }
+
+    /// The same table with the strings of its string-valued parameters (one entry per
+    /// parameter; a list of another length leaves every parameter numeric).
+    pub fn with_labels(mut self, labels: Vec<Option<Vec<String>>>) -> Self {
+        if labels.len() == self.parameters.len() {
+            self.labels = labels;
+        }
+        self
+    }
+
+    /// Whether parameter `j` is string-valued.
+    pub fn is_text(&self, j: usize) -> bool {
+        self.labels.get(j).is_some_and(Option::is_some)
+    }
+
+    /// The text of input `x` of parameter `j`: its string for a string parameter, else None.
+    pub fn label(&self, j: usize, x: f64) -> Option<&str> {
+        let labels = self.labels.get(j)?.as_ref()?;
+        if x >= 0.0 && x.fract() == 0.0 {
+            labels.get(x as usize).map(String::as_str)
+        } else {
+            None
         }
     }
 
@@ -181,6 +214,7 @@ impl ResultTable {
 pub fn write_rows_csv(
     provenance_line: &str,
     parameters: &[String],
+    labels: &[Option<Vec<String>>],
     metrics: &[String],
     rows: &[&Row],
     index_label: Option<&str>,
@@ -214,6 +248,22 @@ pub fn write_rows_csv(
                 .map(Some)
                 .chain(r.values.iter().map(Option::as_ref));
             for (c, v) in cells.enumerate() {
+                if let (Some(Some(strings)), Some(&x)) = (labels.get(c), v) {
+                    let text = (x >= 0.0 && x.fract() == 0.0)
+                        .then(|| strings.get(x as usize))
+                        .flatten()
+                        .ok_or_else(|| {
+                            format!(
+                                "run {}: `{}` holds string number {} of {}",
+                                r.index,
+                                header.get(c + 1).map_or("?", String::as_str),
+                                edl_core::limits::format_number(x),
+                                strings.len()
+                            )
+                        })?;
+                    w.write_field(text).map_err(e)?;
+                    continue;
+                }
                 match v {
                     Some(&x) if !x.is_finite() => {
                         return Err(format!(
@@ -259,9 +309,15 @@ pub fn provenance_pairs(text: &str) -> Vec<(String, String)> {
 /// Every cell is verified: the index is a run number (`nominal` in nominal.csv), numbers parse
 /// and are finite, `warnings` is a count, the status is `ok`, `invalid` or `failed`, and only
 /// an `ok` row holds metric values (a failed run with values has been edited).
+///
+/// `labels` holds the strings of each string parameter (None for a numeric one); with
+/// `extend`, a string not among them is appended (nominal.csv: the base case's own string),
+/// without it, such a string is an error.
 pub fn read_rows_csv(
     path: &Path,
     parameters: &[String],
+    labels: &mut [Option<Vec<String>>],
+    extend: bool,
     checks: &[String],
 ) -> Result<Vec<RunRecord>, StudyError> {
     let bad = |m: String| StudyError::Merge(format!("{}: {m}", path.display()));
@@ -315,7 +371,29 @@ pub fn read_rows_csv(
                 .parse::<usize>()
                 .map_err(|_| row(format!("the index `{s}` is not a run number")))?,
         };
-        let inputs = (1..=p).map(parse).collect::<Result<Vec<_>, _>>()?;
+        let mut inputs = Vec::with_capacity(p);
+        for c in 1..=p {
+            match labels.get_mut(c - 1) {
+                Some(Some(strings)) => {
+                    let s = field(c);
+                    let k = match strings.iter().position(|t| t == s) {
+                        Some(k) => k,
+                        None if extend => {
+                            strings.push(s.to_string());
+                            strings.len() - 1
+                        }
+                        None => {
+                            return Err(row(format!(
+                                "`{}` holds `{s}`, which is not one of its Choice's values",
+                                header[c]
+                            )));
+                        }
+                    };
+                    inputs.push(k as f64);
+                }
+                _ => inputs.push(parse(c)?),
+            }
+        }
         let warnings = field(n - 3)
             .parse::<usize>()
             .map_err(|_| row(format!("`warnings` holds `{}`, not a count", field(n - 3))))?;
