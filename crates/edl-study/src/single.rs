@@ -5,7 +5,11 @@
 //! - `summary.json`: the simulator's summary plus a `provenance` object (edl version, git
 //!   revision, FNV-1a hash of the case file),
 //! - SVG plots: ParSim: `altitude.svg`, `speed.svg`, `forces.svg` (altitude, speed and the
-//!   body, stage and total forces over time, like the paper's Figs. 11–13); TumSim:
+//!   body, stage and total forces over time, like the paper's Figs. 11–13), and
+//!   `ground_track.svg` when the trajectory has `east_m` and `north_m` columns (a 3-D run):
+//!   the track from the launch site at equal scales, each deployed stage's deployment point
+//!   (`stages[..].deploy.east_m`/`north_m` of summary.json) and the landing point
+//!   (`landing.east_m`/`north_m`) marked and labelled ([`crate::plots::ground_plot`]); TumSim:
 //!   `altitude.svg`, `speed.svg`, `euler_angles.svg`, `body_rates.svg` (Figs. 17–20).
 //!
 //! The case is read and validated (with the command-line [`Overrides`] of its budget applied)
@@ -203,6 +207,38 @@ fn series_plot(
     ))
 }
 
+/// The ground-track plot of a run whose trajectory has `east_m` and `north_m` (None
+/// otherwise), marked with the deployments and the landing found in `summary`.
+fn ground_track_plot(
+    series: &dyn Fn(&str) -> Option<Vec<f64>>,
+    summary: &serde_json::Value,
+) -> Option<(String, Result<String, String>)> {
+    let (east, north) = (series("east_m")?, series("north_m")?);
+    let point =
+        |v: &serde_json::Value| Some((v.get("east_m")?.as_f64()?, v.get("north_m")?.as_f64()?));
+    let mut marks: Vec<crate::plots::GroundMark> = summary
+        .get("stages")
+        .and_then(serde_json::Value::as_array)
+        .into_iter()
+        .flatten()
+        .filter_map(|stage| {
+            let (e, n) = point(stage.get("deploy")?)?;
+            let name = stage
+                .get("name")
+                .and_then(serde_json::Value::as_str)
+                .unwrap_or("stage");
+            Some((format!("{name} deploys"), e, n))
+        })
+        .collect();
+    if let Some((e, n)) = summary.get("landing").and_then(point) {
+        marks.push(("landing".to_string(), e, n));
+    }
+    Some((
+        "ground_track.svg".to_string(),
+        crate::plots::ground_plot("Ground track", Some((&east, &north)), &[], &marks),
+    ))
+}
+
 fn run_parsim(
     case: &edl_parsim::ParSimCase,
     case_dir: Option<&Path>,
@@ -235,6 +271,7 @@ fn run_parsim(
             &["speed_m_s", "horizontal_speed_m_s", "vertical_speed_m_s"],
         ),
         series_plot(&series, "forces.svg", "Forces", "force [N]", &force_refs),
+        ground_track_plot(&series, &summary),
     ]
     .into_iter()
     .flatten()
