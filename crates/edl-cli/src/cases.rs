@@ -260,7 +260,11 @@ pub fn study(args: &StudyArgs) -> ExitCode {
                             .parameters
                             .iter()
                             .zip(&row.inputs)
-                            .map(|(p, x)| format!("{p} = {}", format_number(*x)))
+                            .enumerate()
+                            .map(|(j, (p, x))| match outcome.table.label(j, *x) {
+                                Some(text) => format!("{p} = \"{text}\""),
+                                None => format!("{p} = {}", format_number(*x)),
+                            })
                             .collect();
                         say(&format!(
                             "optimum: run {}: {}",
@@ -268,6 +272,9 @@ pub fn study(args: &StudyArgs) -> ExitCode {
                             inputs.join(", ")
                         ));
                     }
+                }
+                if let Some(line) = edl_study::output::landing_spread(&outcome.table, a) {
+                    say(&line);
                 }
                 say(&format!("report: {}", out.join("summary.md").display()));
             }

@@ -10,7 +10,10 @@
 //!   `budget` (also for every run of `edl study`).
 //! - `edl check FILE.ron...`: validate case or study files without running them.
 //! - `edl study STUDY.ron --out DIR [--threads N] [--runs A..B]`: a grid or Monte Carlo study;
-//!   with `--runs`, one shard of it.
+//!   with `--runs`, one shard of it. The summary line gives the runs, failures and warnings,
+//!   a grid's optimum, and for runs that report a landing point (3-D ParSim) its spread
+//!   (`edl_study::output::landing_spread`: mean ± standard deviation of north and east, the
+//!   distance from the launch site at p50/p95/p99 and its maximum).
 //! - `edl study merge SHARD_DIR... --out DIR`: join shards into the study's full outputs.
 //!
 //! Outputs are staged beside `--out` and moved into place when complete; Ctrl-C removes the

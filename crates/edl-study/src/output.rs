@@ -566,6 +566,90 @@ fn fmt_sig(x: f64) -> String {
     }
 }
 
+/// The landing-point spread of a study whose runs report `landing.north_m` and
+/// `landing.east_m` (a 3-D ParSim study; None otherwise), in one line: mean ± standard
+/// deviation of north and east over the completed runs, and the distance from the launch
+/// site (`landing.drift_m`) at p50, p95, p99 and its maximum. Printed by `edl study` and
+/// written into summary.md.
+pub fn landing_spread(table: &ResultTable, a: &Analysis) -> Option<String> {
+    let stat = |name: &str| {
+        table
+            .metric_index(name)
+            .and_then(|k| a.statistics.get(k).cloned().flatten())
+    };
+    let (north, east) = (stat("landing.north_m")?, stat("landing.east_m")?);
+    let mut line = format!(
+        "Landing points ({} runs): north {} ± {} m, east {} ± {} m (mean ± standard deviation)",
+        north.n,
+        fmt_sig(north.mean),
+        fmt_sig(north.std),
+        fmt_sig(east.mean),
+        fmt_sig(east.std)
+    );
+    if let Some(d) = stat("landing.drift_m") {
+        let _ = write!(
+            line,
+            "; distance from the launch site p50 {} m, p95 {} m, p99 {} m, max {} m",
+            fmt_sig(d.quantiles[2]),
+            fmt_sig(d.quantiles[3]),
+            fmt_sig(d.quantiles[4]),
+            fmt_sig(d.max)
+        );
+    }
+    line.push('.');
+    Some(line)
+}
+
+/// For each string parameter (a Choice of strings, left out of the sensitivity fit): the
+/// completed runs and the mean of the key metrics (at most 4) for each of its values.
+fn by_string_value(s: &mut String, table: &ResultTable, key: &[usize]) {
+    let key: Vec<usize> = key.iter().copied().take(4).collect();
+    for j in (0..table.parameters.len()).filter(|&j| table.is_text(j)) {
+        let Some(labels) = table.labels[j].as_ref() else {
+            continue;
+        };
+        let _ = writeln!(
+            s,
+            "\nBy value of `{}` (a string parameter, left out of the sensitivity fit): completed runs and mean of the key metrics.\n",
+            table.parameters[j]
+        );
+        let names: Vec<String> = key
+            .iter()
+            .map(|&k| format!("`{}`", table.metrics[k]))
+            .collect();
+        let _ = writeln!(s, "| value | runs | {} |", names.join(" | "));
+        let _ = writeln!(s, "|---|---|{}", "---|".repeat(key.len()));
+        for (v, label) in labels.iter().enumerate() {
+            let rows: Vec<&Row> = table
+                .rows
+                .iter()
+                .filter(|r| r.is_ok() && r.inputs[j] == v as f64)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let means: Vec<String> = key
+                .iter()
+                .map(|&k| {
+                    let x: Vec<f64> = rows.iter().filter_map(|r| r.values[k]).collect();
+                    let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
+                    if x.is_empty() || !mean.is_finite() {
+                        "–".to_string()
+                    } else {
+                        fmt_sig(mean)
+                    }
+                })
+                .collect();
+            let _ = writeln!(
+                s,
+                "| \"{label}\" | {} | {} |",
+                rows.len(),
+                means.join(" | ")
+            );
+        }
+    }
+}
+
 /// A parameter's value for the report: its string, or the number.
 fn input_text(table: &ResultTable, j: usize, x: f64) -> String {
     match table.label(j, x) {
@@ -691,6 +775,10 @@ fn report(ctx: &Context<'_>, table: &ResultTable, a: &Analysis, plots: &[String]
          are left out here; statistics.csv has them all.",
         QUANTILES.map(|q| q.0).join(", ")
     );
+    if let Some(line) = landing_spread(table, a) {
+        let _ = writeln!(s, "\n{line}");
+    }
+    by_string_value(&mut s, table, &key_metrics(spec, table));
     let _ = writeln!(s, "\n## Envelope checks and constraints\n");
     let _ = writeln!(
         s,
