@@ -412,9 +412,10 @@ pub fn key_metrics(spec: &StudyFile, table: &ResultTable) -> Vec<usize> {
             .filter_map(|m| table.metric_index(m))
             .collect();
     }
-    const PREFERRED: [&str; 11] = [
+    const PREFERRED: [&str; 12] = [
         "landing.speed_m_s",
         "landing.range_m",
+        "landing.drift_m",
         "landing.time_s",
         "max_speed.speed_m_s",
         "max_speed_m_s",
