@@ -142,6 +142,19 @@ fn input_files() -> Vec<PathBuf> {
     files
 }
 
+/// Copies the files of `from` into `to`, sub-folders included (examples/soundings).
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap().filter_map(Result::ok) {
+        let path = entry.path();
+        if path.is_dir() {
+            copy_tree(&path, &to.join(entry.file_name()));
+        } else if path.is_file() {
+            std::fs::copy(&path, to.join(entry.file_name())).unwrap();
+        }
+    }
+}
+
 /// `edl check`'s loading of one file.
 fn check(path: &Path, is_study: bool) -> Result<(), edl_study::StudyError> {
     if is_study {
@@ -161,12 +174,7 @@ fn an_unknown_field_at_every_level_of_every_input_file_is_a_located_parse_error(
         let dir = original.parent().unwrap();
         let name = original.file_name().unwrap();
         let copy_dir = scratch.join(dir.file_name().unwrap());
-        std::fs::create_dir_all(&copy_dir).unwrap();
-        for entry in std::fs::read_dir(dir).unwrap().filter_map(Result::ok) {
-            if entry.path().is_file() {
-                std::fs::copy(entry.path(), copy_dir.join(entry.file_name())).unwrap();
-            }
-        }
+        copy_tree(dir, &copy_dir);
         let target = copy_dir.join(name);
         let text = std::fs::read_to_string(&original).unwrap();
         let is_study = edl_study::load::first_item_name(&text) == "Study";
