@@ -65,7 +65,11 @@ fn assert_svg(path: &Path) -> String {
     assert!(svg.starts_with("<svg"), "{}", path.display());
     assert!(svg.trim_end().ends_with("</svg>"), "{}", path.display());
     assert_eq!(svg.matches("<svg").count(), 1);
-    assert!(!svg.contains("NaN") && !svg.contains("inf\""), "{}", path.display());
+    assert!(
+        !svg.contains("NaN") && !svg.contains("inf\""),
+        "{}",
+        path.display()
+    );
     svg
 }
 
@@ -82,7 +86,13 @@ fn run_writes_the_ground_track() {
         assert_svg(&out.join(plot));
     }
     let svg = assert_svg(&out.join("ground_track.svg"));
-    for label in ["drogue deploys", "main deploys", "landing", "launch site", "ground track"] {
+    for label in [
+        "drogue deploys",
+        "main deploys",
+        "landing",
+        "launch site",
+        "ground track",
+    ] {
         assert!(svg.contains(label), "{label}");
     }
     let summary: serde_json::Value =

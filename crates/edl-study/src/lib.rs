@@ -1,7 +1,8 @@
 //! edl-study: run single cases and studies of many cases (grid searches, Monte Carlo,
 //! sensitivity analysis) in parallel and bit-reproducibly.
 //!
-//! - [`single`]: one case file → trajectory.csv, events.csv, summary.json, SVG plots.
+//! - [`single`]: one case file → trajectory.csv, events.csv, summary.json, SVG plots (with a
+//!   ground track for a 3-D ParSim run).
 //! - [`spec`]: the study file format; [`path`]: parameter paths into a case;
 //!   [`metrics`]: metric names (the flattened summary); [`dist`]: distributions and sampling.
 //! - [`study`]: a loaded study and its parallel execution (rayon; run i depends only on

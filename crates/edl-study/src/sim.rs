@@ -74,12 +74,15 @@ impl<C> Clone for RunFn<C> {
 
 impl<C> Copy for RunFn<C> {}
 
+/// A case's validation with its files read, relative paths against a folder.
+type ValidateIn<C> = fn(&C, Option<&Path>) -> Result<(), String>;
+
 /// Adapter from a typed case and two functions to [`Simulator`].
 pub struct TypedSim<C> {
     name: &'static str,
     validate: fn(&C) -> Result<(), String>,
     /// The validation with files read, against the base folder (None: `validate`).
-    validate_in: Option<fn(&C, Option<&Path>) -> Result<(), String>>,
+    validate_in: Option<ValidateIn<C>>,
     run: RunFn<C>,
     base_dir: Option<PathBuf>,
     _case: PhantomData<fn() -> C>,

@@ -10,6 +10,10 @@
 //!         dispersions: [
 //!             (parameter: "body.mass_kg", mode: Relative, distribution: Uniform(low: -0.1, high: 0.1)),
 //!             (parameter: "initial.speed_m_s", mode: Offset, distribution: Normal(std: 5.0)),
+//!             (parameter: "wind_perturbation.speed_factor", mode: Absolute,
+//!              distribution: TruncatedNormal(mean: 1.0, std: 0.2, low: 0.4, high: 1.6)),
+//!             (parameter: "wind.Sounding.path", mode: Absolute,       // a string: one file per run
+//!              distribution: Choice(values: ["soundings/a.txt", "soundings/b.txt"])),
 //!         ],
 //!         correlation: Some((parameters: ["a", "b"], matrix: [[1.0, 0.5], [0.5, 1.0]])),   // optional
 //!     ),
@@ -31,7 +35,21 @@
 //! Axis values must be finite, and so must the spacing: `Linspace` needs `end − start` finite,
 //! `Logspace` needs `end / start` finite and non-zero.
 //!
-//! Dispersion modes and distributions: see [`crate::dist`].
+//! Dispersion modes and distributions: see [`crate::dist`]. A `Choice(values: [..])` draws
+//! one element of a list of numbers or of strings (mode `Absolute` only, not in a
+//! correlation); a list of strings disperses a string field, such as the sounding file of
+//! `wind: Sounding(path: ..)`, its relative paths meaning what they mean in the base case
+//! (relative to the base case file's folder). Every distinct string is checked once, with its
+//! files, when the study is loaded (by `edl check` as by `edl study`). In the outputs a string
+//! parameter's column holds the drawn string; it is left out of the sensitivity fit and the
+//! scatter plots (it has no order) and summary.md gives instead the runs and the mean of the
+//! key metrics for each of its values.
+//!
+//! Plots of a study (see [`crate::plots`]): histograms and input scatter plots of the key
+//! metrics, the landing-range distribution, and, when the runs report `landing.east_m` and
+//! `landing.north_m` (3-D ParSim), the landing points at equal scales (`landing_points.svg`).
+//! summary.md and `edl study` then also give the landing spread
+//! ([`crate::output::landing_spread`]).
 //!
 //! Constraints: `Envelopes` (every envelope check of the summary, i.e. every boolean metric,
 //! must be true), `AtMost(metric, value)` (metric ≤ value), `AtLeast(metric, value)`

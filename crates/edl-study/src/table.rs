@@ -372,7 +372,7 @@ pub fn read_rows_csv(
                 .map_err(|_| row(format!("the index `{s}` is not a run number")))?,
         };
         let mut inputs = Vec::with_capacity(p);
-        for c in 1..=p {
+        for (c, name) in header.iter().enumerate().take(p + 1).skip(1) {
             match labels.get_mut(c - 1) {
                 Some(Some(strings)) => {
                     let s = field(c);
@@ -384,8 +384,7 @@ pub fn read_rows_csv(
                         }
                         None => {
                             return Err(row(format!(
-                                "`{}` holds `{s}`, which is not one of its Choice's values",
-                                header[c]
+                                "`{name}` holds `{s}`, which is not one of its Choice's values"
                             )));
                         }
                     };
