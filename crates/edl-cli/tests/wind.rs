@@ -303,3 +303,38 @@ fn check_rejects_bad_choices_with_their_place() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// A relative path among a Choice's strings means what the base case's own paths mean:
+/// relative to the base case file's folder, not to the study file's (here in a sub-folder).
+#[test]
+fn choice_paths_are_relative_to_the_base_case_folder() {
+    let study = |path: &str| {
+        format!(
+            "Study(\n    base: File(\"../case.ron\"),\n    method: MonteCarlo(runs: 3, seed: 1, dispersions: [\n        (parameter: \"wind.Sounding.path\", mode: Absolute, distribution: Choice(values: [\"{path}\"])),\n    ]),\n)\n"
+        )
+    };
+    let dir = folder("relative", SOUNDING, &[]);
+    std::fs::create_dir_all(dir.join("studies")).unwrap();
+    let good = dir.join("studies/good.ron");
+    let bad = dir.join("studies/bad.ron");
+    std::fs::write(&good, study("soundings/el_arenosillo_winter.txt")).unwrap();
+    std::fs::write(&bad, study("../soundings/el_arenosillo_winter.txt")).unwrap();
+    let o = edl(&["check", s(&good)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = dir.join("out");
+    let o = edl(&["study", s(&good), "--out", s(&out)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert_eq!(
+        column(&runs, "wind.Sounding.path"),
+        ["soundings/el_arenosillo_winter.txt"; 3]
+    );
+    let o = edl(&["check", s(&bad)]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("values[0]") && stderr(&o).contains("el_arenosillo_winter.txt"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
