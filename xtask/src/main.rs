@@ -94,7 +94,7 @@ fn parse(args: &[String]) -> Result<Option<Args>> {
 #[derive(Clone, Debug)]
 enum Task {
     Us76,
-    Nesc(u32),
+    Nesc(usize),
     Case(usize),
 }
 
@@ -109,7 +109,7 @@ fn run(args: &[String]) -> Result<ExitCode> {
     let manifest = manifest::Manifest::load(&root.join("validation/cases/manifest.ron"))?;
 
     let mut tasks = vec![Task::Us76];
-    tasks.extend(nesc::CASES.iter().map(|c| Task::Nesc(c.number)));
+    tasks.extend((0..nesc::CASES.len()).map(Task::Nesc));
     tasks.extend((0..manifest.cases.len()).map(Task::Case));
 
     let results: Vec<CaseResult> = tasks

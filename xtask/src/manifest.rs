@@ -376,7 +376,8 @@ pub struct Run {
 }
 
 impl Run {
-    fn column(&self, name: &str) -> Result<&[f64]> {
+    /// The trajectory column `name`.
+    pub fn column(&self, name: &str) -> Result<&[f64]> {
         self.series
             .get(name)
             .map(Vec::as_slice)

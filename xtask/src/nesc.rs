@@ -1,17 +1,26 @@
-//! NASA NESC 6-DOF atmospheric check-cases (NASA/TM-2015-218675) against edl-tumsim.
+//! NASA NESC 6-DOF atmospheric check-cases (NASA/TM-2015-218675) against edl-tumsim and
+//! edl-parsim.
 //!
-//! The case files are `validation/cases/nesc_NN.ron`; the reference time histories are NASA's
-//! CSVs under `EDL_NESC_DIR` (English units, converted here: 1 ft = 0.3048 m). edl's output is
-//! compared every 0.1 s over 0–30 s with SIM 4 and SIM 5 (SIM 5's float32 time stamps are
-//! rounded to 1 ms before matching). Gates from issue 5:
-//! case 1 altitude and east position within 1 mm (SIM 4 and SIM 5); case 2 attitude (rotation
-//! angle between the two attitudes) within 0.01° and each body rate within 0.005 °/s (SIM 4
-//! and SIM 5); cases 6 and 7 altitude within 5 mm of SIM 5; cases 9 and 10 altitude and
-//! downrange within 1 cm of SIM 5.
+//! The case files are `validation/cases/nesc_NN.ron` (TumSim) and `nesc_NN_parsim.ron`
+//! (ParSim's 3DOF point mass, cases 6 and 7: a sphere whose only aerodynamic force is drag
+//! along the air-relative velocity flies the same trajectory whatever its attitude); the
+//! reference time histories are NASA's CSVs under `EDL_NESC_DIR` (English units, converted
+//! here: 1 ft = 0.3048 m). edl's output is compared at the reference's time points, every
+//! 0.1 s over 0–30 s, with SIM 4 and SIM 5 (SIM 5's float32 time stamps are rounded to 1 ms
+//! before matching; edl writes a row every 0.1 s, so no interpolation is needed). A ParSim run
+//! goes on to the ground; only its rows within the reference's 0–30 s are compared. Gates
+//! from issue 5: case 1 altitude and east position within 1 mm (SIM 4 and SIM 5); case 2
+//! attitude (rotation angle between the two attitudes) within 0.01° and each body rate within
+//! 0.005 °/s (SIM 4 and SIM 5); cases 6 and 7 altitude within 5 mm of SIM 5; cases 9 and 10
+//! altitude and downrange within 1 cm of SIM 5. Issue 13 gates ParSim's cases 6 and 7 as
+//! TumSim's, altitude within 5 mm of SIM 5, and adds the position (east and north, in metres,
+//! below) at the same 5 mm.
 //!
 //! Derived quantities, computed the same way for edl and for NASA's data:
 //! - east position: the ECEF y coordinate of the geodetic (latitude, longitude, altitude) on
 //!   WGS-84 (the start is at latitude 0, longitude 0, so y is the eastward displacement);
+//! - north position (ParSim's cases 6 and 7): a(1 − e²)·φ, the meridian arc of the latitude
+//!   as for case 10's downrange (the drift off the equator is below a metre);
 //! - downrange (case 9, eastward): a·λ, the arc along the equator (a = 6 378 137 m);
 //! - downrange (case 10, northward): a(1 − e²)·φ, the meridian arc with the radius of curvature
 //!   at the equator (over the 0.1° flown the difference to the exact arc is far below 1 µm in
@@ -20,10 +29,11 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use edl_core::geodesy::{Ellipsoid, Geodetic};
 use edl_core::rotation::{Euler321, quaternion_ned_from_body, rotation_angle_between};
 
+use crate::manifest::{Engine, run_file};
 use crate::model::{CaseResult, Check, Plot, Section, num};
 use crate::plot::{Panel, Series, render, thin};
 use crate::util::{NumericCsv, read_csv_numeric};
@@ -37,6 +47,7 @@ enum Quantity {
     East,
     DownrangeEast,
     DownrangeNorth,
+    North,
     Attitude,
     P,
     Q,
@@ -52,6 +63,7 @@ impl Quantity {
             Quantity::East => "east position",
             Quantity::DownrangeEast => "downrange (east)",
             Quantity::DownrangeNorth => "downrange (north)",
+            Quantity::North => "north position",
             Quantity::Attitude => "attitude (rotation angle)",
             Quantity::P => "body rate p",
             Quantity::Q => "body rate q",
@@ -65,7 +77,8 @@ impl Quantity {
             Quantity::Altitude
             | Quantity::East
             | Quantity::DownrangeEast
-            | Quantity::DownrangeNorth => "m",
+            | Quantity::DownrangeNorth
+            | Quantity::North => "m",
             Quantity::Attitude | Quantity::Latitude | Quantity::Longitude => "deg",
             Quantity::P | Quantity::Q | Quantity::R => "deg/s",
         }
@@ -75,19 +88,49 @@ impl Quantity {
 /// How a quantity is gated in a case: (quantity, tolerance, gated against SIM 4, SIM 5).
 type Gate = (Quantity, Option<f64>, bool, bool);
 
-/// One check-case.
+/// One check-case flown by one simulator.
 #[derive(Debug)]
 pub struct NescCase {
     /// Case number.
     pub number: u32,
+    /// The simulator: its case file is `validation/cases/nesc_NN.ron` (TumSim) or
+    /// `nesc_NN_parsim.ron` (ParSim).
+    engine: Engine,
     title: &'static str,
     gates: &'static [Gate],
 }
 
-/// The six cases of the data set.
-pub const CASES: [NescCase; 6] = [
+impl NescCase {
+    /// The case file, relative to the workspace root.
+    fn file(&self) -> String {
+        match self.engine {
+            Engine::TumSim => format!("validation/cases/nesc_{:02}.ron", self.number),
+            Engine::ParSim => format!("validation/cases/nesc_{:02}_parsim.ron", self.number),
+        }
+    }
+
+    /// The section id (also the prefix of its plot).
+    fn id(&self) -> String {
+        match self.engine {
+            Engine::TumSim => format!("nesc_{:02}", self.number),
+            Engine::ParSim => format!("nesc_{:02}_parsim", self.number),
+        }
+    }
+}
+
+/// Position gates of ParSim's cases 6 and 7 (issue 13): altitude, east and north within 5 mm
+/// of SIM 5.
+const PARSIM_POSITION: &[Gate] = &[
+    (Quantity::Altitude, Some(5e-3), false, true),
+    (Quantity::East, Some(5e-3), false, true),
+    (Quantity::North, Some(5e-3), false, true),
+];
+
+/// The six cases of the data set flown by TumSim, and cases 6 and 7 flown by ParSim.
+pub const CASES: [NescCase; 8] = [
     NescCase {
         number: 1,
+        engine: Engine::TumSim,
         title: "dragless sphere",
         gates: &[
             (Quantity::Altitude, Some(1e-3), true, true),
@@ -96,6 +139,7 @@ pub const CASES: [NescCase; 6] = [
     },
     NescCase {
         number: 2,
+        engine: Engine::TumSim,
         title: "tumbling brick, no aerodynamics",
         gates: &[
             (Quantity::Attitude, Some(0.01), true, true),
@@ -109,16 +153,19 @@ pub const CASES: [NescCase; 6] = [
     },
     NescCase {
         number: 6,
+        engine: Engine::TumSim,
         title: "sphere with drag",
         gates: &[(Quantity::Altitude, Some(5e-3), false, true)],
     },
     NescCase {
         number: 7,
+        engine: Engine::TumSim,
         title: "sphere with drag, steady wind",
         gates: &[(Quantity::Altitude, Some(5e-3), false, true)],
     },
     NescCase {
         number: 9,
+        engine: Engine::TumSim,
         title: "eastward cannonball",
         gates: &[
             (Quantity::Altitude, Some(1e-2), false, true),
@@ -127,11 +174,24 @@ pub const CASES: [NescCase; 6] = [
     },
     NescCase {
         number: 10,
+        engine: Engine::TumSim,
         title: "northward cannonball",
         gates: &[
             (Quantity::Altitude, Some(1e-2), false, true),
             (Quantity::DownrangeNorth, Some(1e-2), false, true),
         ],
+    },
+    NescCase {
+        number: 6,
+        engine: Engine::ParSim,
+        title: "sphere with drag",
+        gates: PARSIM_POSITION,
+    },
+    NescCase {
+        number: 7,
+        engine: Engine::ParSim,
+        title: "sphere with drag, steady wind",
+        gates: PARSIM_POSITION,
     },
 ];
 
@@ -160,7 +220,7 @@ impl Sample {
                 wgs.geodetic_to_ecef(&g)[1]
             }
             Quantity::DownrangeEast => wgs.semi_major_axis_m * self.lon_deg.to_radians(),
-            Quantity::DownrangeNorth => {
+            Quantity::DownrangeNorth | Quantity::North => {
                 let e2 = wgs.flattening * (2.0 - wgs.flattening);
                 wgs.semi_major_axis_m * (1.0 - e2) * self.lat_deg.to_radians()
             }
@@ -233,37 +293,48 @@ fn nasa_samples(csv: &NumericCsv) -> Result<Vec<Sample>> {
         .collect())
 }
 
-fn edl_samples(case_path: &Path) -> Result<Vec<Sample>> {
-    let case = edl_tumsim::TumSimCase::from_path(case_path).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let out = edl_tumsim::run_in(&case, case_path.parent()).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let col = |name: &str| -> Result<Vec<f64>> {
-        out.series(name)
-            .with_context(|| format!("edl-tumsim output has no column `{name}`"))
+/// edl's samples of the case file: latitude, longitude and altitude from either simulator;
+/// attitude and body rates from TumSim (ParSim's point mass has none: NaN, never gated).
+fn edl_samples(engine: Engine, case_path: &Path) -> Result<Vec<Sample>> {
+    let run = run_file(engine, case_path, &[])?;
+    let t = run.column("time_s")?;
+    let col = |name: &str| -> Result<&[f64]> {
+        let c = run.column(name)?;
+        if c.len() != t.len() {
+            bail!("edl output column `{name}` differs in length from `time_s`");
+        }
+        Ok(c)
     };
-    let t = col("time_s")?;
-    let lat = col("latitude_deg")?;
-    let lon = col("longitude_deg")?;
-    let alt = col("altitude_m")?;
-    let yaw = col("yaw_deg")?;
-    let pitch = col("pitch_deg")?;
-    let roll = col("roll_deg")?;
-    let p = col("p_deg_s")?;
-    let q = col("q_deg_s")?;
-    let r = col("r_deg_s")?;
-    if [&lat, &lon, &alt, &yaw, &pitch, &roll, &p, &q, &r]
-        .iter()
-        .any(|c| c.len() != t.len())
-    {
-        bail!("edl-tumsim output columns differ in length");
-    }
+    let attitude = |name: &str| -> Result<Option<&[f64]>> {
+        match engine {
+            Engine::TumSim => col(name).map(Some),
+            Engine::ParSim => Ok(None),
+        }
+    };
+    let (lat, lon, alt) = (
+        col("latitude_deg")?,
+        col("longitude_deg")?,
+        col("altitude_m")?,
+    );
+    let angles = [
+        attitude("yaw_deg")?,
+        attitude("pitch_deg")?,
+        attitude("roll_deg")?,
+    ];
+    let rates = [
+        attitude("p_deg_s")?,
+        attitude("q_deg_s")?,
+        attitude("r_deg_s")?,
+    ];
+    let at = |c: Option<&[f64]>, i: usize| c.map_or(f64::NAN, |c| c[i]);
     Ok((0..t.len())
         .map(|i| Sample {
             t: t[i],
             lat_deg: lat[i],
             lon_deg: lon[i],
             alt_m: alt[i],
-            euler_deg: [yaw[i], pitch[i], roll[i]],
-            rates_deg_s: [p[i], q[i], r[i]],
+            euler_deg: angles.map(|c| at(c, i)),
+            rates_deg_s: rates.map(|c| at(c, i)),
         })
         .collect())
 }
@@ -294,23 +365,41 @@ fn difference_series(q: Quantity, a: &Grid, b: &Grid) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// Runs check-case `number`.
-pub fn run(number: u32, root: &Path, nesc_dir: Option<&Path>) -> CaseResult {
-    let Some(case) = CASES.iter().find(|c| c.number == number) else {
+/// Runs entry `index` of [`CASES`].
+pub fn run(index: usize, root: &Path, nesc_dir: Option<&Path>) -> CaseResult {
+    let Some(case) = CASES.get(index) else {
         return CaseResult::default();
     };
-    let file = format!("validation/cases/nesc_{number:02}.ron");
+    let number = case.number;
+    let file = case.file();
+    let (title, short, simulator) = match case.engine {
+        Engine::TumSim => (
+            format!("NESC check-case {number}: {}", case.title),
+            format!("NESC case {number}"),
+            String::new(),
+        ),
+        Engine::ParSim => (
+            format!("NESC check-case {number}: {} (ParSim)", case.title),
+            format!("NESC case {number} (ParSim)"),
+            " ParSim's 3DOF point mass flies the check-case (the sphere's only aerodynamic force \
+             is its drag along the air-relative velocity, so its attitude does not enter); its \
+             run goes on to the ground and only its rows within the reference's 0–30 s are \
+             compared. East position: the ECEF y coordinate on WGS-84; north position: the \
+             meridian arc a(1 − e²)·φ."
+                .to_string(),
+        ),
+    };
     let mut section = Section {
-        id: format!("nesc_{number:02}"),
-        title: format!("NESC check-case {number}: {}", case.title),
-        short: format!("NESC case {number}"),
+        id: case.id(),
+        title,
+        short,
         case_files: vec![file.clone()],
         source: "NASA/TM-2015-218675 (NESC-RP-12-00770), Atmospheric check-cases: the published \
                  time histories of NASA's simulators (SIM 4, SIM 5), read from `EDL_NESC_DIR`."
             .into(),
         description: format!(
             "edl's trajectory compared every 0.1 s over 0–30 s with SIM 4 and SIM 5; the error is \
-             the largest difference over the 301 times. {}",
+             the largest difference over the 301 times.{simulator} {}",
             if number == 2 {
                 "Attitude: the rotation angle between edl's attitude and NASA's (both built from \
                  the 3-2-1 Euler angles relative to local NED); rates: inertial body rates. \
@@ -373,7 +462,7 @@ fn compare(
     if !case_path.is_file() {
         bail!("case file {} is missing", case_path.display());
     }
-    let edl_all = edl_samples(case_path)?;
+    let edl_all = edl_samples(case.engine, case_path)?;
     let edl = on_grid(edl_all.iter().copied());
     if edl.len() != 301 {
         section.checks.push(Check::failed_run(
@@ -549,14 +638,21 @@ fn plots(
             .iter()
             .map(|(q, _, _, _)| diff_panel(*q))
             .collect();
-        let file = format!("nesc{n:02}_difference.svg");
+        let file = format!("{}_difference.svg", case.id().replace('_', ""));
         out.push(Plot {
             file: file.clone(),
             svg: render(&panels, 1000, 300)?,
         });
         section.plots.push((
             file,
-            format!("NESC case {n}: differences of the compared quantities, log scale"),
+            format!(
+                "NESC case {n}{}: differences of the compared quantities, log scale",
+                if case.engine == Engine::ParSim {
+                    " (ParSim)"
+                } else {
+                    ""
+                }
+            ),
         ));
     }
     Ok(out)
