@@ -15,9 +15,9 @@
 //! the gate (0.1 mm). Missing data: skipped locally, a failure under `CI` (the shared helper of
 //! edl-tumsim's NESC tests). Run with `--nocapture` for the measured errors.
 
+mod common;
 #[path = "../../edl-tumsim/tests/common/mod.rs"]
 mod nesc_data;
-mod common;
 
 use edl_core::geodesy::{Ellipsoid, Geodetic};
 use nalgebra::Vector3;
@@ -112,12 +112,14 @@ fn check(case_number: u32, test: &str) {
     let Some(dir) = nesc_dir(test) else {
         return;
     };
-    let path = common::root().join(format!(
-        "validation/cases/nesc_{case_number:02}_parsim.ron"
-    ));
+    let path = common::root().join(format!("validation/cases/nesc_{case_number:02}_parsim.ron"));
     let case = edl_parsim::ParSimCase::from_path(&path).unwrap_or_else(|e| panic!("{e}"));
     let rows = parsim_rows(&case);
-    assert_eq!(rows.len(), 301, "case {case_number}: a row every 0.1 s over 0–30 s");
+    assert_eq!(
+        rows.len(),
+        301,
+        "case {case_number}: a row every 0.1 s over 0–30 s"
+    );
 
     for sim in [4, 5] {
         let (w, n) = worst(&rows, &read_sim(&dir, case_number, sim));
@@ -125,9 +127,15 @@ fn check(case_number: u32, test: &str) {
             "NESC case {case_number} (ParSim) vs SIM {sim} ({n} times): altitude {:.3e} m, north {:.3e} m, east {:.3e} m",
             w[0], w[1], w[2]
         );
-        assert_eq!(n, 301, "case {case_number}: SIM {sim} has every 0.1 s sample");
+        assert_eq!(
+            n, 301,
+            "case {case_number}: SIM {sim} has every 0.1 s sample"
+        );
         if sim == 5 {
-            for (name, d) in ["altitude", "north position", "east position"].iter().zip(w) {
+            for (name, d) in ["altitude", "north position", "east position"]
+                .iter()
+                .zip(w)
+            {
                 assert!(d < 5e-3, "case {case_number}: {name} {d} m from SIM 5");
             }
         }
