@@ -42,4 +42,3 @@ impl EventSet<6> for Events<'_, '_> {
         EventAction::Stop
     }
 }
-

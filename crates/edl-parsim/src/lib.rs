@@ -325,9 +325,9 @@ mod validate;
 mod warnings;
 
 pub use case::{
-    AlphaTable, AtmosphereSpelling, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2,
-    DEFAULT_EARTH_RADIUS_M, DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial,
-    Integration, LaunchSite, Overinflation, ParSimCase, Range, Stage, Trigger,
+    AlphaTable, AtmosphereSpelling, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2, DEFAULT_EARTH_RADIUS_M,
+    DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial, Integration, LaunchSite,
+    Overinflation, ParSimCase, Range, Stage, Trigger,
 };
 pub use error::{CaseError, Location, SimError, StateReached};
 pub use output::{

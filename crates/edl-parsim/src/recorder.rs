@@ -10,7 +10,10 @@
 
 use edl_ode::DenseStep;
 
-use crate::model::{Model, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State, position};
+use crate::model::{
+    Model, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State,
+    position,
+};
 use crate::output::MAX_TRAJECTORY_SAMPLES;
 
 /// Most iterations of the golden-section search: 0.618^100 ≈ 1e-21, far below its tolerance
@@ -93,7 +96,13 @@ pub(crate) struct Recorder {
 }
 
 impl Recorder {
-    pub(crate) fn new(n_stages: usize, keep_rows: bool, grid_t0: f64, grid_dt: f64, theta0: f64) -> Self {
+    pub(crate) fn new(
+        n_stages: usize,
+        keep_rows: bool,
+        grid_t0: f64,
+        grid_dt: f64,
+        theta0: f64,
+    ) -> Self {
         let nq = Q_STAGE0 + n_stages;
         Recorder {
             nq,
@@ -295,7 +304,6 @@ impl Recorder {
         self.vc = vc;
     }
 }
-
 
 #[cfg(test)]
 mod tests {

@@ -20,7 +20,10 @@ use crate::case::ParSimCase;
 use crate::error::SimError;
 use crate::events::Events;
 use crate::geometry::Geometry;
-use crate::model::{Air, CanopyAero, Model, PhaseConfig, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State, position};
+use crate::model::{
+    Air, CanopyAero, Model, PhaseConfig, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED,
+    Q_STAGE0, Q_TOTAL, RawRow, State, position,
+};
 use crate::opening::AreaLaw;
 use crate::output::{
     At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_TRAJECTORY_SAMPLES,

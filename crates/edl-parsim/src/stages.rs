@@ -126,7 +126,9 @@ impl<'c> Sim<'c> {
             longitude_deg: d.place.longitude_deg,
             north_m: d.place.north,
             east_m: d.place.east,
-            state: [self.y[0], self.y[1], self.y[2], self.y[3], self.y[4], self.y[5]],
+            state: [
+                self.y[0], self.y[1], self.y[2], self.y[3], self.y[4], self.y[5],
+            ],
         });
     }
 
@@ -375,4 +377,3 @@ impl<'c> Sim<'c> {
         }
     }
 }
-

@@ -286,9 +286,11 @@ pub(crate) fn atmos_error(prefix: &str, e: &AtmosError) -> CaseError {
             value: format!("{path:?}"),
             reason: format!("line {line}: {reason}"),
         },
-        AtmosError::Io { path, .. } => {
-            CaseError::invalid(format!("{prefix}.path"), format!("{path:?}"), &e.to_string())
-        }
+        AtmosError::Io { path, .. } => CaseError::invalid(
+            format!("{prefix}.path"),
+            format!("{path:?}"),
+            &e.to_string(),
+        ),
         _ => CaseError::invalid(prefix, "", &e.to_string()),
     }
 }

@@ -177,7 +177,11 @@ fn fast_landing(f: &RunFacts<'_>) -> Option<Warning> {
     // gravitation at the ground below the launch site
     let mut below_site = f.geo.site;
     below_site.height_m = ground;
-    let g = f.geo.planet.gravity(&f.geo.planet.position(&below_site)).norm();
+    let g = f
+        .geo
+        .planet
+        .gravity(&f.geo.planet.position(&below_site))
+        .norm();
     let steady = case
         .stages
         .iter()

@@ -1,7 +1,8 @@
 //! ParSim against TumSim on the same descent (issue 13, "Validation"): Stratos III from apogee
 //! (the initial state, mass, canopies and deployment altitudes of
 //! `examples/stratos3_alpha0.ron`) with a point-mass drag body, drogue and main as `Instant`
-//! stages triggered by `AltitudeBelow` with no delay, in a wind over altitude, over the
+//! stages triggered by `AltitudeBelow` with no delay, in the sounding wind of
+//! `examples/soundings/el_arenosillo.txt` (and in a wind table, and in still air), over the
 //! rotating WGS-84 Earth with J2 gravity and over the paper's non-rotating sphere.
 //!
 //! TumSim has no parachutes. A canopy that opens instantly and whose drag acts along the
@@ -33,13 +34,21 @@ use serde_json::Value;
 /// El Arenosillo (INTA launch site, Huelva), the release point.
 const SITE: (f64, f64) = (37.1, -6.73);
 
-/// A wind over altitude in the launch area's range of westerlies (north, east components):
-/// what ParSim and TumSim read alike through `edl_atmos::WindProfile`.
+/// A wind table over altitude (north, east components), westerlies of the launch area's
+/// range; ParSim and TumSim read it alike through `edl_atmos::WindProfile`.
 const WIND_TABLE: &str = "Table(
         altitude_m: [0.0, 500.0, 1500.0, 3000.0, 6000.0, 10000.0, 15000.0, 20000.0, 30000.0],
         north_m_s: [1.0, 2.0, 2.5, 3.0, 4.0, 6.0, 5.0, 2.0, -1.0],
         east_m_s: [4.0, 6.0, 8.0, 11.0, 16.0, 24.0, 20.0, 8.0, 3.0],
     )";
+
+/// The example sounding of El Arenosillo (University of Wyoming TEXT:LIST; constructed, see
+/// examples/soundings/), by its absolute path: both runs read it through the same
+/// `edl_atmos::WindProfile::Sounding`.
+fn wind_sounding() -> String {
+    let path = common::root().join("examples/soundings/el_arenosillo.txt");
+    format!("Sounding(path: {:?})", path.display().to_string())
+}
 
 /// One Earth model as each simulator spells it, and the reference surface of its latitudes.
 struct Earth {
@@ -201,10 +210,10 @@ fn compare(earth: &Earth, wind: &str) {
         println!(
             "{} ({}): ParSim {at} at {t_ours:.6} s, TumSim chain at {time:.6} s (Δt {:+.3e} s), {d:.3e} m apart",
             earth.name,
-            if wind == "None" {
-                "no wind"
-            } else {
-                "wind table"
+            match wind {
+                "None" => "no wind",
+                w if w.starts_with("Table") => "wind table",
+                _ => "sounding wind",
             },
             t_ours - time
         );
@@ -248,13 +257,18 @@ fn the_case_is_stratos_iii_from_apogee() {
 }
 
 #[test]
-fn landing_on_the_rotating_wgs84_earth_in_wind() {
-    compare(&earths()[0], WIND_TABLE);
+fn landing_on_the_rotating_wgs84_earth_in_a_sounding_wind() {
+    compare(&earths()[0], &wind_sounding());
 }
 
 #[test]
-fn landing_on_the_non_rotating_sphere_in_wind() {
-    compare(&earths()[1], WIND_TABLE);
+fn landing_on_the_non_rotating_sphere_in_a_sounding_wind() {
+    compare(&earths()[1], &wind_sounding());
+}
+
+#[test]
+fn landing_on_the_rotating_wgs84_earth_in_a_wind_table() {
+    compare(&earths()[0], WIND_TABLE);
 }
 
 #[test]

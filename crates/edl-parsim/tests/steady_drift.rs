@@ -11,13 +11,20 @@
 //!    ground, clockwise from north): (north, east) = V_g·(cos χ, sin χ).
 //! 2. Non-rotating sphere (R = 6 371 km), the same canopy and wind, released on the equator
 //!    already moving with the air (10 m/s east plus the vertical terminal speed), so there is
-//!    no transient. A body that moves with the air at altitude h crosses the ground beneath
-//!    at w·R/(R + h) (the same angular rate seen from the centre), so the drift of a descent
-//!    from 3 km is D = ∫ w·R/(R + h(t)) dt; it must equal `landing.east_m` (and `drift_m`) to
-//!    1e-6 relative, the integral taken by the trapezoidal rule over the trajectory's rows
-//!    (h(t) is nearly linear: the rule's error is below 1e-9 relative). The plain ∫ w dt = w·T
-//!    (T the landing time) exceeds it by a fraction below h₀/R = 4.7e-4, which bounds how far
-//!    the naive drift estimate is off.
+//!    no start transient. Air that moves at w (east) at radius r = R + h crosses the ground
+//!    beneath at w·R/r (the same angular rate seen from the centre). The body does not quite
+//!    move with the air: falling, it keeps its angular momentum r·u about the centre unless a
+//!    force acts, so holding u ≈ w needs the horizontal drag f = −u·ṙ/r = w·V/r per unit mass
+//!    (V = −ṙ the descent speed), which the drag gives only at a lead u − w = f/λ over the
+//!    wind, λ = ρ·ΣC_D S·V/(2m) = g/V the relaxation rate of the horizontal air-relative
+//!    velocity (quadratic drag, horizontal part small; terminal descent ρ·ΣC_D S·V² = 2 m g).
+//!    So u − w = w·V²/(g·r) = w·L/r with L = 2m/(ρ·ΣC_D S) (5.4 m here: 1.3e-6 of w at 3 km's
+//!    radius, a few millimetres over the descent). The drift of a descent from 3 km is
+//!    D = ∫ w·(1 + L/r)·R/r dt; it must equal `landing.east_m` (and `drift_m`) to 1e-8
+//!    relative, the integral taken by the trapezoidal rule over the trajectory's rows (h(t) is
+//!    nearly linear: the rule's error is below 1e-10 relative). The plain ∫ w dt = w·T (T the
+//!    landing time) exceeds it by a fraction below h₀/R = 4.7e-4, which bounds how far the
+//!    naive drift estimate is off.
 
 use edl_parsim::{ParSimCase, RunOutput, run};
 use serde_json::Value;
@@ -123,26 +130,27 @@ fn drift_of_a_long_descent_on_the_sphere_is_the_integral_of_the_wind() {
     let north = summary_number(&out, "landing.north_m");
     let drift = summary_number(&out, "landing.drift_m");
     let bearing = summary_number(&out, "landing.bearing_deg");
-    // D = ∫ w R/(R + h) dt over the rows (the last row is the landing).
+    // D = ∫ w (1 + L/r) R/r dt over the rows (the last row is the landing).
     assert!(
         (t[t.len() - 1] - landing_t).abs() < 1e-9,
         "the last row is the landing"
     );
-    let factor = |h: f64| radius / (radius + h);
+    let lead = 2.0 * mass / (rho * cds);
+    let factor = |h: f64| (1.0 + lead / (radius + h)) * radius / (radius + h);
     let expected: f64 = (1..t.len())
         .map(|i| 0.5 * (t[i] - t[i - 1]) * WIND_EAST_M_S * (factor(h[i]) + factor(h[i - 1])))
         .sum();
     let naive = WIND_EAST_M_S * (landing_t - c.initial.time_s);
     println!(
-        "steady drift (sphere): landing after {landing_t:.3} s, east {east:.6} m, ∫ w R/(R+h) dt {expected:.6} m ({:+.3e} relative), w·T {naive:.6} m ({:+.3e})",
+        "steady drift (sphere): landing after {landing_t:.3} s, east {east:.6} m, ∫ w (1 + L/r) R/r dt {expected:.6} m ({:+.3e} relative), w·T {naive:.6} m ({:+.3e})",
         east / expected - 1.0,
         naive / expected - 1.0
     );
     assert!(
-        (east / expected - 1.0).abs() < 1e-6,
+        (east / expected - 1.0).abs() < 1e-8,
         "east drift {east} m against {expected} m"
     );
-    assert!((drift / expected - 1.0).abs() < 1e-6, "drift_m {drift}");
+    assert!((drift / expected - 1.0).abs() < 1e-8, "drift_m {drift}");
     assert!(
         north.abs() < 1e-6 * expected,
         "north {north} m: the wind is due east"
