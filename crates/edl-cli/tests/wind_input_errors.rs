@@ -36,10 +36,12 @@ const TUMSIM: &str = "TumSimCase(
 )
 ";
 
-/// A University of Wyoming TEXT:LIST sounding (the layout of weather.uwyo.edu's output:
-/// title, dashed rules, column names, units, levels, station information).
-const UWYO: &str = "08383 LPMT Montijo Observations at 12Z 15 Jun 2020
-
+/// A University of Wyoming TEXT:LIST sounding, as weather.uwyo.edu serves it (HTML title,
+/// dashed rules, column names, units, levels, station information).
+const UWYO: &str = "<HTML>
+<BODY BGCOLOR=\"white\">
+<H2>08383 LPMT Montijo Observations at 12Z 15 Jun 2020</H2>
+<PRE>
 -----------------------------------------------------------------------------
    PRES   HGHT   TEMP   DWPT   RELH   MIXR   DRCT   SKNT   THTA   THTE   THTV
     hPa      m      C      C      %   g/kg    deg   knot      K      K      K
@@ -49,13 +51,15 @@ const UWYO: &str = "08383 LPMT Montijo Observations at 12Z 15 Jun 2020
   925.0    844   17.6   11.6     68   9.27    320     16  297.4  324.3  299.0
   850.0   1563   13.0    5.0     58   6.59    330     18  299.8  319.4  301.0
   700.0   3155    2.6   -9.4     41   2.77    300     24  305.3  314.1  305.8
-Station information and sounding indices
+</PRE><H3>Station information and sounding indices</H3><PRE>
                          Station identifier: LPMT
-                             Station number: 8383
+                             Station number: 08383
                            Observation time: 200615/1200
                            Station latitude: 38.70
                           Station longitude: -9.03
                           Station elevation: 46.0
+</PRE>
+</BODY></HTML>
 ";
 
 /// stderr with miette's line wrapping undone (it wraps at spaces, continuing with `  │ `).
@@ -95,9 +99,9 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap_or_default()
 }
 
-/// Writes `template` with `wind` as `<engine>.ron` in `dir` and asserts that `edl check` and
+/// Writes `template` with `wind` as `<engine>.ron` in `dir` and checks that `edl check` and
 /// `edl run` both exit 2 naming `file` at a line in `lines` (from the case text) and every
-/// word of `words`, and that the refused run wrote no output folder.
+/// word of `words`, and that the refused run wrote no output folder; returns what is wrong.
 fn refused(
     dir: &Path,
     (engine, template): (&str, &str),
@@ -105,30 +109,53 @@ fn refused(
     file: &str,
     lines: impl Fn(&str) -> (usize, usize),
     words: &[&str],
-) {
+) -> Vec<String> {
     let text = template.replace("{WIND}", wind);
     let case = dir.join(format!("{engine}.ron"));
     std::fs::write(&case, &text).unwrap_or_else(|e| panic!("{e}"));
     let (first, last) = lines(&text);
     let out = dir.join(format!("out-{engine}"));
+    let mut wrong = Vec::new();
     for args in [
         vec!["check", s(&case)],
         vec!["run", s(&case), "--out", s(&out)],
     ] {
         let o = edl(&args);
         let err = stderr(&o);
-        let what = format!("edl {} ({engine}, wind {wind}): {err}", args[0]);
-        assert_eq!(code(&o), 2, "{what}");
-        let named = lines_named(&err, file);
-        assert!(
-            named.iter().any(|l| (first..=last).contains(l)),
-            "{what}: no `{file}:LINE` with LINE in {first}..={last} (found {named:?})"
+        let what = format!(
+            "edl {} ({engine}, wind {}): {}",
+            args[0],
+            wind.split_whitespace().collect::<Vec<_>>().join(" "),
+            err.trim()
         );
-        for w in words {
-            assert!(err.contains(w), "{what}: `{w}` not named");
+        if code(&o) != 2 {
+            wrong.push(format!("{what}\n    exit {} instead of 2", code(&o)));
+            continue;
+        }
+        let named = lines_named(&err, file);
+        if !named.iter().any(|l| (first..=last).contains(l)) {
+            wrong.push(format!(
+                "{what}\n    no `{file}:LINE` with LINE in {first}..={last} (found {named:?})"
+            ));
+        }
+        for w in words.iter().filter(|w| !err.contains(*w)) {
+            wrong.push(format!("{what}\n    `{w}` not named"));
         }
     }
-    assert!(!out.exists(), "a refused run wrote {}", out.display());
+    if out.exists() {
+        wrong.push(format!("a refused run wrote {}", out.display()));
+    }
+    wrong
+}
+
+/// Fails with every problem found, one per line.
+fn assert_none(problems: &[String]) {
+    assert!(
+        problems.is_empty(),
+        "{} problems:\n{}",
+        problems.len(),
+        problems.join("\n")
+    );
 }
 
 const ENGINES: [(&str, &str); 2] = [("parsim", PARSIM), ("tumsim", TUMSIM)];
@@ -167,6 +194,7 @@ fn bad_wind_fields_are_refused_with_file_line_and_field() {
             &["from_deg", "-10"],
         ),
     ];
+    let mut problems = Vec::new();
     for engine in ENGINES {
         let file = format!("{}.ron", engine.0);
         for (wind, field, words) in bad {
@@ -175,10 +203,11 @@ fn bad_wind_fields_are_refused_with_file_line_and_field() {
                 let (_, to) = line_span(text, "wind:", ")\n");
                 (from, to)
             };
-            refused(&dir, engine, wind, &file, span, words);
+            problems.extend(refused(&dir, engine, wind, &file, span, words));
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
+    assert_none(&problems);
 }
 
 /// A sounding without wind columns and one without levels: the sounding file and one of its
@@ -218,24 +247,26 @@ fn bad_soundings_are_refused_with_file_and_line() {
     for (name, text) in [("no_wind.txt", &no_wind), ("no_levels.txt", &no_levels)] {
         std::fs::write(dir.join(name), text).unwrap_or_else(|e| panic!("{e}"));
     }
+    let mut problems = Vec::new();
     for engine in ENGINES {
         for (name, text) in [("no_wind.txt", &no_wind), ("no_levels.txt", &no_levels)] {
             let n = text.lines().count();
             let wind = format!("Sounding(path: \"{name}\")");
-            refused(&dir, engine, &wind, name, |_| (1, n), &[]);
+            problems.extend(refused(&dir, engine, &wind, name, |_| (1, n), &[]));
         }
         let path_line = |text: &str| {
             let (line, _) = line_span(text, "wind:", "path:");
             (line, line)
         };
-        refused(
+        problems.extend(refused(
             &dir,
             engine,
             "Sounding(\n        path: \"missing_sounding.txt\",\n    )",
             &format!("{}.ron", engine.0),
             path_line,
             &["missing_sounding.txt", "path"],
-        );
+        ));
     }
     let _ = std::fs::remove_dir_all(&dir);
+    assert_none(&problems);
 }
