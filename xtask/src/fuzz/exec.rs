@@ -234,6 +234,15 @@ pub fn has_location(stderr: &str, file: &str) -> bool {
     })
 }
 
+/// Whether `stderr` names `file` with a line: `file:LINE` (a data file's content).
+pub fn has_line(stderr: &str, file: &str) -> bool {
+    stderr.match_indices(file).any(|(i, _)| {
+        let rest = &stderr[i + file.len()..];
+        rest.strip_prefix(':')
+            .is_some_and(|r| r.starts_with(|c: char| c.is_ascii_digit()) && !r.starts_with('0'))
+    })
+}
+
 /// The class of `check`'s outcome on `file`, or `None` when it accepted the file.
 pub fn classify_check(o: &Outcome, file: &str) -> Option<Class> {
     Some(match o.status {

@@ -1,11 +1,22 @@
 //! `cargo xtask fuzz`: the mutation suite of issue 11.
 //!
-//! Every example (`examples/*.ron`) and every validation case file (`validation/cases/**/*.ron`
-//! except the manifest) is mutated deterministically (see [`mutate`]) and each mutant is put
-//! through the real `edl` binary as a user would: `edl check FILE`, then, if `check` accepts
-//! it, `edl run FILE --out DIR` (cases) or `edl study FILE --out DIR` (studies: in full when
-//! they have at most [`FULL_STUDY_MAX_RUNS`] runs, else the shard `--runs 0..2`). Each
-//! subprocess runs under a wall-clock timeout and, with `prlimit`, an address-space limit.
+//! Every example (`examples/**/*.ron`) and every validation case file
+//! (`validation/cases/**/*.ron` except the manifest) is mutated deterministically (see
+//! [`mutate`]) and each mutant is put through the real `edl` binary as a user would: `edl check
+//! FILE`, then, if `check` accepts it, `edl run FILE --out DIR` (cases) or `edl study FILE
+//! --out DIR` (studies: in full when they have at most [`FULL_STUDY_MAX_RUNS`] runs, else the
+//! shard `--runs 0..2`). Each subprocess runs under a wall-clock timeout and, with `prlimit`,
+//! an address-space limit. A mutant runs in a copy of its source's folder, subfolders included
+//! (a case's sounding in `soundings/`).
+//!
+//! The data files the cases read are sources too ([`data_sources`]): every `.txt`/`.csv` file a
+//! case or study names by a string relative to its folder, and every sounding under
+//! `examples/soundings/` (UWyo TEXT:LIST or CSV). A data mutant ([`data`]: numbers by column,
+//! blanked cells, dropped, repeated or swapped lines, dropped columns, truncation) replaces
+//! the file in the copy, and the case that reads it is checked and run: the first case naming
+//! it, or, for a sounding no case names, the first ParSim example with its `wind` set to
+//! `Sounding(path: "soundings/NAME")`. A refusal of a data mutant must name the data file with
+//! a line (`NAME:LINE`), or the case file with line and column.
 //!
 //! The outcome is classified against the contract of DESIGN.md §5 ([`exec::Class`]): a
 //! rejection must be exit 2 with `FILE:LINE:COL`; an accepted file must run to exit 0 with
@@ -26,6 +37,7 @@
 //! so that a `null` in a mutant's output where a number belongs (serde's rendering of a
 //! non-finite float) is caught without flagging the legitimately optional fields.
 
+mod data;
 mod exec;
 mod mutate;
 mod scan;
@@ -142,6 +154,26 @@ struct Target {
     file: String,
     /// A study (else a case).
     study: bool,
+    /// For a data source: the file it replaces and the case that reads it.
+    data: Option<DataTarget>,
+}
+
+/// How a data source is run: its file, relative to the target's folder, and the text of the
+/// case (written as the target's file) that reads it.
+#[derive(Debug)]
+struct DataTarget {
+    /// The data file, relative to the folder (`soundings/el_arenosillo.txt`).
+    rel: String,
+    /// The case text that reads it.
+    case_text: String,
+}
+
+impl Target {
+    /// The file name a refusal may name with a line: the data file of a data source.
+    fn data_name(&self) -> Option<&str> {
+        let d = self.data.as_ref()?;
+        Some(d.rel.rsplit('/').next().unwrap_or(&d.rel))
+    }
 }
 
 fn ron_files_under(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
@@ -236,11 +268,17 @@ fn sources(root: &Path, wall_s: f64) -> Result<(Vec<Source>, Vec<Target>)> {
                     dir: dir.clone(),
                     file: file.clone(),
                     study,
+                    data: None,
                 });
             }
         }
         srcs.push(Source::new(rel, text));
-        targets.push(Target { dir, file, study });
+        targets.push(Target {
+            dir,
+            file,
+            study,
+            data: None,
+        });
     }
     if srcs.is_empty() {
         bail!(
@@ -248,7 +286,145 @@ fn sources(root: &Path, wall_s: f64) -> Result<(Vec<Source>, Vec<Target>)> {
             root.display()
         );
     }
+    let (dsrcs, dtargets) = data_sources(root, &srcs, &targets)?;
+    srcs.extend(dsrcs);
+    targets.extend(dtargets);
     Ok((srcs, targets))
+}
+
+/// Whether `path` is a data file the mutator handles (`.txt`, `.csv`).
+fn is_data_file(path: &Path) -> bool {
+    path.is_file()
+        && path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("txt") || e.eq_ignore_ascii_case("csv"))
+}
+
+/// The data sources: every `.txt`/`.csv` file a case or study names by a string relative to
+/// its folder (run through the first case naming it; a study when no case does), and every
+/// sounding under `examples/soundings/` that none names (run through the first ParSim example
+/// with its `wind` replaced, or added, as `Sounding(path: "soundings/NAME")`).
+fn data_sources(
+    root: &Path,
+    srcs: &[Source],
+    targets: &[Target],
+) -> Result<(Vec<Source>, Vec<Target>)> {
+    // (data file, the index of the source that reads it); cases before studies.
+    let mut found: Vec<(PathBuf, usize)> = Vec::new();
+    let mut order: Vec<usize> = (0..srcs.len()).collect();
+    order.sort_by_key(|&i| targets[i].study);
+    for i in order {
+        let text = &srcs[i].text;
+        for t in scan::tokenize(text) {
+            if t.kind != scan::TokKind::Str || t.end < t.start + 2 {
+                continue;
+            }
+            let name = &text[t.start + 1..t.end - 1];
+            let path = targets[i].dir.join(name);
+            if name.contains('"') || !is_data_file(&path) {
+                continue;
+            }
+            let path = path.canonicalize().unwrap_or(path);
+            if !found.iter().any(|(p, _)| *p == path) {
+                found.push((path, i));
+            }
+        }
+    }
+    let mut out_srcs = Vec::new();
+    let mut out_targets = Vec::new();
+    let rel_to = |path: &Path, dir: &Path| -> String {
+        let dir = dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf());
+        path.strip_prefix(&dir)
+            .unwrap_or(path)
+            .display()
+            .to_string()
+    };
+    let mut add = |path: &Path, case: usize, case_text: String| -> Result<()> {
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let t = &targets[case];
+        let rel = rel_to(path, &t.dir);
+        let label = format!(
+            "{} (read by {})",
+            rel_to(path, root),
+            srcs[case].label.split(" (").next().unwrap_or_default()
+        );
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        out_srcs.push(Source::data(label, &name, text));
+        out_targets.push(Target {
+            dir: t.dir.clone(),
+            file: t.file.clone(),
+            study: t.study,
+            data: Some(DataTarget { rel, case_text }),
+        });
+        Ok(())
+    };
+    for (path, case) in &found {
+        add(path, *case, srcs[*case].text.clone())?;
+    }
+    let soundings = root.join("examples/soundings");
+    if soundings.is_dir() {
+        let carrier = (0..srcs.len()).find(|&i| {
+            first_item(&srcs[i].text) == "ParSimCase"
+                && targets[i].dir.ends_with("examples")
+                && srcs[i].scan.fields.iter().any(|f| f.path == "wind")
+        });
+        let carrier = carrier.or_else(|| {
+            (0..srcs.len()).find(|&i| {
+                first_item(&srcs[i].text) == "ParSimCase" && targets[i].dir.ends_with("examples")
+            })
+        });
+        let mut files = Vec::new();
+        for e in std::fs::read_dir(&soundings)
+            .with_context(|| format!("listing {}", soundings.display()))?
+        {
+            let p = e?.path();
+            if is_data_file(&p) {
+                files.push(p.canonicalize().unwrap_or(p));
+            }
+        }
+        files.sort();
+        for path in files {
+            if found.iter().any(|(p, _)| *p == path) {
+                continue;
+            }
+            let Some(case) = carrier else { break };
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let text = with_wind(
+                &srcs[case].text,
+                &format!("Sounding(path: \"soundings/{name}\")"),
+            );
+            add(&path, case, text)?;
+        }
+    }
+    Ok((out_srcs, out_targets))
+}
+
+/// `text` (a case) with its top-level `wind` value replaced by `wind`, or `wind: WIND` added as
+/// its first field.
+fn with_wind(text: &str, wind: &str) -> String {
+    let s = scan::scan(text);
+    if let Some(f) = s.fields.iter().find(|f| f.path == "wind") {
+        let colon = text[f.start..f.value_end]
+            .find(':')
+            .map_or(f.start, |c| f.start + c + 1);
+        return format!("{} {wind}{}", &text[..colon], &text[f.value_end..]);
+    }
+    let toks = scan::tokenize(text);
+    match toks.iter().find(|t| t.kind == scan::TokKind::Punct(b'(')) {
+        Some(open) => format!(
+            "{}\n    wind: {wind},{}",
+            &text[..open.end],
+            &text[open.end..]
+        ),
+        None => text.to_string(),
+    }
 }
 
 /// What happened to one file.
@@ -280,17 +456,30 @@ struct Ctx<'a> {
     numeric: Vec<BTreeSet<String>>,
 }
 
-/// The files of a source directory, as copied beside each mutant (case files with the run
-/// budget, see [`with_budget`]).
-type Siblings = Vec<(std::ffi::OsString, Vec<u8>)>;
+/// The files of a source directory and its subdirectories, by path relative to it, as copied
+/// beside each mutant (case files with the run budget, see [`with_budget`]).
+type Siblings = Vec<(PathBuf, Vec<u8>)>;
 
 fn read_siblings(dir: &Path, wall_s: f64) -> Result<Siblings> {
     let mut out = Vec::new();
-    for entry in std::fs::read_dir(dir).with_context(|| format!("listing {}", dir.display()))? {
-        let p = entry?.path();
+    read_siblings_into(dir, Path::new(""), wall_s, &mut out)?;
+    Ok(out)
+}
+
+fn read_siblings_into(dir: &Path, rel: &Path, wall_s: f64, out: &mut Siblings) -> Result<()> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("listing {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort();
+    for p in entries {
         let Some(name) = p.file_name().map(ToOwned::to_owned) else {
             continue;
         };
+        if p.is_dir() {
+            read_siblings_into(&p, &rel.join(&name), wall_s, out)?;
+            continue;
+        }
         if !p.is_file() {
             continue;
         }
@@ -303,16 +492,20 @@ fn read_siblings(dir: &Path, wall_s: f64) -> Result<Siblings> {
             (_, Ok(text)) => text.into_bytes(),
             (_, Err(e)) => e.into_bytes(),
         };
-        out.push((name, bytes));
+        out.push((rel.join(name), bytes));
     }
-    Ok(out)
+    Ok(())
 }
 
 fn write_siblings(siblings: &Siblings, to: &Path) -> Result<()> {
     std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
-    for (name, bytes) in siblings {
-        std::fs::write(to.join(name), bytes)
-            .with_context(|| format!("writing {}", to.join(name).display()))?;
+    for (rel, bytes) in siblings {
+        let path = to.join(rel);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent)
+                .with_context(|| format!("creating {}", parent.display()))?;
+        }
+        std::fs::write(&path, bytes).with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
 }
@@ -346,10 +539,25 @@ fn exercise(
         .get(&target.dir)
         .context("source directory not read")?;
     write_siblings(siblings, dir)?;
-    std::fs::write(dir.join(&target.file), text).context("writing the mutant")?;
+    match &target.data {
+        Some(d) => {
+            std::fs::write(dir.join(&target.file), &d.case_text).context("writing the case")?;
+            std::fs::write(dir.join(&d.rel), text).context("writing the mutant")?;
+        }
+        None => std::fs::write(dir.join(&target.file), text).context("writing the mutant")?,
+    }
     let file = target.file.as_str();
     let check = exec::run(ctx.edl, &["check", file], dir, &ctx.limits)?;
-    if let Some(class) = exec::classify_check(&check, file) {
+    let class = match (exec::classify_check(&check, file), target.data_name()) {
+        // A data file's content is located by its own name and line.
+        (Some(Class::RejectedWithoutLocation), Some(name))
+            if exec::has_line(&check.stderr, name) =>
+        {
+            Some(Class::Rejected)
+        }
+        (class, _) => class,
+    };
+    if let Some(class) = class {
         return Ok((class, format!("edl check {file}"), check, Vec::new()));
     }
     let mut args = vec![];
@@ -474,7 +682,13 @@ fn write_finding(
     let dir = findings.join(finding_name(r));
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let target = &targets[r.source];
-    std::fs::write(dir.join(&target.file), text)?;
+    match (&target.data, target.data_name()) {
+        (Some(d), Some(name)) => {
+            std::fs::write(dir.join(&target.file), &d.case_text)?;
+            std::fs::write(dir.join(name), text)?;
+        }
+        _ => std::fs::write(dir.join(&target.file), text)?,
+    }
     let mut md = String::new();
     let _ = writeln!(md, "# {}: {}\n", r.class.name(), sources[r.source].label);
     if let Some(k) = r.kind {
@@ -498,11 +712,22 @@ fn write_finding(
             .unwrap_or_default()
     );
     let _ = writeln!(md, "- result: {}", status_text(r.status));
-    let _ = writeln!(
-        md,
-        "- reproduce: copy `{}` into the source's directory and run the command there",
-        target.file
-    );
+    match (&target.data, target.data_name()) {
+        (Some(d), Some(name)) => {
+            let _ = writeln!(
+                md,
+                "- reproduce: copy `{}` into the source's directory and `{name}` over its `{}`, and run the command there",
+                target.file, d.rel
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                md,
+                "- reproduce: copy `{}` into the source's directory and run the command there",
+                target.file
+            );
+        }
+    }
     if !r.problems.is_empty() {
         let _ = writeln!(md, "\nNon-finite outputs:\n");
         for p in &r.problems {
@@ -1046,6 +1271,53 @@ mod tests {
             .map(|(s, _)| s.label.as_str())
             .collect();
         assert_eq!(studies.len(), 3, "{studies:?}");
+        // Every sounding of examples/soundings/ is a data source, run through a ParSim case
+        // that reads it from `soundings/`.
+        let mut soundings = 0;
+        for entry in std::fs::read_dir(root.join("examples/soundings"))? {
+            let p = entry?.path();
+            if !is_data_file(&p) {
+                continue;
+            }
+            soundings += 1;
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            let name = name.unwrap_or_default();
+            let hit = srcs.iter().zip(&targets).find(|(s, _)| {
+                s.label
+                    .starts_with(&format!("examples/soundings/{name} (read by "))
+            });
+            let Some((s, t)) = hit else {
+                panic!("{name} is not a source: {labels:?}");
+            };
+            assert!(s.data.is_some());
+            let d = t.data.as_ref().context("data target")?;
+            assert_eq!(d.rel, format!("soundings/{name}"));
+            assert!(d.case_text.contains(&format!("soundings/{name}")));
+        }
+        assert!(soundings >= 1);
         Ok(())
+    }
+
+    #[test]
+    fn a_wind_is_replaced_or_added() {
+        let case =
+            "ParSimCase(\n    name: \"x\",\n    wind: Table(altitude_m: [0.0]),\n    body: (),\n)";
+        assert_eq!(
+            with_wind(case, "Sounding(path: \"s.txt\")"),
+            "ParSimCase(\n    name: \"x\",\n    wind: Sounding(path: \"s.txt\"),\n    body: (),\n)"
+        );
+        assert_eq!(
+            with_wind("ParSimCase(name: \"x\")", "None"),
+            "ParSimCase(\n    wind: None,name: \"x\")"
+        );
+    }
+
+    #[test]
+    fn data_files_are_located_by_line() {
+        assert!(exec::has_line("x: s.txt:12: bad", "s.txt"));
+        assert!(exec::has_line("/tmp/a/s.txt:3:1 bad", "s.txt"));
+        assert!(!exec::has_line("s.txt, line 12: bad", "s.txt"));
+        assert!(!exec::has_line("s.txt: line 0: bad", "s.txt"));
+        assert!(!exec::has_line("s.txt:0: bad", "s.txt"));
     }
 }

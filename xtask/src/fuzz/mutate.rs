@@ -4,8 +4,12 @@
 //!
 //! A mutant is one source text with one edit: a number replaced by a hostile value, a field
 //! dropped, renamed (a typo), duplicated, an unknown field inserted, the text truncated, or an
-//! enum variant renamed (a typo, or another variant name of the same file).
+//! enum variant renamed (a typo, or another variant name of the same file). A data file a case
+//! reads (a sounding, [`super::data`]) has its own sites: numbers (by column), cells blanked,
+//! lines dropped, duplicated or swapped, columns dropped; a kind without a site in a source
+//! falls to the next kind.
 
+use super::data::{self, DataScan};
 use super::scan::{Scan, line_col, scan};
 
 /// The hostile values a number is replaced by.
@@ -41,6 +45,16 @@ pub enum Kind {
     Truncate,
     /// An enum variant name changed.
     ChangeVariant,
+    /// A data file's cell blanked (a missing value).
+    BlankCell,
+    /// A data file's line removed.
+    DropLine,
+    /// A data file's line repeated.
+    DuplicateLine,
+    /// A data file's line swapped with the next one.
+    SwapLines,
+    /// A data file's column removed from the header and every row of its table.
+    DropColumn,
 }
 
 impl Kind {
@@ -54,8 +68,30 @@ impl Kind {
             Kind::UnknownField,
             Kind::Truncate,
             Kind::ChangeVariant,
+            Kind::BlankCell,
+            Kind::DropLine,
+            Kind::DuplicateLine,
+            Kind::SwapLines,
+            Kind::DropColumn,
         ]);
         kinds
+    }
+
+    /// The kinds that have sites in a RON file, or in a data file (`data`), in a fixed order:
+    /// the mutant's kind is drawn from these, so that a source's kinds keep equal weights.
+    pub fn of_source(data: bool) -> Vec<Kind> {
+        Kind::all()
+            .into_iter()
+            .filter(|k| match k {
+                Kind::Number(_) | Kind::Truncate => true,
+                Kind::BlankCell
+                | Kind::DropLine
+                | Kind::DuplicateLine
+                | Kind::SwapLines
+                | Kind::DropColumn => data,
+                _ => !data,
+            })
+            .collect()
     }
 
     /// A short name for tables (`number=1e-300`, `drop-field`).
@@ -68,6 +104,11 @@ impl Kind {
             Kind::UnknownField => "unknown-field".into(),
             Kind::Truncate => "truncate".into(),
             Kind::ChangeVariant => "change-variant".into(),
+            Kind::BlankCell => "blank-cell".into(),
+            Kind::DropLine => "drop-line".into(),
+            Kind::DuplicateLine => "duplicate-line".into(),
+            Kind::SwapLines => "swap-lines".into(),
+            Kind::DropColumn => "drop-column".into(),
         }
     }
 }
@@ -110,15 +151,33 @@ pub struct Source {
     pub label: String,
     /// The text.
     pub text: String,
-    /// Its sites.
+    /// Its sites, for a RON file (empty for a data file).
     pub scan: Scan,
+    /// Its sites, for a data file.
+    pub data: Option<DataScan>,
 }
 
 impl Source {
-    /// A source from its label and text.
+    /// A RON source from its label and text.
     pub fn new(label: String, text: String) -> Source {
         let scan = scan(&text);
-        Source { label, text, scan }
+        Source {
+            label,
+            text,
+            scan,
+            data: None,
+        }
+    }
+
+    /// A data source (a sounding) from its label, file name and text.
+    pub fn data(label: String, name: &str, text: String) -> Source {
+        let d = data::scan(name, &text);
+        Source {
+            label,
+            text,
+            scan: Scan::default(),
+            data: Some(d),
+        }
     }
 }
 
@@ -148,7 +207,7 @@ pub fn generate(seed: u64, index: u64, sources: &[Source]) -> Option<Mutant> {
     let mut rng = Rng::for_mutant(seed, index);
     let source = rng.below(sources.len());
     let src = sources.get(source)?;
-    let kinds = Kind::all();
+    let kinds = Kind::of_source(src.data.is_some());
     let first = rng.below(kinds.len());
     // A kind without a site in this source (no variant, no field) falls to the next kind.
     (0..kinds.len()).find_map(|k| {
@@ -197,6 +256,9 @@ fn short(s: &str) -> String {
 fn apply(kind: Kind, src: &Source, rng: &mut Rng) -> Option<Edit> {
     let text = &src.text;
     let s = &src.scan;
+    if let Some(d) = &src.data {
+        return apply_data(kind, text, d, rng);
+    }
     match kind {
         Kind::Number(v) => {
             let site = s.numbers.get(rng.below(s.numbers.len()))?;
@@ -247,16 +309,7 @@ fn apply(kind: Kind, src: &Source, rng: &mut Rng) -> Option<Edit> {
                 text: splice(text, f.start, f.start, &format!("{UNKNOWN_KEY}: 1.0, ")),
             })
         }
-        Kind::Truncate => {
-            let boundaries: Vec<usize> = text.char_indices().map(|(i, _)| i).collect();
-            let at = *boundaries.get(rng.below(boundaries.len()))?;
-            Some(Edit {
-                at,
-                path: String::new(),
-                description: format!("truncated to {at} of {} bytes", text.len()),
-                text: text[..at].to_string(),
-            })
-        }
+        Kind::Truncate => truncate(text, rng),
         Kind::ChangeVariant => {
             let site = s.variants.get(rng.below(s.variants.len()))?;
             let old = &text[site.start..site.end];
@@ -278,6 +331,111 @@ fn apply(kind: Kind, src: &Source, rng: &mut Rng) -> Option<Edit> {
                 text: splice(text, site.start, site.end, &new),
             })
         }
+        Kind::BlankCell
+        | Kind::DropLine
+        | Kind::DuplicateLine
+        | Kind::SwapLines
+        | Kind::DropColumn => None,
+    }
+}
+
+/// `text` cut at a character boundary chosen by `rng`.
+fn truncate(text: &str, rng: &mut Rng) -> Option<Edit> {
+    let boundaries: Vec<usize> = text.char_indices().map(|(i, _)| i).collect();
+    let at = *boundaries.get(rng.below(boundaries.len()))?;
+    Some(Edit {
+        at,
+        path: String::new(),
+        description: format!("truncated to {at} of {} bytes", text.len()),
+        text: text[..at].to_string(),
+    })
+}
+
+/// The mutations of a data file (numbers, cells, lines, columns, truncation); `None` for the
+/// RON kinds, which have no site in it.
+fn apply_data(kind: Kind, text: &str, d: &DataScan, rng: &mut Rng) -> Option<Edit> {
+    let line_of = |at: usize| d.lines.partition_point(|(_, e)| *e <= at) + 1;
+    match kind {
+        Kind::Number(v) => {
+            let n = d.numbers.get(rng.below(d.numbers.len()))?;
+            let new = NUMBER_VALUES.get(v)?;
+            Some(Edit {
+                at: n.start,
+                path: n.column.clone(),
+                description: format!(
+                    "line {}: `{}` -> `{new}`",
+                    line_of(n.start),
+                    &text[n.start..n.end]
+                ),
+                text: splice(text, n.start, n.end, new),
+            })
+        }
+        Kind::BlankCell => {
+            let n = d.numbers.get(rng.below(d.numbers.len()))?;
+            let blank = match d.layout {
+                data::Layout::Uwyo => " ".repeat(n.end - n.start),
+                data::Layout::Csv => String::new(),
+            };
+            Some(Edit {
+                at: n.start,
+                path: n.column.clone(),
+                description: format!(
+                    "line {}: `{}` blanked",
+                    line_of(n.start),
+                    &text[n.start..n.end]
+                ),
+                text: splice(text, n.start, n.end, &blank),
+            })
+        }
+        Kind::DropLine | Kind::DuplicateLine | Kind::SwapLines => {
+            let k = rng.below(d.lines.len());
+            let (s, e) = *d.lines.get(k)?;
+            let line = &text[s..e];
+            let with_newline = |l: &str| {
+                if l.ends_with('\n') {
+                    l.to_string()
+                } else {
+                    format!("{l}\n")
+                }
+            };
+            let (description, new) = match kind {
+                Kind::DropLine => (format!("dropped line {}", k + 1), splice(text, s, e, "")),
+                Kind::DuplicateLine => (
+                    format!("repeated line {}", k + 1),
+                    splice(text, s, s, &with_newline(line)),
+                ),
+                _ => {
+                    let (s2, e2) = *d.lines.get(k + 1)?;
+                    let next = &text[s2..e2];
+                    (
+                        format!("swapped lines {} and {}", k + 1, k + 2),
+                        splice(text, s, e2, &format!("{}{}", with_newline(next), line)),
+                    )
+                }
+            };
+            Some(Edit {
+                at: s,
+                path: String::new(),
+                description: format!("{description}: `{}`", short(line)),
+                text: new,
+            })
+        }
+        Kind::DropColumn => {
+            let c = d.columns.get(rng.below(d.columns.len()))?;
+            let (first, _) = *c.spans.first()?;
+            Some(Edit {
+                at: first,
+                path: c.name.clone(),
+                description: format!("dropped column `{}` ({} lines)", c.name, c.spans.len()),
+                text: data::without(text, &c.spans),
+            })
+        }
+        Kind::Truncate => truncate(text, rng),
+        Kind::DropField
+        | Kind::RenameField
+        | Kind::DuplicateField
+        | Kind::UnknownField
+        | Kind::ChangeVariant => None,
     }
 }
 
@@ -320,10 +478,13 @@ mod tests {
 
     const CASE: &str = "Case(\n  earth: (model: Spherical, radius_m: 6371000.0),\n  body: (mass_kg: 16.0, drag: Constant(cd: 0.5)),\n  stages: [(name: \"main\", area_m2: 2.0)],\n)\n";
 
+    const SOUNDING: &str = "<PRE>\n-----\n   PRES   HGHT   DRCT   SKNT\n    hPa      m    deg   knot\n-----\n 1014.0     46    300     10\n 1000.0    166    305     12\n</PRE>\n";
+
     fn sources() -> Vec<Source> {
         vec![
             Source::new("case.ron".into(), CASE.into()),
             Source::new("other.ron".into(), "Other(x: 1, y: [2, 3], m: Us76)".into()),
+            Source::data("s.txt".into(), "s.txt", SOUNDING.into()),
         ]
     }
 
@@ -350,6 +511,49 @@ mod tests {
             seen.insert(m.kind);
         }
         assert_eq!(seen.len(), Kind::all().len());
+    }
+
+    #[test]
+    fn data_mutants_hit_cells_lines_and_columns_only() {
+        let s = sources();
+        let data: Vec<Mutant> = (0..3000)
+            .filter_map(|i| generate(5, i, &s))
+            .filter(|m| m.source == 2)
+            .collect();
+        let kinds: std::collections::BTreeSet<Kind> = data.iter().map(|m| m.kind).collect();
+        for k in [
+            Kind::Number(0),
+            Kind::BlankCell,
+            Kind::DropLine,
+            Kind::DuplicateLine,
+            Kind::SwapLines,
+            Kind::DropColumn,
+            Kind::Truncate,
+        ] {
+            assert!(kinds.contains(&k), "{k:?} not generated for a sounding");
+        }
+        assert!(!kinds.contains(&Kind::DropField) && !kinds.contains(&Kind::ChangeVariant));
+        for m in &data {
+            match m.kind {
+                Kind::DropColumn => {
+                    assert!(!m.text.contains(&format!(" {}", m.path)), "{}", m.text);
+                    assert_eq!(m.text.lines().count(), SOUNDING.lines().count());
+                }
+                Kind::BlankCell => assert_eq!(m.text.len(), SOUNDING.len()),
+                Kind::DropLine => assert_eq!(m.text.lines().count() + 1, SOUNDING.lines().count()),
+                Kind::DuplicateLine => {
+                    assert_eq!(m.text.lines().count(), SOUNDING.lines().count() + 1);
+                }
+                Kind::Number(_) => {
+                    assert!(
+                        ["PRES", "HGHT", "DRCT", "SKNT"].contains(&m.path.as_str()),
+                        "{}",
+                        m.path
+                    );
+                }
+                _ => {}
+            }
+        }
     }
 
     fn first_of(kind: Kind) -> Mutant {
