@@ -99,21 +99,24 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap_or_default()
 }
 
+/// A place a refusal may name: a file and the range of its lines.
+type Place = (String, usize, usize);
+
 /// Writes `template` with `wind` as `<engine>.ron` in `dir` and checks that `edl check` and
-/// `edl run` both exit 2 naming `file` at a line in `lines` (from the case text) and every
-/// word of `words`, and that the refused run wrote no output folder; returns what is wrong.
+/// `edl run` both exit 2 naming one of the `places` (from the case text: `FILE:LINE` with the
+/// line in the place's range) and every word of `words`, and that the refused run wrote no
+/// output folder; returns what is wrong.
 fn refused(
     dir: &Path,
     (engine, template): (&str, &str),
     wind: &str,
-    file: &str,
-    lines: impl Fn(&str) -> (usize, usize),
+    places: impl Fn(&str) -> Vec<Place>,
     words: &[&str],
 ) -> Vec<String> {
     let text = template.replace("{WIND}", wind);
     let case = dir.join(format!("{engine}.ron"));
     std::fs::write(&case, &text).unwrap_or_else(|e| panic!("{e}"));
-    let (first, last) = lines(&text);
+    let places = places(&text);
     let out = dir.join(format!("out-{engine}"));
     let mut wrong = Vec::new();
     for args in [
@@ -132,11 +135,17 @@ fn refused(
             wrong.push(format!("{what}\n    exit {} instead of 2", code(&o)));
             continue;
         }
-        let named = lines_named(&err, file);
-        if !named.iter().any(|l| (first..=last).contains(l)) {
-            wrong.push(format!(
-                "{what}\n    no `{file}:LINE` with LINE in {first}..={last} (found {named:?})"
-            ));
+        let located = places.iter().any(|(file, first, last)| {
+            lines_named(&err, file)
+                .iter()
+                .any(|l| (*first..=*last).contains(l))
+        });
+        if !located {
+            let wanted: Vec<String> = places
+                .iter()
+                .map(|(f, a, b)| format!("`{f}:LINE` with LINE in {a}..={b}"))
+                .collect();
+            wrong.push(format!("{what}\n    names none of {}", wanted.join(", ")));
         }
         for w in words.iter().filter(|w| !err.contains(*w)) {
             wrong.push(format!("{what}\n    `{w}` not named"));
@@ -201,9 +210,9 @@ fn bad_wind_fields_are_refused_with_file_line_and_field() {
             let span = |text: &str| {
                 let (from, _) = line_span(text, "wind:", field);
                 let (_, to) = line_span(text, "wind:", ")\n");
-                (from, to)
+                vec![(file.clone(), from, to)]
             };
-            problems.extend(refused(&dir, engine, wind, &file, span, words));
+            problems.extend(refused(&dir, engine, wind, span, words));
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -211,7 +220,8 @@ fn bad_wind_fields_are_refused_with_file_line_and_field() {
 }
 
 /// A sounding without wind columns and one without levels: the sounding file and one of its
-/// lines; a missing sounding file: the case file's line of its `path` and the missing name.
+/// lines, or (the problem being the whole file's) the case file's line of its `path`; a
+/// missing sounding file: the case file's line of its `path` and the missing name.
 #[test]
 fn bad_soundings_are_refused_with_file_and_line() {
     let dir = folder("soundings");
@@ -249,20 +259,24 @@ fn bad_soundings_are_refused_with_file_and_line() {
     }
     let mut problems = Vec::new();
     for engine in ENGINES {
+        let file = format!("{}.ron", engine.0);
         for (name, text) in [("no_wind.txt", &no_wind), ("no_levels.txt", &no_levels)] {
             let n = text.lines().count();
             let wind = format!("Sounding(path: \"{name}\")");
-            problems.extend(refused(&dir, engine, &wind, name, |_| (1, n), &[]));
+            let places = |case_text: &str| {
+                let (line, _) = line_span(case_text, "wind:", "path:");
+                vec![(name.to_string(), 1, n), (file.clone(), line, line)]
+            };
+            problems.extend(refused(&dir, engine, &wind, places, &[name]));
         }
         let path_line = |text: &str| {
             let (line, _) = line_span(text, "wind:", "path:");
-            (line, line)
+            vec![(file.clone(), line, line)]
         };
         problems.extend(refused(
             &dir,
             engine,
             "Sounding(\n        path: \"missing_sounding.txt\",\n    )",
-            &format!("{}.ron", engine.0),
             path_line,
             &["missing_sounding.txt", "path"],
         ));
