@@ -1295,6 +1295,34 @@ mod tests {
             assert!(d.case_text.contains(&format!("soundings/{name}")));
         }
         assert!(soundings >= 1);
+        // The 3-D fields of the wind example are mutation sites: numbers of the release point,
+        // heading, launch site and wind, and the wind's and the Earth's variants.
+        let wind = srcs
+            .iter()
+            .find(|s| s.label == "examples/stratos3_wind.ron")
+            .context("examples/stratos3_wind.ron is a source")?;
+        let numbers: Vec<&str> = wind.scan.numbers.iter().map(|n| n.path.as_str()).collect();
+        for want in [
+            "initial.latitude_deg",
+            "initial.longitude_deg",
+            "initial.heading_deg",
+            "launch_site.latitude_deg",
+            "launch_site.longitude_deg",
+            "launch_site.altitude_m",
+        ] {
+            assert!(numbers.contains(&want), "{want} not a site: {numbers:?}");
+        }
+        assert!(
+            numbers.iter().any(|p| p.starts_with("wind.")),
+            "{numbers:?}"
+        );
+        let variants: Vec<&str> = wind.scan.variants.iter().map(|v| v.path.as_str()).collect();
+        for want in ["wind", "earth.model"] {
+            assert!(
+                variants.contains(&want),
+                "{want} not a variant site: {variants:?}"
+            );
+        }
         Ok(())
     }
 
