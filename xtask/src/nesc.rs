@@ -20,7 +20,8 @@
 //! - east position: the ECEF y coordinate of the geodetic (latitude, longitude, altitude) on
 //!   WGS-84 (the start is at latitude 0, longitude 0, so y is the eastward displacement);
 //! - north position (ParSim's cases 6 and 7): a(1 − e²)·φ, the meridian arc of the latitude
-//!   as for case 10's downrange (the drift off the equator is below a metre);
+//!   as for case 10's downrange (a sphere dropped on the equator stays on it by symmetry, so
+//!   the row checks that nothing moves it north or south);
 //! - downrange (case 9, eastward): a·λ, the arc along the equator (a = 6 378 137 m);
 //! - downrange (case 10, northward): a(1 − e²)·φ, the meridian arc with the radius of curvature
 //!   at the equator (over the 0.1° flown the difference to the exact arc is far below 1 µm in
