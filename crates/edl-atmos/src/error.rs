@@ -53,7 +53,7 @@ pub enum AtmosError {
         source: std::io::Error,
     },
     /// A sounding file is malformed or physically impossible.
-    #[error("{path}, line {line}: {reason}")]
+    #[error("{}", sounding_message(path, *line, reason))]
     InvalidSounding {
         /// The file (or the name given to a string source).
         path: String,
@@ -107,5 +107,14 @@ impl AtmosError {
             } => Some((field.clone(), value.clone(), reason.clone())),
             _ => None,
         }
+    }
+}
+
+/// `file:line: reason`, or `file: reason` for a problem of the whole file (line 0).
+fn sounding_message(path: &str, line: usize, reason: &str) -> String {
+    if line > 0 {
+        format!("{path}:{line}: {reason}")
+    } else {
+        format!("{path}: {reason}")
     }
 }

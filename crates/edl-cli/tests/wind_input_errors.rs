@@ -269,8 +269,9 @@ fn bad_soundings_are_refused_with_file_and_line() {
             };
             problems.extend(refused(&dir, engine, &wind, places, &[name]));
         }
+        // the error names `wind.path`: located at the `path:` line of the wind
         let path_line = |text: &str| {
-            let (line, _) = line_span(text, "wind:", "path:");
+            let (_, line) = line_span(text, "wind:", "path:");
             vec![(file.clone(), line, line)]
         };
         problems.extend(refused(

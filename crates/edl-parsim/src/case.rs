@@ -164,8 +164,24 @@ pub enum AtmosphereSpelling {
         /// Speed of sound \[m/s\].
         speed_of_sound_m_s: f64,
     },
+    /// `Sounding(path:, format:, blending_height_m:)`.
+    Sounding {
+        /// The sounding file.
+        path: String,
+        /// `Uwyo`, `Csv` or `Auto` (default).
+        #[serde(default)]
+        format: edl_atmos::SoundingFormat,
+        /// Height over which the sounding blends into US76 above its top \[m\] (default
+        /// 10 000).
+        #[serde(default = "default_blending_height")]
+        blending_height_m: f64,
+    },
     /// `Model(<AtmosphereModel>)`, as 2-D ParSim files wrote it.
     Model(edl_atmos::AtmosphereModel),
+}
+
+fn default_blending_height() -> f64 {
+    edl_atmos::blended::DEFAULT_BLENDING_HEIGHT_M
 }
 
 impl From<AtmosphereSpelling> for edl_atmos::AtmosphereModel {
@@ -181,6 +197,15 @@ impl From<AtmosphereSpelling> for edl_atmos::AtmosphereModel {
             } => M::Constant {
                 density_kg_m3,
                 speed_of_sound_m_s,
+            },
+            AtmosphereSpelling::Sounding {
+                path,
+                format,
+                blending_height_m,
+            } => M::Sounding {
+                path,
+                format,
+                blending_height_m,
             },
             AtmosphereSpelling::Model(m) => m,
         }
@@ -572,38 +597,32 @@ impl ParSimCase {
                 message: e.code.to_string(),
             }
         })?;
-        case.validate().map_err(|e| match e {
-            CaseError::Invalid {
-                field,
-                value,
-                reason,
-                ..
-            } => {
-                let pos = locate_field(text, &field);
-                CaseError::Invalid {
-                    location: Box::new(Location {
-                        file: file_name.to_string(),
-                        line: pos.map(|p| p.0),
-                        column: pos.map(|p| p.1),
-                    }),
-                    field,
-                    value,
-                    reason,
-                }
-            }
-            other => other,
-        })?;
+        case.validate().map_err(|e| located(e, text, file_name))?;
         Ok(case)
     }
 
-    /// Reads and parses a case file (see [`ParSimCase::from_ron_str`]).
+    /// [`ParSimCase::from_ron_str`], then the files the case names are read relative to
+    /// `base_dir` and checked ([`ParSimCase::validate_in`]); a bad file is located at its field
+    /// in the text (or at the sounding file's own line).
+    pub fn from_ron_str_in(
+        text: &str,
+        file_name: &str,
+        base_dir: Option<&Path>,
+    ) -> Result<Self, CaseError> {
+        let case = Self::from_ron_str(text, file_name)?;
+        crate::validate::files(&case, base_dir).map_err(|e| located(e, text, file_name))?;
+        Ok(case)
+    }
+
+    /// Reads, parses and validates a case file, with its files relative to its folder (see
+    /// [`ParSimCase::from_ron_str_in`]).
     pub fn from_path(path: &Path) -> Result<Self, CaseError> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
             file: file.clone(),
             message: e.to_string(),
         })?;
-        Self::from_ron_str(&text, &file)
+        Self::from_ron_str_in(&text, &file, path.parent())
     }
 
     /// The case as RON text (pretty), which [`ParSimCase::from_ron_str`] reads back.
@@ -626,6 +645,32 @@ impl ParSimCase {
     pub fn validate_in(&self, base_dir: Option<&Path>) -> Result<(), CaseError> {
         self.validate()?;
         crate::validate::files(self, base_dir)
+    }
+}
+
+/// A validation error without a place gets the file, line and column of its field in `text`;
+/// one with a place (a sounding file's line) keeps it.
+fn located(e: CaseError, text: &str, file_name: &str) -> CaseError {
+    match e {
+        CaseError::Invalid {
+            location,
+            field,
+            value,
+            reason,
+        } if location.line.is_none() && location.file == "<case>" => {
+            let pos = locate_field(text, &field);
+            CaseError::Invalid {
+                location: Box::new(Location {
+                    file: file_name.to_string(),
+                    line: pos.map(|p| p.0),
+                    column: pos.map(|p| p.1),
+                }),
+                field,
+                value,
+                reason,
+            }
+        }
+        other => other,
     }
 }
 

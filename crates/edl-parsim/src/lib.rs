@@ -504,15 +504,6 @@ fn run_with(
 /// Loads the atmosphere and the wind of a (validated) case once, before the run (the only
 /// file access): a bad file is the validation error [`ParSimCase::validate_in`] gives.
 pub(crate) fn load_air(case: &ParSimCase, base_dir: Option<&Path>) -> Result<model::Air, SimError> {
-    let atmosphere = case
-        .atmosphere
-        .load(base_dir)
-        .map_err(|e| validate::atmos_error("atmosphere", &e))?;
-    validate::atmosphere_range(case, &atmosphere)?;
-    let wind = case
-        .wind
-        .load(base_dir, &case.wind_perturbation)
-        .map_err(|e| validate::atmos_error("wind", &e))?
-        .with_ground(case.ground_altitude_m);
+    let (atmosphere, wind) = validate::environment(case, base_dir)?;
     Ok(model::Air::new(atmosphere, wind, case.ground_altitude_m))
 }

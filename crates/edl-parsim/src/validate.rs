@@ -280,16 +280,23 @@ pub(crate) fn atmos_error(prefix: &str, e: &AtmosError) -> CaseError {
         return CaseError::invalid(format!("{prefix}.{field}"), value, &reason);
     }
     match e {
-        AtmosError::InvalidSounding { path, line, reason } => CaseError::Invalid {
+        // a row of the sounding: located at its line in the sounding file
+        AtmosError::InvalidSounding { path, line, reason } if *line > 0 => CaseError::Invalid {
             location: Box::new(crate::error::Location {
                 file: path.clone(),
-                line: (*line > 0).then_some(*line),
+                line: Some(*line),
                 column: None,
             }),
             field: format!("{prefix}.path"),
             value: format!("{path:?}"),
-            reason: format!("line {line}: {reason}"),
+            reason: reason.clone(),
         },
+        // the sounding as a whole: located at the field naming it in the case file
+        AtmosError::InvalidSounding { path, .. } => CaseError::invalid(
+            format!("{prefix}.path"),
+            format!("{path:?}"),
+            &e.to_string(),
+        ),
         AtmosError::Io { path, .. } => CaseError::invalid(
             format!("{prefix}.path"),
             format!("{path:?}"),
@@ -341,15 +348,27 @@ pub(crate) fn atmosphere_range(case: &ParSimCase, air: &LoadedAtmosphere) -> R {
 
 /// What needs the case file's folder: the atmosphere's and the wind's files.
 pub(crate) fn files(case: &ParSimCase, base_dir: Option<&Path>) -> R {
+    environment(case, base_dir).map(|_| ())
+}
+
+/// The atmosphere and the wind of a case, loaded (files read, a file serving both parsed
+/// once) and checked: the atmosphere must cover the release altitude and the ground.
+pub(crate) fn environment(
+    case: &ParSimCase,
+    base_dir: Option<&Path>,
+) -> Result<(LoadedAtmosphere, edl_atmos::LoadedWind), CaseError> {
+    let mut files = edl_atmos::SoundingFiles::new();
     let air = case
         .atmosphere
-        .load(base_dir)
+        .load_with(base_dir, &mut files)
         .map_err(|e| atmos_error("atmosphere", &e))?;
     atmosphere_range(case, &air)?;
-    case.wind
-        .load(base_dir, &case.wind_perturbation)
-        .map_err(|e| atmos_error("wind", &e))?;
-    Ok(())
+    let wind = case
+        .wind
+        .load_with(base_dir, &case.wind_perturbation, &mut files)
+        .map_err(|e| atmos_error("wind", &e))?
+        .with_ground(case.ground_altitude_m);
+    Ok((air, wind))
 }
 
 /// The wind and its perturbation without files (a file-reading profile is checked by
@@ -358,14 +377,7 @@ fn wind(case: &ParSimCase) -> R {
     case.wind_perturbation
         .validate()
         .map_err(|e| atmos_error("wind_perturbation", &e))?;
-    use edl_atmos::WindProfile;
-    if matches!(
-        case.wind,
-        WindProfile::None | WindProfile::Constant { .. } | WindProfile::Table { .. }
-    ) {
-        case.wind.validate().map_err(|e| atmos_error("wind", &e))?;
-    }
-    Ok(())
+    case.wind.validate().map_err(|e| atmos_error("wind", &e))
 }
 
 fn geography(case: &ParSimCase) -> R {

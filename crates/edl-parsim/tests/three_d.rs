@@ -6,8 +6,9 @@ mod common;
 use common::example;
 use edl_parsim::{EarthModel, ParSimCase};
 
+/// Runs a case with files relative to examples/ (the wind example's sounding).
 fn run(case: &ParSimCase) -> edl_parsim::RunOutput {
-    match edl_parsim::run(case) {
+    match edl_parsim::run_in(case, Some(&common::root().join("examples"))) {
         Ok(o) => o,
         Err(e) => panic!("{e}"),
     }
@@ -251,8 +252,16 @@ fn the_wind_example_drifts_by_the_integral_of_its_wind() {
 /// line of the case file.
 #[test]
 fn wind_errors_name_the_field_and_line() {
-    let base = std::fs::read_to_string(common::root().join("examples/stratos3_wind.ron"))
+    let example = std::fs::read_to_string(common::root().join("examples/stratos3_wind.ron"))
         .unwrap_or_default();
+    let sounding = "wind: Sounding(path: \"soundings/el_arenosillo.txt\"),";
+    assert!(example.contains(sounding), "the example's wind changed");
+    let base = example.replacen(
+        sounding,
+        "wind: Table(\n        altitude_m: [0.0, 1000.0, 3000.0, 6000.0],\n        \
+         north_m_s: [-1.0, -2.0, -3.0, -4.0],\n        east_m_s:   [4.9, 8.0, 12.0, 18.0],\n    ),",
+        1,
+    );
     let cases = [
         (
             "altitude_m: [0.0, 1000.0, 3000.0,",

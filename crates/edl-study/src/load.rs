@@ -121,18 +121,14 @@ pub fn load_case_value(path: &Path) -> Result<(Arc<dyn Simulator>, serde_json::V
     let dir = path.parent();
     match detect_case_kind(&text, &file)? {
         CaseKind::ParSim => {
-            let case = edl_parsim::ParSimCase::from_ron_str(&text, &file)
-                .map_err(|e| StudyError::Case(e.to_string()))?;
-            case.validate_in(dir)
+            let case = edl_parsim::ParSimCase::from_ron_str_in(&text, &file, dir)
                 .map_err(|e| StudyError::Case(e.to_string()))?;
             let value = serde_json::to_value(&case)
                 .map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
             Ok((Arc::new(crate::sim::parsim().with_base_dir(dir)), value))
         }
         CaseKind::TumSim => {
-            let case = edl_tumsim::TumSimCase::from_ron_str(&text, &file)
-                .map_err(|e| StudyError::Case(e.to_string()))?;
-            case.validate_in(dir)
+            let case = edl_tumsim::TumSimCase::from_ron_str_in(&text, &file, dir)
                 .map_err(|e| StudyError::Case(e.to_string()))?;
             let value = serde_json::to_value(&case)
                 .map_err(|e| StudyError::Case(format!("{file}: {e}")))?;

@@ -78,7 +78,7 @@ fn parsim_case(
     dir: Option<&Path>,
     overrides: &Overrides,
 ) -> Result<edl_parsim::ParSimCase, StudyError> {
-    let case = edl_parsim::ParSimCase::from_ron_str(text, file)
+    let case = edl_parsim::ParSimCase::from_ron_str_in(text, file, dir)
         .map_err(|e| StudyError::Case(e.to_string()))?;
     prepared(case, file, overrides, |c| {
         c.validate_in(dir).map_err(|e| e.to_string())
@@ -92,7 +92,7 @@ fn tumsim_case(
     dir: Option<&Path>,
     overrides: &Overrides,
 ) -> Result<edl_tumsim::TumSimCase, StudyError> {
-    let case = edl_tumsim::TumSimCase::from_ron_str(text, file)
+    let case = edl_tumsim::TumSimCase::from_ron_str_in(text, file, dir)
         .map_err(|e| StudyError::Case(e.to_string()))?;
     prepared(case, file, overrides, |c| {
         c.validate_in(dir).map_err(|e| e.to_string())

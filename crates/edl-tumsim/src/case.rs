@@ -502,13 +502,28 @@ impl TumSimCase {
         Ok(case)
     }
 
-    /// Reads, parses and validates a case file.
+    /// [`TumSimCase::from_ron_str`], then the files the case names are read relative to
+    /// `base_dir` and checked ([`TumSimCase::validate_in`]); a bad file is located at its field
+    /// in the text (the sounding file's own line is in the message).
+    pub fn from_ron_str_in(
+        text: &str,
+        file_name: &str,
+        base_dir: Option<&Path>,
+    ) -> Result<Self, CaseError> {
+        let case = Self::from_ron_str(text, file_name)?;
+        case.validate_in(base_dir)
+            .map_err(|err| err.located(file_name, text))?;
+        Ok(case)
+    }
+
+    /// Reads, parses and validates a case file, with its files relative to its folder (see
+    /// [`TumSimCase::from_ron_str_in`]).
     pub fn from_path(path: &Path) -> Result<Self, CaseError> {
         let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
             file: path.display().to_string(),
             message: e.to_string(),
         })?;
-        Self::from_ron_str(&text, &path.display().to_string())
+        Self::from_ron_str_in(&text, &path.display().to_string(), path.parent())
     }
 
     /// Serialises the case as RON (pretty), starting `TumSimCase(`.
