@@ -6,6 +6,10 @@
 //! overrides, case deserialisation and validation, metric collection, statistics, outputs)
 //! ≤ 10 % of the run time.
 //!
+//! Target (issue 13): examples/stratos3_wind_montecarlo.ron (the same dispersions plus the wind's
+//! speed factor, rotation and one of three soundings per run, over the rotating WGS-84 Earth)
+//! ≤ 3 s wall on 2 cores: `mc10k_wind_threads_2`.
+//!
 //! Benchmarks:
 //! - `mc10k_threads_1`, `mc10k_threads_2`: the whole study on a rayon pool of 1 and 2 threads.
 //! - `mc10k_machinery_threads_1`: the same study, with the simulator replaced by one that
@@ -28,6 +32,10 @@ use edl_study::{RunOptions, Study, load_study, run_study};
 
 fn study_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples/stratos3_montecarlo.ron")
+}
+
+fn wind_study_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples/stratos3_wind_montecarlo.ron")
 }
 
 /// ParSim's adapter for the checks, the nominal summary for the result.
@@ -186,5 +194,22 @@ fn monte_carlo(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, monte_carlo);
+fn wind_monte_carlo(c: &mut Criterion) {
+    edl_atmos::Us76::warm_up();
+    let study = match load_study(&wind_study_path()) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
+    let dir = out_dir("wind");
+    timed("mc10k wind 2 threads", || run(&study, 2, &dir));
+    let mut group = c.benchmark_group("study");
+    group.sample_size(10);
+    group.bench_function("mc10k_wind_threads_2", |b| {
+        b.iter(|| black_box(run(&study, 2, &dir)))
+    });
+    group.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, monte_carlo, wind_monte_carlo);
 criterion_main!(benches);
