@@ -53,9 +53,9 @@ pub(crate) enum FastAir {
 #[derive(Clone, Debug)]
 pub(crate) struct Air {
     pub atmosphere: LoadedAtmosphere,
-    /// The same model when it is US76 or uniform, evaluated directly: inlined into the
-    /// right-hand side, the state's unused fields (the viscosity's power law, the uniform air's
-    /// temperature and pressure) are not computed (same values).
+    /// The same model when it is US76 or uniform, evaluated directly: only the density and
+    /// the speed of sound are computed ([`edl_atmos::Us76::density_speed_of_sound`]; the
+    /// viscosity, temperature and molar mass are not; same values).
     pub fast: FastAir,
     pub wind: LoadedWind,
     /// `wind.is_calm()`, kept to skip the wind terms.
@@ -85,12 +85,14 @@ impl Air {
 
     #[inline(always)]
     fn state(&self, h: f64) -> Result<(f64, f64), edl_atmos::AtmosError> {
-        let s = match &self.fast {
-            FastAir::Uniform(rho, a) if h.is_finite() => return Ok((*rho, *a)),
-            FastAir::Us76(u) => u.state(h),
-            _ => self.atmosphere.state(h),
-        }?;
-        Ok((s.density_kg_m3, s.speed_of_sound_m_s))
+        match &self.fast {
+            FastAir::Uniform(rho, a) if h.is_finite() => Ok((*rho, *a)),
+            FastAir::Us76(u) => u.density_speed_of_sound(h),
+            _ => self
+                .atmosphere
+                .state(h)
+                .map(|s| (s.density_kg_m3, s.speed_of_sound_m_s)),
+        }
     }
 
     /// (density, speed of sound) at altitude `h`.

@@ -86,6 +86,35 @@ impl LowerLayers {
     /// The state at geometric altitude `z_m` in [-5 km, 86 km] (not checked here).
     #[inline]
     pub(crate) fn state(&self, z_m: f64) -> AtmosphereState {
+        let (tm, pressure) = self.molecular_temperature_pressure(z_m);
+        let density = pressure * M0 / (GAS_CONSTANT * tm);
+        let ratio = molar_mass_ratio(z_m);
+        let temperature = tm * ratio;
+        AtmosphereState {
+            temperature_k: temperature,
+            pressure_pa: pressure,
+            density_kg_m3: density,
+            speed_of_sound_m_s: (GAMMA * GAS_CONSTANT * tm / M0).sqrt(),
+            dynamic_viscosity_pa_s: Some(sutherland_viscosity(temperature)),
+            molar_mass_kg_mol: M0 * ratio * 1e-3,
+        }
+    }
+
+    /// (density, speed of sound) at geometric altitude `z_m` in [-5 km, 86 km] (not checked
+    /// here): the same values as [`LowerLayers::state`], without the other fields.
+    #[inline]
+    pub(crate) fn density_speed_of_sound(&self, z_m: f64) -> (f64, f64) {
+        let (tm, pressure) = self.molecular_temperature_pressure(z_m);
+        (
+            pressure * M0 / (GAS_CONSTANT * tm),
+            (GAMMA * GAS_CONSTANT * tm / M0).sqrt(),
+        )
+    }
+
+    /// (molecular-scale temperature T_M, pressure) at geometric altitude `z_m` (eqs. 23, 33a,
+    /// 33b).
+    #[inline]
+    fn molecular_temperature_pressure(&self, z_m: f64) -> (f64, f64) {
         let h = EARTH_RADIUS_M * z_m / (EARTH_RADIUS_M + z_m);
         // Branch-free layer index: the number of layer bases (above the first) at or below H.
         let b = usize::from(h >= self.base_h[1])
@@ -102,18 +131,7 @@ impl LowerLayers {
         } else {
             self.base_ln_p[b] + self.exponent[b] * (self.base_ln_tm[b] - tm.ln())
         };
-        let pressure = ln_p.exp();
-        let density = pressure * M0 / (GAS_CONSTANT * tm);
-        let ratio = molar_mass_ratio(z_m);
-        let temperature = tm * ratio;
-        AtmosphereState {
-            temperature_k: temperature,
-            pressure_pa: pressure,
-            density_kg_m3: density,
-            speed_of_sound_m_s: (GAMMA * GAS_CONSTANT * tm / M0).sqrt(),
-            dynamic_viscosity_pa_s: Some(sutherland_viscosity(temperature)),
-            molar_mass_kg_mol: M0 * ratio * 1e-3,
-        }
+        (tm, ln_p.exp())
     }
 }
 

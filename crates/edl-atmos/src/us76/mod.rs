@@ -116,6 +116,7 @@ impl Us76 {
     }
 
     /// Applies the range check and the policy: the altitude to evaluate at.
+    #[inline]
     fn checked_altitude(&self, altitude_m: f64) -> Result<f64, AtmosError> {
         if !altitude_m.is_finite() {
             return Err(AtmosError::NotFinite {
@@ -158,6 +159,23 @@ impl Us76 {
                 }
             })
             .collect())
+    }
+
+    /// (density \[kg/m³\], speed of sound \[m/s\]) at `altitude_m`: the same values, bit
+    /// for bit, and the same errors as [`Atmosphere::state`], without the other fields (for
+    /// a simulation's right-hand side, which needs only these two).
+    #[inline]
+    pub fn density_speed_of_sound(&self, altitude_m: f64) -> Result<(f64, f64), AtmosError> {
+        let z_m = self.checked_altitude(altitude_m)?;
+        if z_m <= Self::UPPER_BASE_M {
+            Ok(lower_layers().density_speed_of_sound(z_m))
+        } else {
+            let z = z_m * 1e-3;
+            let (ln_nt, ln_rho_t) = upper_table().eval(z);
+            let t = upper::temperature(z).0;
+            let (p, rho) = (ln_nt.exp() * BOLTZMANN, ln_rho_t.exp() / t);
+            Ok((rho, (GAMMA * p / rho).sqrt()))
+        }
     }
 
     /// Species number densities at an altitude from 86 km to 1000 km, by direct integration
@@ -260,6 +278,49 @@ mod tests {
                 s.density_kg_m3
             );
         }
+    }
+
+    /// The right-hand side's shortcut gives the state's density and speed of sound bit for
+    /// bit, in every layer, in the upper table and at the boundaries, and the same errors.
+    #[test]
+    fn density_speed_of_sound_is_the_state_s() {
+        let us76 = Us76::new();
+        let mut z = -5_000.0;
+        while z <= 1.0e6 {
+            for h in [
+                z,
+                z + 0.37,
+                86_000.0,
+                79_999.99,
+                80_000.0,
+                84_852.0,
+                11_000.0,
+            ] {
+                let s = us76.state(h).unwrap_or_else(|e| panic!("{e}"));
+                let (rho, a) = us76
+                    .density_speed_of_sound(h)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                assert_eq!(rho.to_bits(), s.density_kg_m3.to_bits(), "rho at {h} m");
+                assert_eq!(a.to_bits(), s.speed_of_sound_m_s.to_bits(), "a at {h} m");
+            }
+            z += 997.0;
+        }
+        for h in [f64::NAN, 1.2e6, -5_001.0] {
+            assert_eq!(
+                us76.density_speed_of_sound(h).map_err(|e| e.to_string()),
+                us76.state(h)
+                    .map(|s| (s.density_kg_m3, s.speed_of_sound_m_s))
+                    .map_err(|e| e.to_string())
+            );
+        }
+        let clamped = Us76::with_policy(OutOfRange::Clamp);
+        assert_eq!(
+            clamped.density_speed_of_sound(1.2e6).ok(),
+            clamped
+                .state(1.0e6)
+                .ok()
+                .map(|s| (s.density_kg_m3, s.speed_of_sound_m_s))
+        );
     }
 
     #[test]
