@@ -316,6 +316,9 @@ pub(crate) struct Model<'a> {
     pub canopies: &'a [CanopyAero<'a>],
     pub laws: Vec<AreaLaw>,
     pub shocks: Vec<Option<Shock>>,
+    /// The wind table's interval of the last lookup ([`LoadedWind::wind_ned_near`]: the same
+    /// values as a binary search, without it along the trajectory).
+    wind_hint: Cell<usize>,
     /// First atmosphere failure seen by the right-hand side (altitude, message).
     pub air_error: Cell<Option<f64>>,
     pub air_message: std::cell::RefCell<String>,
@@ -356,6 +359,7 @@ impl<'a> Model<'a> {
             canopies,
             laws: cfg.laws.clone(),
             shocks: cfg.shocks.clone(),
+            wind_hint: Cell::new(0),
             air_error: Default::default(),
             air_message: Default::default(),
         }
@@ -434,7 +438,7 @@ impl<'a> Model<'a> {
             (h, v_rel, v_rel)
         } else {
             let l = self.geo.planet.local(&r);
-            let w = self.air.wind.wind_ned(l.height_m);
+            let w = self.air.wind.wind_ned_near(l.height_m, &self.wind_hint);
             (l.height_m, v_rel, v_rel - l.horizontal(w.x, w.y))
         }
     }
@@ -456,7 +460,7 @@ impl<'a> Model<'a> {
         let w = if self.air.calm {
             Vector3::zeros()
         } else {
-            self.air.wind.wind_ned(l.height_m)
+            self.air.wind.wind_ned_near(l.height_m, &self.wind_hint)
         };
         let v_air = v_rel - l.horizontal(w.x, w.y);
         let speed = v_rel.norm();

@@ -1,5 +1,6 @@
 //! [`LoadedWind`]: a wind ready for evaluation (no file access, cheap to clone).
 
+use std::cell::Cell;
 use std::sync::Arc;
 
 use nalgebra::Vector3;
@@ -49,6 +50,17 @@ impl LoadedWind {
             LoadedWind::Calm => Vector3::zeros(),
             LoadedWind::Constant(w) => *w,
             LoadedWind::Table(t) => t.wind_ned(altitude_m),
+        }
+    }
+
+    /// [`LoadedWind::wind_ned`], the same value, with a table's interval search started
+    /// from `hint` ([`WindTable::wind_ned_near`]; one `Cell` per trajectory).
+    #[inline]
+    pub fn wind_ned_near(&self, altitude_m: f64, hint: &Cell<usize>) -> Vector3<f64> {
+        match self {
+            LoadedWind::Calm => Vector3::zeros(),
+            LoadedWind::Constant(w) => *w,
+            LoadedWind::Table(t) => t.wind_ned_near(altitude_m, hint),
         }
     }
 

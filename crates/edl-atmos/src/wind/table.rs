@@ -7,6 +7,8 @@
 //! lowest level's, scaled by the surface layer where there is one ([`super::surface`]).
 //! Evaluation is a binary search over the levels: no allocation.
 
+use std::cell::Cell;
+
 use nalgebra::Vector3;
 
 use super::surface::{ResolvedSurface, SurfaceLayer};
@@ -76,6 +78,43 @@ impl WindTable {
     /// (north, east, 0) at `altitude_m`; a NaN altitude gets the lowest level's wind.
     #[inline]
     pub fn wind_ned(&self, altitude_m: f64) -> Vector3<f64> {
+        self.eval(altitude_m, |z| z.partition_point(|&a| a <= altitude_m) - 1)
+    }
+
+    /// [`WindTable::wind_ned`], the same value bit for bit, with the level interval found
+    /// from `hint` (the interval of the previous call, updated): along a trajectory the next
+    /// altitude lies in the same interval or the next one, so no binary search is needed.
+    #[inline]
+    pub fn wind_ned_near(&self, altitude_m: f64, hint: &Cell<usize>) -> Vector3<f64> {
+        self.eval(altitude_m, |z| {
+            // z[j] <= altitude_m < z[j + 1] identifies j uniquely: the hint, a neighbour, or
+            // the binary search of `wind_ned` give the same interval
+            let last = z.len() - 2;
+            let i = hint.get().min(last);
+            let j = if altitude_m < z[i] {
+                if i > 0 && altitude_m >= z[i - 1] {
+                    i - 1
+                } else {
+                    z.partition_point(|&a| a <= altitude_m) - 1
+                }
+            } else if altitude_m >= z[i + 1] {
+                if i < last && altitude_m < z[i + 2] {
+                    i + 1
+                } else {
+                    z.partition_point(|&a| a <= altitude_m) - 1
+                }
+            } else {
+                i
+            };
+            hint.set(j);
+            j
+        })
+    }
+
+    /// The wind at `altitude_m`, `interval` giving the j with z\[j\] <= altitude_m <
+    /// z\[j + 1\] of an altitude strictly inside the table.
+    #[inline(always)]
+    fn eval(&self, altitude_m: f64, interval: impl FnOnce(&[f64]) -> usize) -> Vector3<f64> {
         let z = &self.altitude_m;
         let (n_s, e_s) = (&self.north_m_s, &self.east_m_s);
         let n = z.len();
@@ -96,12 +135,63 @@ impl WindTable {
         if altitude_m >= z[n - 1] {
             return Vector3::new(n_s[n - 1], e_s[n - 1], 0.0);
         }
-        let j = z.partition_point(|&a| a <= altitude_m) - 1;
+        let j = interval(z);
         let w = (altitude_m - z[j]) / (z[j + 1] - z[j]);
         Vector3::new(
             n_s[j] + w * (n_s[j + 1] - n_s[j]),
             e_s[j] + w * (e_s[j + 1] - e_s[j]),
             0.0,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The hinted lookup gives the binary search's value bit for bit, whatever the hint:
+    /// walking down and up the table, jumping, on the levels themselves, outside the table.
+    #[test]
+    fn hinted_lookup_is_the_binary_search() {
+        let z = vec![10.0, 250.0, 1_000.0, 1_001.0, 5_000.0, 12_000.0, 30_000.0];
+        let n: Vec<f64> = z.iter().map(|h| (h * 1e-3_f64).sin() * 20.0).collect();
+        let e: Vec<f64> = z
+            .iter()
+            .map(|h| (h * 7e-4_f64).cos() * 15.0 - 3.0)
+            .collect();
+        let t = WindTable::new(
+            z.clone(),
+            n,
+            e,
+            SurfaceLayer::PowerLaw {
+                exponent: 1.0 / 7.0,
+            },
+        )
+        .with_ground(0.0);
+        let hint = Cell::new(0);
+        let mut queries: Vec<f64> = (0..=700).map(|k| 31_000.0 - 47.3 * k as f64).collect();
+        queries.extend((0..=700).map(|k| -100.0 + 47.3 * k as f64));
+        queries.extend(z.iter().copied());
+        queries.extend([
+            5.0,
+            29_999.0,
+            11.0,
+            12_000.0,
+            1_000.5,
+            f64::NAN,
+            40_000.0,
+            250.0,
+        ]);
+        for q in queries {
+            let a = t.wind_ned(q);
+            let b = t.wind_ned_near(q, &hint);
+            for k in 0..3 {
+                assert_eq!(a[k].to_bits(), b[k].to_bits(), "component {k} at {q} m");
+            }
+        }
+        // a stale hint beyond the table (another table's) is clamped
+        let stale = Cell::new(99);
+        assert_eq!(t.wind_ned_near(2_000.0, &stale), t.wind_ned(2_000.0));
+        assert_eq!(stale.get(), 3);
     }
 }
