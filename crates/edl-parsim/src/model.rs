@@ -319,6 +319,9 @@ pub(crate) struct Model<'a> {
     /// The wind table's interval of the last lookup ([`LoadedWind::wind_ned_near`]: the same
     /// values as a binary search, without it along the trajectory).
     wind_hint: Cell<usize>,
+    /// The last height's (density, speed of sound): the right-hand side's last evaluation is
+    /// at the step's end, where the recorder evaluates next.
+    air_memo: Cell<(u64, f64, f64)>,
     /// First atmosphere failure seen by the right-hand side (altitude, message).
     pub air_error: Cell<Option<f64>>,
     pub air_message: std::cell::RefCell<String>,
@@ -360,6 +363,7 @@ impl<'a> Model<'a> {
             laws: cfg.laws.clone(),
             shocks: cfg.shocks.clone(),
             wind_hint: Cell::new(0),
+            air_memo: Cell::new((u64::MAX, f64::NAN, f64::NAN)),
             air_error: Default::default(),
             air_message: Default::default(),
         }
@@ -367,8 +371,15 @@ impl<'a> Model<'a> {
 
     #[inline]
     pub(crate) fn air_at(&self, h: f64) -> (f64, f64) {
+        let (bits, rho, a) = self.air_memo.get();
+        if bits == h.to_bits() {
+            return (rho, a);
+        }
         match self.air.eval(h) {
-            Ok(v) => v,
+            Ok(v) => {
+                self.air_memo.set((h.to_bits(), v.0, v.1));
+                v
+            }
             Err(msg) => {
                 if self.air_error.get().is_none() {
                     self.air_error.set(Some(h));

@@ -236,6 +236,9 @@ impl Recorder {
         let mut va = std::mem::take(&mut self.va);
         let mut vb = std::mem::take(&mut self.vb);
         let mut vc = std::mem::take(&mut self.vc);
+        // the step's end first: the right-hand side has just been evaluated there (the
+        // model's memos serve it)
+        let alt_e = model.quantities(te, step.y_end(), &mut loads, &mut vc);
         if !self.slope_known {
             let ya = step.interpolate(ts + delta);
             model.quantities(ts + delta, &ya, &mut loads, &mut va);
@@ -247,7 +250,6 @@ impl Recorder {
         }
         let yb = step.interpolate(te - delta);
         model.quantities(te - delta, &yb, &mut loads, &mut vb);
-        let alt_e = model.quantities(te, step.y_end(), &mut loads, &mut vc);
         self.tmp_loads = loads;
         // heat load: the corrected trapezoidal rule (Euler–Maclaurin with the end slopes,
         // fourth order like Simpson's): h/2·(f0 + f1) + h²/12·(f0' − f1')
