@@ -627,15 +627,50 @@ impl Downrange {
         }
     }
 
+    /// [`Downrange::raw`] and the distance ρ of the position's projection onto the great
+    /// circle's plane from the centre (∞ when flat).
+    #[inline]
+    fn raw_and_radius(&self, r_ecef: &Vector3<f64>) -> (f64, f64) {
+        if self.radius_m == 0.0 {
+            (self.raw(r_ecef), f64::INFINITY)
+        } else {
+            let (x, y) = (r_ecef.dot(&self.e1), r_ecef.dot(&self.e2));
+            (y.atan2(x), x.hypot(y))
+        }
+    }
+
     /// The unwrapped angle (or flat distance) of an inertial position at time `t_s`, next to
     /// `reference` (the previous point's value; the release point's is 0).
     pub fn angle(&self, t_s: f64, r_eci: &Vector3<f64>, reference: f64) -> f64 {
-        let r = if self.omega_rad_s == 0.0 {
+        let r = self.ecef(t_s, r_eci);
+        self.unwrap(self.raw(&r), reference)
+    }
+
+    /// [`Downrange::angle`] and the distance ρ \[m\] of the planet-fixed position's
+    /// projection onto the great circle's plane from the centre (∞ on the flat planet, whose
+    /// distance is not unwrapped). A later position whose planet-fixed displacement from this
+    /// one is at most d < ρ has an angle within asin(d/ρ) of this one: while d ≤ ρ/10 the
+    /// angle moves less than 0.101 rad, and any point of that stretch is as good a
+    /// `reference` as the previous one (the same unwrapped result).
+    pub fn angle_and_radius(&self, t_s: f64, r_eci: &Vector3<f64>, reference: f64) -> (f64, f64) {
+        let r = self.ecef(t_s, r_eci);
+        let (a, rho) = self.raw_and_radius(&r);
+        (self.unwrap(a, reference), rho)
+    }
+
+    /// The planet-fixed position of an inertial one at time `t_s`.
+    #[inline]
+    fn ecef(&self, t_s: f64, r_eci: &Vector3<f64>) -> Vector3<f64> {
+        if self.omega_rad_s == 0.0 {
             *r_eci
         } else {
             eci_to_ecef(t_s, self.omega_rad_s) * r_eci
-        };
-        let a = self.raw(&r);
+        }
+    }
+
+    /// The raw angle `a` moved by whole turns next to `reference` (flat: `a`).
+    #[inline]
+    fn unwrap(&self, a: f64, reference: f64) -> f64 {
         if self.radius_m == 0.0 {
             a
         } else {
@@ -850,5 +885,23 @@ mod tests {
         let r = s.position(&Geodetic::from_degrees(0.0, -170.0, 0.0));
         let a = d.angle(0.0, &r, 3.0);
         assert!((d.distance(a) - 6_371_000.0 * 191.0 * deg).abs() < 1e-6);
+        // with the radius: the same angle; ρ of a point 10° north of the equatorial plane of
+        // the great circle (the equator) at height 3 km is (R + 3 km)·cos 10°
+        let r = s.position(&Geodetic::from_degrees(10.0, 2.0, 3000.0));
+        let (a2, rho) = d.angle_and_radius(0.0, &r, 0.0);
+        assert_eq!(a2.to_bits(), d.angle(0.0, &r, 0.0).to_bits());
+        assert!(
+            (rho - 6_374_000.0 * (10.0 * deg).cos()).abs() < 1e-6,
+            "{rho}"
+        );
+        // flat: no unwrapping, ρ infinite
+        let flat = Planet::Flat {
+            gravity_m_s2: 9.81,
+            origin_latitude_rad: 0.0,
+            origin_longitude_rad: 0.0,
+        };
+        let d = Downrange::new(&flat, &release, 0.0, &release);
+        let (a, rho) = d.angle_and_radius(0.0, &Vector3::new(3.0, 4.0, 5.0), 1e9);
+        assert_eq!((a, rho), (4.0, f64::INFINITY));
     }
 }

@@ -124,6 +124,18 @@ impl Geometry {
         self.downrange.angle(t - self.t0, r, reference)
     }
 
+    /// [`Geometry::downrange_angle`] and the distance of the position's planet-fixed projection
+    /// onto the great circle's plane from the centre ([`Downrange::angle_and_radius`]).
+    #[inline]
+    pub(crate) fn downrange_angle_and_radius(
+        &self,
+        t: f64,
+        r: &Vector3<f64>,
+        reference: f64,
+    ) -> (f64, f64) {
+        self.downrange.angle_and_radius(t - self.t0, r, reference)
+    }
+
     /// The downrange \[m\] of an unwrapped angle.
     #[inline]
     pub(crate) fn range(&self, angle: f64) -> f64 {

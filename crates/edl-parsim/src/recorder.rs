@@ -7,9 +7,20 @@
 //! [`MAX_GOLDEN_ITERATIONS`] iterations). Heat load: the end-corrected trapezoidal rule
 //! h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') per step. The recorder never stores more than
 //! [`MAX_TRAJECTORY_SAMPLES`] rows; the first non-finite quantity is remembered for the error.
+//!
+//! Downrange: the unwrapped angle needs a reference within half a turn. It is computed at every
+//! phase start and at the step ends where the planet-fixed position may have moved by a tenth
+//! of its distance ρ from the centre in the great circle's plane since the last computation
+//! (|Δr| + ω·|Δt|·|r| > ρ/10, so less than 0.101 rad in between:
+//! [`edl_core::planet::Downrange::angle_and_radius`]), and at the last step end whenever the
+//! run reads it ([`Recorder::theta_reference`]): the same unwrapped angles as a computation at
+//! every step end, for one atan2 per tenth of ρ travelled instead of one per step.
 
 use edl_ode::DenseStep;
 
+use nalgebra::Vector3;
+
+use crate::geometry::Geometry;
 use crate::model::{
     Model, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State,
     position,
@@ -69,7 +80,13 @@ pub(crate) struct Recorder {
     pub(crate) prev_vals: Vec<f64>,
     pub(crate) heat_at: Option<(f64, f64)>,
     pub(crate) heat_load: f64,
-    pub(crate) theta_ref: f64,
+    /// The unwrapped downrange angle at `theta_anchor` (read through
+    /// [`Recorder::theta_reference`]).
+    theta_ref: f64,
+    /// Where `theta_ref` was computed: (time, ECI position, ρ/10).
+    theta_anchor: (f64, Vector3<f64>, f64),
+    /// A later step end whose angle was not computed (within ρ/10 of the anchor).
+    theta_pending: Option<(f64, Vector3<f64>)>,
     pub(crate) keep_rows: bool,
     pub(crate) rows: Vec<RawRow>,
     /// Index of the current phase configuration (for the rows).
@@ -118,6 +135,8 @@ impl Recorder {
             heat_at: None,
             heat_load: 0.0,
             theta_ref: theta0,
+            theta_anchor: (grid_t0, Vector3::repeat(f64::NAN), f64::NAN),
+            theta_pending: None,
             keep_rows,
             rows: Vec::new(),
             config: 0,
@@ -181,11 +200,42 @@ impl Recorder {
             self.last = (t, *y);
         }
         self.heat_at = Some((t, vals[Q_HEAT]));
-        self.theta_ref = model.geo.downrange_angle(t, &position(y), self.theta_ref);
+        self.theta_reference(model.geo);
+        self.set_theta(model.geo, t, &position(y));
         self.push_row(t, y);
         self.tmp_loads = loads;
         self.prev_vals = vals;
         self.slope_known = false;
+    }
+
+    /// The unwrapped downrange angle at the last phase start or step end: the reference for
+    /// the next angle (module documentation).
+    pub(crate) fn theta_reference(&mut self, geo: &Geometry) -> f64 {
+        if let Some((t, r)) = self.theta_pending {
+            self.set_theta(geo, t, &r);
+        }
+        self.theta_ref
+    }
+
+    /// The angle at (t, r) next to the current reference, as the new reference and anchor.
+    fn set_theta(&mut self, geo: &Geometry, t: f64, r: &Vector3<f64>) {
+        let (angle, rho) = geo.downrange_angle_and_radius(t, r, self.theta_ref);
+        self.theta_ref = angle;
+        self.theta_anchor = (t, *r, 0.1 * rho);
+        self.theta_pending = None;
+    }
+
+    /// A step end at (t, r): its angle now if the position may have moved ρ/10 from the
+    /// anchor (planet-fixed: the rotation moves it by at most ω·|Δt|·|r|), else later.
+    #[inline]
+    fn follow_downrange(&mut self, geo: &Geometry, t: f64, r: &Vector3<f64>) {
+        let (ta, ra, slack) = self.theta_anchor;
+        let moved = (r - ra).norm() + geo.planet.omega_rad_s() * (t - ta).abs() * ra.norm();
+        if moved <= slack {
+            self.theta_pending = Some((t, *r));
+        } else {
+            self.set_theta(geo, t, r);
+        }
     }
 
     /// The first non-finite value of `vals` at `t`, remembered for the error (cheap: a few
@@ -259,9 +309,7 @@ impl Recorder {
         self.heat_load += 0.5 * h * (q_start + vc[Q_HEAT]) + h * h / 12.0 * (slope_s - slope_e);
         self.heat_slope = Some(slope_e);
         self.heat_at = Some((te, vc[Q_HEAT]));
-        self.theta_ref = model
-            .geo
-            .downrange_angle(te, &position(step.y_end()), self.theta_ref);
+        self.follow_downrange(model.geo, te, &position(step.y_end()));
         self.check_finite(te, &vc);
         if self.bad.is_none() {
             self.last = (te, *step.y_end());

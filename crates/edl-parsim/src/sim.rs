@@ -167,7 +167,7 @@ pub(crate) fn run_once(
     let landing_state: State;
     let mut h_initial: Option<f64> = None;
     loop {
-        sim.theta_ref = rec.theta_ref;
+        sim.theta_ref = rec.theta_reference(&sim.geo);
         rec.phase = sim.label();
         if keep_rows {
             sim.configs.push(sim.cfg.clone());
@@ -296,7 +296,7 @@ pub(crate) fn run_once(
         }
         sim.t = sol.t;
         sim.y = sol.y;
-        sim.theta_ref = rec.theta_ref;
+        sim.theta_ref = rec.theta_reference(&sim.geo);
         match sol.stop {
             StopReason::Event(hit) => {
                 sim.t = hit.t;
@@ -328,7 +328,7 @@ pub(crate) fn run_once(
     let model = sim.model();
     rec.point(&model, sim.t, &sim.y);
     drop(model);
-    sim.theta_ref = rec.theta_ref;
+    sim.theta_ref = rec.theta_reference(&sim.geo);
     sim.event("landing", None);
     let (dl, _) = sim.diag_now();
     let landed_at = sim
