@@ -164,7 +164,7 @@ impl Us76 {
     /// (density \[kg/m³\], speed of sound \[m/s\]) at `altitude_m`: the same values, bit
     /// for bit, and the same errors as [`Atmosphere::state`], without the other fields (for
     /// a simulation's right-hand side, which needs only these two).
-    #[inline]
+    #[inline(always)]
     pub fn density_speed_of_sound(&self, altitude_m: f64) -> Result<(f64, f64), AtmosError> {
         let z_m = self.checked_altitude(altitude_m)?;
         if z_m <= Self::UPPER_BASE_M {
