@@ -322,6 +322,13 @@ pub(crate) struct Model<'a> {
     /// The last height's (density, speed of sound): the right-hand side's last evaluation is
     /// at the step's end, where the recorder evaluates next.
     air_memo: Cell<(u64, f64, f64)>,
+    /// Off the sphere, the last position's height (its bits as the key): the right-hand
+    /// side's last evaluation is at the step's end, where the events evaluate next (the
+    /// ellipsoid's [`Planet::height`] is the height of its [`Planet::local`]: one value).
+    ///
+    /// [`Planet::height`]: edl_core::planet::Planet::height
+    /// [`Planet::local`]: edl_core::planet::Planet::local
+    height_memo: Cell<([u64; 3], f64)>,
     /// First atmosphere failure seen by the right-hand side (altitude, message).
     pub air_error: Cell<Option<f64>>,
     pub air_message: std::cell::RefCell<String>,
@@ -364,6 +371,7 @@ impl<'a> Model<'a> {
             shocks: cfg.shocks.clone(),
             wind_hint: Cell::new(0),
             air_memo: Cell::new((u64::MAX, f64::NAN, f64::NAN)),
+            height_memo: Cell::new(([u64::MAX; 3], f64::NAN)),
             air_error: Default::default(),
             air_message: Default::default(),
         }
@@ -411,7 +419,16 @@ impl<'a> Model<'a> {
     fn height(&self, r: &Vector3<f64>) -> f64 {
         match self.sphere {
             Some((radius, _)) => r.norm() - radius,
-            None => self.geo.planet.height(r),
+            None => {
+                let key = [r.x.to_bits(), r.y.to_bits(), r.z.to_bits()];
+                let (k, h) = self.height_memo.get();
+                if k == key {
+                    return h;
+                }
+                let h = self.geo.planet.height(r);
+                self.height_memo.set((key, h));
+                h
+            }
         }
     }
 
@@ -449,6 +466,10 @@ impl<'a> Model<'a> {
             (h, v_rel, v_rel)
         } else {
             let l = self.geo.planet.local(&r);
+            if self.sphere.is_none() {
+                self.height_memo
+                    .set(([r.x.to_bits(), r.y.to_bits(), r.z.to_bits()], l.height_m));
+            }
             let w = self.air.wind.wind_ned_near(l.height_m, &self.wind_hint);
             (l.height_m, v_rel, v_rel - l.horizontal(w.x, w.y))
         }
@@ -595,11 +616,7 @@ impl edl_ode::OdeSystem<6> for Model<'_> {
             }
             // with wind, `velocities_at` finds the height with the local frame
             None => (
-                if self.air.calm {
-                    self.geo.planet.height(&r)
-                } else {
-                    0.0
-                },
+                if self.air.calm { self.height(&r) } else { 0.0 },
                 self.geo.planet.gravity(&r),
             ),
         };
