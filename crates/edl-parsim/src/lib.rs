@@ -398,16 +398,19 @@
 //!
 //! ## Speed
 //! One Stratos III α = 0 run with its summary (538 steps, 3234 right-hand sides) took 0.39 ms
-//! of CPU time in the 2-D implementation (benches/benches/parsim.rs, benches/README.md). The
-//! 3-D model executes 7.6 % more instructions on it (callgrind, 103 runs: 401.9 M against
-//! 373.4 M): the six-component integrator, the airspeed and the place. Timed in a loop on a
-//! shared 2-core machine beside the 2-D code (best of 5 × 400 runs, load average 1.8): 0.43 ms
-//! against 0.36 ms for the 2-D code; Stratos III in a wind table (the El Arenosillo example's) on
-//! the non-rotating sphere 0.46 ms, on the rotating WGS-84 Earth with J2 0.64 ms
-//! (examples/stratos3_wind.ron). The wind terms are skipped in calm air and the rotation terms
-//! at ω = 0; the sphere's height and gravity share |r|; US76 and a uniform atmosphere are
-//! evaluated directly; the hot path allocates nothing per step; the trajectory columns
-//! (place, projection) are derived only when read.
+//! of CPU time in the 2-D implementation (benches/benches/parsim.rs, benches/README.md).
+//! Timed in a loop of `run_summary_in` on a shared 2-core machine (best of 5 × 1000 runs, load
+//! average about 1.2), beside the 2-D code's 0.356 ms: 0.42 ms; Stratos III in the El
+//! Arenosillo sounding on the non-rotating sphere 0.50 ms, on the rotating WGS-84 Earth with
+//! J2 0.65 ms (examples/stratos3_wind.ron); callgrind counts 10 % fewer instructions than the
+//! first 3-D version on each. What keeps it there: the wind terms are skipped in calm air and
+//! the rotation terms at ω = 0; the sphere's height and gravity share |r|; US76 and a uniform
+//! atmosphere are evaluated directly, US76 for density and speed of sound only; the wind
+//! table's interval is searched from the previous one; the step end's air and (off the
+//! sphere) height are those of the integrator's last stage, computed once; the downrange angle
+//! (an atan2) is computed per tenth of the in-plane radius travelled rather than per step
+//! (see the recorder module, `src/recorder.rs`); the hot path allocates nothing per step;
+//! the trajectory columns (place, projection) are derived only when read.
 #![warn(missing_docs)]
 
 use std::path::Path;
