@@ -53,9 +53,9 @@ pub(crate) enum FastAir {
 #[derive(Clone, Debug)]
 pub(crate) struct Air {
     pub atmosphere: LoadedAtmosphere,
-    /// The same model when it is US76 or uniform, evaluated directly: inlined into the
-    /// right-hand side, the state's unused fields (the viscosity's power law, the uniform air's
-    /// temperature and pressure) are not computed (same values).
+    /// The same model when it is US76 or uniform, evaluated directly: only the density and
+    /// the speed of sound are computed ([`edl_atmos::Us76::density_speed_of_sound`]; the
+    /// viscosity, temperature and molar mass are not; same values).
     pub fast: FastAir,
     pub wind: LoadedWind,
     /// `wind.is_calm()`, kept to skip the wind terms.
@@ -85,12 +85,14 @@ impl Air {
 
     #[inline(always)]
     fn state(&self, h: f64) -> Result<(f64, f64), edl_atmos::AtmosError> {
-        let s = match &self.fast {
-            FastAir::Uniform(rho, a) if h.is_finite() => return Ok((*rho, *a)),
-            FastAir::Us76(u) => u.state(h),
-            _ => self.atmosphere.state(h),
-        }?;
-        Ok((s.density_kg_m3, s.speed_of_sound_m_s))
+        match &self.fast {
+            FastAir::Uniform(rho, a) if h.is_finite() => Ok((*rho, *a)),
+            FastAir::Us76(u) => u.density_speed_of_sound(h),
+            _ => self
+                .atmosphere
+                .state(h)
+                .map(|s| (s.density_kg_m3, s.speed_of_sound_m_s)),
+        }
     }
 
     /// (density, speed of sound) at altitude `h`.
@@ -314,6 +316,19 @@ pub(crate) struct Model<'a> {
     pub canopies: &'a [CanopyAero<'a>],
     pub laws: Vec<AreaLaw>,
     pub shocks: Vec<Option<Shock>>,
+    /// The wind table's interval of the last lookup ([`LoadedWind::wind_ned_near`]: the same
+    /// values as a binary search, without it along the trajectory).
+    wind_hint: Cell<usize>,
+    /// The last height's (density, speed of sound): the right-hand side's last evaluation is
+    /// at the step's end, where the recorder evaluates next.
+    air_memo: Cell<(u64, f64, f64)>,
+    /// Off the sphere, the last position's height (its bits as the key): the right-hand
+    /// side's last evaluation is at the step's end, where the events evaluate next (the
+    /// ellipsoid's [`Planet::height`] is the height of its [`Planet::local`]: one value).
+    ///
+    /// [`Planet::height`]: edl_core::planet::Planet::height
+    /// [`Planet::local`]: edl_core::planet::Planet::local
+    height_memo: Cell<([u64; 3], f64)>,
     /// First atmosphere failure seen by the right-hand side (altitude, message).
     pub air_error: Cell<Option<f64>>,
     pub air_message: std::cell::RefCell<String>,
@@ -354,6 +369,9 @@ impl<'a> Model<'a> {
             canopies,
             laws: cfg.laws.clone(),
             shocks: cfg.shocks.clone(),
+            wind_hint: Cell::new(0),
+            air_memo: Cell::new((u64::MAX, f64::NAN, f64::NAN)),
+            height_memo: Cell::new(([u64::MAX; 3], f64::NAN)),
             air_error: Default::default(),
             air_message: Default::default(),
         }
@@ -361,8 +379,15 @@ impl<'a> Model<'a> {
 
     #[inline]
     pub(crate) fn air_at(&self, h: f64) -> (f64, f64) {
+        let (bits, rho, a) = self.air_memo.get();
+        if bits == h.to_bits() {
+            return (rho, a);
+        }
         match self.air.eval(h) {
-            Ok(v) => v,
+            Ok(v) => {
+                self.air_memo.set((h.to_bits(), v.0, v.1));
+                v
+            }
             Err(msg) => {
                 if self.air_error.get().is_none() {
                     self.air_error.set(Some(h));
@@ -394,7 +419,16 @@ impl<'a> Model<'a> {
     fn height(&self, r: &Vector3<f64>) -> f64 {
         match self.sphere {
             Some((radius, _)) => r.norm() - radius,
-            None => self.geo.planet.height(r),
+            None => {
+                let key = [r.x.to_bits(), r.y.to_bits(), r.z.to_bits()];
+                let (k, h) = self.height_memo.get();
+                if k == key {
+                    return h;
+                }
+                let h = self.geo.planet.height(r);
+                self.height_memo.set((key, h));
+                h
+            }
         }
     }
 
@@ -432,7 +466,11 @@ impl<'a> Model<'a> {
             (h, v_rel, v_rel)
         } else {
             let l = self.geo.planet.local(&r);
-            let w = self.air.wind.wind_ned(l.height_m);
+            if self.sphere.is_none() {
+                self.height_memo
+                    .set(([r.x.to_bits(), r.y.to_bits(), r.z.to_bits()], l.height_m));
+            }
+            let w = self.air.wind.wind_ned_near(l.height_m, &self.wind_hint);
             (l.height_m, v_rel, v_rel - l.horizontal(w.x, w.y))
         }
     }
@@ -454,7 +492,7 @@ impl<'a> Model<'a> {
         let w = if self.air.calm {
             Vector3::zeros()
         } else {
-            self.air.wind.wind_ned(l.height_m)
+            self.air.wind.wind_ned_near(l.height_m, &self.wind_hint)
         };
         let v_air = v_rel - l.horizontal(w.x, w.y);
         let speed = v_rel.norm();
@@ -578,11 +616,7 @@ impl edl_ode::OdeSystem<6> for Model<'_> {
             }
             // with wind, `velocities_at` finds the height with the local frame
             None => (
-                if self.air.calm {
-                    self.geo.planet.height(&r)
-                } else {
-                    0.0
-                },
+                if self.air.calm { self.height(&r) } else { 0.0 },
                 self.geo.planet.gravity(&r),
             ),
         };
