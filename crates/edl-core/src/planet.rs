@@ -66,7 +66,7 @@
 //! measured from the site's own angle. On the flat planet: the horizontal position along the
 //! initial heading.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::geodesy::{Ellipsoid, Geodetic, eci_to_ecef, wrap_to_pi_inclusive};
 use crate::gravity::{Gravitation, GravityModel, point_mass_acceleration};
@@ -157,6 +157,24 @@ pub struct FastGeodetic {
 }
 
 impl FastGeodetic {
+    /// C_ecef_ned: the matrix whose columns are north, east and down in the axes of the input
+    /// position (maps NED components to those axes).
+    #[inline]
+    pub fn c_ecef_ned(&self) -> Matrix3<f64> {
+        let (sl, cl, so, co) = (self.sin_lat, self.cos_lat, self.sin_lon, self.cos_lon);
+        Matrix3::new(
+            -sl * co,
+            -so,
+            -cl * co, //
+            -sl * so,
+            co,
+            -cl * so, //
+            cl,
+            0.0,
+            -sl,
+        )
+    }
+
     /// The local frame (up, north, east) at this point, in the axes of the input position.
     #[inline]
     pub fn local(&self) -> Local {
@@ -741,16 +759,27 @@ mod tests {
     #[test]
     fn fast_geodetic_matches_the_converged_routine() {
         let e = Ellipsoid::WGS84;
-        for &lat in &[-80.0, -30.0, 0.5, 37.1, 60.0, 89.0] {
-            for &h in &[-1.0e4, 0.0, 3.0e4, 1.0e5, 1.0e6] {
-                let r = e.geodetic_to_ecef(&Geodetic::from_degrees(lat, 20.0, h));
-                let exact = e.ecef_to_geodetic(&r);
-                let fast = fast_geodetic(&e, &r);
-                assert!((fast.height_m - exact.height_m).abs() < 1e-8, "{lat} {h}");
-                let lat_fast = fast.sin_lat.atan2(fast.cos_lat);
-                assert!((lat_fast - exact.latitude_rad).abs() < 1e-9);
+        for &lat in &[
+            -90.0, -89.9, -80.0, -30.0, 0.0, 0.5, 37.1, 60.0, 89.0, 89.99, 90.0,
+        ] {
+            for &h in &[-1.0e4, 0.0, 9144.0, 3.0e4, 1.0e5, 4.0e5, 1.0e6] {
+                for &lon in &[-179.0, -6.73, 0.0, 20.0, 90.0] {
+                    let r = e.geodetic_to_ecef(&Geodetic::from_degrees(lat, lon, h));
+                    let exact = e.ecef_to_geodetic(&r);
+                    let fast = fast_geodetic(&e, &r);
+                    assert!((fast.height_m - exact.height_m).abs() < 1e-8, "{lat} {h}");
+                    let lat_fast = fast.sin_lat.atan2(fast.cos_lat);
+                    assert!((lat_fast - exact.latitude_rad).abs() < 2e-9, "{lat} {h}");
+                    let c_ref = e.ned_to_ecef(exact.latitude_rad, exact.longitude_rad);
+                    let c = fast.c_ecef_ned();
+                    assert!((c - c_ref).abs().max() < 1e-9, "NED axes at {lat}, {h}");
+                }
             }
         }
+        // a sphere: closed form
+        let s = Ellipsoid::sphere(6_371_000.0);
+        let fast = fast_geodetic(&s, &Vector3::new(3.0e6, 4.0e6, 5.0e6));
+        assert!((fast.height_m - (50.0e12f64.sqrt() - 6_371_000.0)).abs() < 1e-6);
     }
 
     /// The initial state by hand: at latitude 0, longitude 0 on the non-rotating sphere,

@@ -34,6 +34,7 @@ use edl_atmos::{Atmosphere, LoadedAtmosphere, LoadedWind, SoundingFiles};
 use edl_core::constants::WGS84_OMEGA;
 use edl_core::geodesy::{Ellipsoid, Geodetic, eci_to_ecef};
 use edl_core::gravity::{Gravitation, GravityModel, wgs84_normal_gravity};
+use edl_core::planet::{FastGeodetic, fast_geodetic};
 use edl_core::rotation::{Euler321, quaternion_ned_from_body};
 use edl_ode::OdeSystem;
 use nalgebra::{Matrix3, Quaternion, Rotation3, SVector, UnitQuaternion, Vector3};
@@ -424,42 +425,6 @@ impl Model {
     }
 }
 
-/// Geodetic height and the sines and cosines of latitude and longitude, without
-/// trigonometric functions: one Bowring iteration on normalised vectors
-/// (B. R. Bowring, "Transformation from spatial to geographical coordinates", Survey Review
-/// 23(181), 1976). The latitude is good to 1e-9 rad from −10 km to 1000 km; the height
-/// h = p cos φ + z sin φ − a √(1 − e² sin² φ) is stationary with respect to the latitude, so
-/// its error is second order (below 1e-8 m). The unit tests compare both with edl-core's
-/// converged routine. Used in the right-hand side and the event functions only; the reported
-/// outputs use edl-core's routine.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct FastGeodetic {
-    pub height_m: f64,
-    pub sin_lat: f64,
-    pub cos_lat: f64,
-    pub sin_lon: f64,
-    pub cos_lon: f64,
-}
-
-impl FastGeodetic {
-    /// C_ecef_ned: columns North, East, Down in ECEF.
-    #[inline]
-    pub(crate) fn c_ecef_ned(&self) -> Matrix3<f64> {
-        let (sl, cl, so, co) = (self.sin_lat, self.cos_lat, self.sin_lon, self.cos_lon);
-        Matrix3::new(
-            -sl * co,
-            -so,
-            -cl * co, //
-            -sl * so,
-            co,
-            -cl * so, //
-            cl,
-            0.0,
-            -sl,
-        )
-    }
-}
-
 /// WGS-84 normal gravitation −γ(φ, h) û − ω²(x, y, 0) from a WGS-84 [`FastGeodetic`].
 #[inline]
 fn wgs84_normal_gravitation_fast(r_ecef: &Vector3<f64>, fg: &FastGeodetic) -> Vector3<f64> {
@@ -467,71 +432,6 @@ fn wgs84_normal_gravitation_fast(r_ecef: &Vector3<f64>, fg: &FastGeodetic) -> Ve
     let up = Vector3::new(fg.cos_lat * fg.cos_lon, fg.cos_lat * fg.sin_lon, fg.sin_lat);
     let w2 = WGS84_OMEGA * WGS84_OMEGA;
     -gamma * up - Vector3::new(w2 * r_ecef.x, w2 * r_ecef.y, 0.0)
-}
-
-/// Bowring iterations in [`fast_geodetic`].
-const BOWRING_ITERATIONS: usize = 1;
-
-/// See [`FastGeodetic`].
-#[inline]
-pub(crate) fn fast_geodetic(e: &Ellipsoid, r: &Vector3<f64>) -> FastGeodetic {
-    let a = e.semi_major_axis_m;
-    let f = e.flattening;
-    let p = (r.x * r.x + r.y * r.y).sqrt();
-    let (sin_lon, cos_lon) = if p > 0.0 {
-        (r.y / p, r.x / p)
-    } else {
-        (0.0, 1.0)
-    };
-    if f == 0.0 || p == 0.0 {
-        let rn = (p * p + r.z * r.z).sqrt();
-        let (sin_lat, cos_lat) = if rn > 0.0 {
-            (r.z / rn, p / rn)
-        } else {
-            (0.0, 1.0)
-        };
-        let height_m = if p == 0.0 && f != 0.0 {
-            r.z.abs() - a * (1.0 - f)
-        } else {
-            rn - a
-        };
-        return FastGeodetic {
-            height_m,
-            sin_lat,
-            cos_lat,
-            sin_lon,
-            cos_lon,
-        };
-    }
-    let e2 = f * (2.0 - f);
-    let b = a * (1.0 - f);
-    let ep2 = e2 / (1.0 - e2);
-    // Parametric latitude β from tan β = z / ((1 − f) p), then Bowring's update.
-    let (mut cb, mut sb) = ((1.0 - f) * p, r.z);
-    let n = (cb * cb + sb * sb).sqrt();
-    cb /= n;
-    sb /= n;
-    let (mut sin_lat, mut cos_lat) = (0.0, 1.0);
-    for _ in 0..BOWRING_ITERATIONS {
-        let num = r.z + ep2 * b * sb * sb * sb;
-        let den = p - e2 * a * cb * cb * cb;
-        let m = (num * num + den * den).sqrt();
-        sin_lat = num / m;
-        cos_lat = den / m;
-        // tan β = (1 − f) tan φ
-        let (c2, s2) = (cos_lat, (1.0 - f) * sin_lat);
-        let m2 = (c2 * c2 + s2 * s2).sqrt();
-        cb = c2 / m2;
-        sb = s2 / m2;
-    }
-    let height_m = p * cos_lat + r.z * sin_lat - a * (1.0 - e2 * sin_lat * sin_lat).sqrt();
-    FastGeodetic {
-        height_m,
-        sin_lat,
-        cos_lat,
-        sin_lon,
-        cos_lon,
-    }
 }
 
 impl OdeSystem<N> for Model {
@@ -569,44 +469,6 @@ pub(crate) fn rates(y: &State) -> Vector3<f64> {
 mod tests {
     use super::*;
     use edl_core::gravity::wgs84_normal_gravitation;
-
-    #[test]
-    fn fast_geodetic_matches_edl_core() {
-        let e = Ellipsoid::WGS84;
-        let mut worst_h = 0.0f64;
-        let mut worst_lat = 0.0f64;
-        for lat_deg in [
-            -90.0, -89.9, -60.0, -37.1, -1.0, 0.0, 0.5, 37.1, 45.0, 80.0, 89.99, 90.0,
-        ] {
-            for h in [
-                -10_000.0, -5000.0, 0.0, 9144.0, 30_000.0, 100_000.0, 400_000.0, 1.0e6,
-            ] {
-                for lon_deg in [-179.0, -6.73, 0.0, 90.0] {
-                    let g = Geodetic {
-                        latitude_rad: f64::to_radians(lat_deg),
-                        longitude_rad: f64::to_radians(lon_deg),
-                        height_m: h,
-                    };
-                    let r = e.geodetic_to_ecef(&g);
-                    let fg = fast_geodetic(&e, &r);
-                    let exact = e.ecef_to_geodetic(&r);
-                    worst_h = worst_h.max((fg.height_m - exact.height_m).abs());
-                    worst_lat =
-                        worst_lat.max((fg.sin_lat.atan2(fg.cos_lat) - exact.latitude_rad).abs());
-                    let c = fg.c_ecef_ned();
-                    let c_ref = e.ned_to_ecef(exact.latitude_rad, exact.longitude_rad);
-                    assert!((c - c_ref).abs().max() < 1e-9, "NED axes at {lat_deg}, {h}");
-                }
-            }
-        }
-        println!("fast geodetic: height error {worst_h:.2e} m, latitude error {worst_lat:.2e} rad");
-        assert!(worst_h < 1e-6, "height error {worst_h} m");
-        assert!(worst_lat < 2e-9, "latitude error {worst_lat} rad");
-        // Sphere.
-        let s = Ellipsoid::sphere(6_371_000.0);
-        let fg = fast_geodetic(&s, &Vector3::new(3.0e6, 4.0e6, 5.0e6));
-        assert!((fg.height_m - (50.0e12f64.sqrt() - 6_371_000.0)).abs() < 1e-6);
-    }
 
     #[test]
     fn fast_normal_gravity_matches_edl_core() {

@@ -136,7 +136,7 @@ fn a_bad_sounding_is_rejected_before_the_run() {
         Err(CaseError::Invalid { field, reason, .. }) => {
             assert_eq!(field, "wind.path");
             assert!(
-                reason.contains("line 6") && reason.contains("DRCT"),
+                reason.contains("bad.txt:6:") && reason.contains("DRCT"),
                 "{reason}"
             );
         }

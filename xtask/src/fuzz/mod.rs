@@ -1270,7 +1270,22 @@ mod tests {
             .filter(|(_, t)| t.study)
             .map(|(s, _)| s.label.as_str())
             .collect();
-        assert_eq!(studies.len(), 3, "{studies:?}");
+        // the study files (whole and as 4 runs) and the soundings only a study reads
+        for want in [
+            "examples/stratos3_grid.ron",
+            "examples/stratos3_montecarlo.ron",
+            "examples/stratos3_montecarlo.ron (runs: 4)",
+            "examples/stratos3_wind_montecarlo.ron",
+            "examples/stratos3_wind_montecarlo.ron (runs: 4)",
+        ] {
+            assert!(studies.contains(&want), "{want} missing from {studies:?}");
+        }
+        assert!(
+            studies
+                .iter()
+                .all(|l| l.ends_with("ron") || l.ends_with("(runs: 4)") || l.contains("read by")),
+            "{studies:?}"
+        );
         // Every sounding of examples/soundings/ is a data source, run through a ParSim case
         // that reads it from `soundings/`.
         let mut soundings = 0;
@@ -1312,10 +1327,8 @@ mod tests {
         ] {
             assert!(numbers.contains(&want), "{want} not a site: {numbers:?}");
         }
-        assert!(
-            numbers.iter().any(|p| p.starts_with("wind.")),
-            "{numbers:?}"
-        );
+        // its wind is a sounding, whose numbers are mutated as a data source (above)
+        assert!(wind.text.contains("wind: Sounding(path: \"soundings/"));
         let variants: Vec<&str> = wind.scan.variants.iter().map(|v| v.path.as_str()).collect();
         for want in ["wind", "earth.model"] {
             assert!(
