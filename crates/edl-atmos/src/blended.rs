@@ -60,13 +60,11 @@ impl SoundingAtmosphere {
     /// The blended atmosphere of a tabulated sounding (at least two levels) with blending
     /// height `blending_height_m` (in [`BLENDING_HEIGHT_BOUNDS`]).
     pub fn new(table: Tabulated, blending_height_m: f64) -> Result<Self, AtmosError> {
-        BLENDING_HEIGHT_BOUNDS
-            .check(blending_height_m)
-            .map_err(|reason| AtmosError::InvalidParameter {
-                name: "blending_height_m",
-                value: blending_height_m,
-                reason,
-            })?;
+        AtmosError::check_parameter(
+            "blending_height_m",
+            blending_height_m,
+            BLENDING_HEIGHT_BOUNDS,
+        )?;
         let (bottom_m, top_m) = table.altitude_range_m();
         let us76 = Us76::new();
         let at_top = table.state(top_m)?;

@@ -41,13 +41,7 @@ impl ConstantAir {
                 CONSTANT_SPEED_OF_SOUND_BOUNDS,
             ),
         ] {
-            bounds
-                .check(value)
-                .map_err(|reason| AtmosError::InvalidParameter {
-                    name,
-                    value,
-                    reason,
-                })?;
+            AtmosError::check_parameter(name, value, bounds)?;
         }
         Ok(())
     }

@@ -1,6 +1,6 @@
 //! The error type of the crate.
 
-use edl_core::limits::format_number;
+use edl_core::limits::{Bounds, format_number};
 
 /// Everything that can go wrong in edl-atmos. Each variant carries the offending value and,
 /// for files, the file name and line.
@@ -85,6 +85,21 @@ pub enum AtmosError {
 }
 
 impl AtmosError {
+    /// [`AtmosError::InvalidParameter`] naming `name` unless `value` lies in `bounds`.
+    pub(crate) fn check_parameter(
+        name: &'static str,
+        value: f64,
+        bounds: Bounds,
+    ) -> Result<(), AtmosError> {
+        bounds
+            .check(value)
+            .map_err(|reason| AtmosError::InvalidParameter {
+                name,
+                value,
+                reason,
+            })
+    }
+
     /// For an invalid model parameter or wind profile: (the field relative to the model or
     /// profile as written in a case file, the value as text, the reason), so that a case file's
     /// validation can name `atmosphere.scale_height_m` or `wind.north_m_s[2]`.

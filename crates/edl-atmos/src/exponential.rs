@@ -83,13 +83,7 @@ impl Exponential {
             ),
         ];
         for (name, value, bounds) in checks {
-            bounds
-                .check(value)
-                .map_err(|reason| AtmosError::InvalidParameter {
-                    name,
-                    value,
-                    reason,
-                })?;
+            AtmosError::check_parameter(name, value, bounds)?;
         }
         Ok(())
     }

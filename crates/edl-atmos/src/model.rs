@@ -132,13 +132,12 @@ impl AtmosphereModel {
                         reason: "is empty (the sounding file to read)".to_string(),
                     });
                 }
-                BLENDING_CHECK.check(*blending_height_m).map_err(|reason| {
-                    AtmosError::InvalidParameter {
-                        name: "blending_height_m",
-                        value: *blending_height_m,
-                        reason,
-                    }
-                })?;
+                // before the file is read: a bad parameter needs no I/O to be reported
+                AtmosError::check_parameter(
+                    "blending_height_m",
+                    *blending_height_m,
+                    BLENDING_CHECK,
+                )?;
                 let sounding = files.get(base_dir, path, *format)?;
                 let table = Tabulated::from_levels(sounding.require_thermo()?, sounding.source())?;
                 Ok(LoadedAtmosphere::Sounding(Arc::new(

@@ -141,6 +141,34 @@ fn locate(x: &[f64], q: f64) -> Option<(usize, f64)> {
     Some((i, (q - x[i]) / (x[i + 1] - x[i])))
 }
 
+/// The cell i with `x[i] <= q < x[i + 1]` of a strictly increasing axis `x` (at least two
+/// breakpoints) for `x[0] < q < x[n − 1]`, found from `hint`, the cell of the previous call
+/// (updated): along a trajectory the next argument lies in the same cell or a neighbour, so
+/// the usual call needs no search; otherwise a binary search. The cell is unique, so the
+/// result is the binary search's whatever the hint.
+#[inline]
+pub fn cell_near(x: &[f64], q: f64, hint: &std::cell::Cell<usize>) -> usize {
+    let last = x.len() - 2;
+    let i = hint.get().min(last);
+    let j = if q < x[i] {
+        if i > 0 && q >= x[i - 1] {
+            i - 1
+        } else {
+            x.partition_point(|&xi| xi <= q) - 1
+        }
+    } else if q >= x[i + 1] {
+        if i < last && q < x[i + 2] {
+            i + 1
+        } else {
+            x.partition_point(|&xi| xi <= q) - 1
+        }
+    } else {
+        i
+    };
+    hint.set(j);
+    j
+}
+
 /// Linear blend between a value and the next one (t = 0 returns `v[i]` exactly).
 #[inline]
 fn lerp(v0: f64, v1: f64, t: f64) -> f64 {

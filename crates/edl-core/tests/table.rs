@@ -228,3 +228,22 @@ proptest! {
         prop_assert!((lin.eval(x) - 2.0 * x.clamp(-0.5, 3.5)).abs() < 1e-14);
     }
 }
+
+/// `cell_near` gives the cell of the binary search whatever the hint: on an uneven axis, for
+/// arguments in every cell and at the breakpoints, from every starting hint.
+#[test]
+fn cell_near_is_the_binary_search_from_any_hint() {
+    let x = [0.0, 1.0, 1.5, 4.0, 4.25, 10.0];
+    let mut arguments = vec![0.5, 1.0, 1.2, 1.5, 3.9, 4.0, 4.1, 4.25, 9.99];
+    arguments.extend((1..200).map(|k| k as f64 * 0.05));
+    for q in arguments {
+        let expected = x.partition_point(|&xi| xi <= q) - 1;
+        for start in 0..x.len() + 2 {
+            let hint = std::cell::Cell::new(start);
+            let cell = edl_core::table::cell_near(&x, q, &hint);
+            assert_eq!(cell, expected, "q = {q}, hint {start}");
+            assert!(x[cell] <= q && q < x[cell + 1]);
+            assert_eq!(hint.get(), cell);
+        }
+    }
+}

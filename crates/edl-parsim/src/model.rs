@@ -58,8 +58,6 @@ pub(crate) struct Air {
     /// viscosity, temperature and molar mass are not; same values).
     pub fast: FastAir,
     pub wind: LoadedWind,
-    /// `wind.is_calm()`, kept to skip the wind terms.
-    pub calm: bool,
     /// Ground altitude \[m\]: below it (trial stages of the step crossing it) an atmosphere
     /// failure is answered with the air at the ground.
     pub ground: f64,
@@ -77,7 +75,6 @@ impl Air {
                 _ => FastAir::General,
             },
             atmosphere,
-            calm: wind.is_calm(),
             wind,
             ground,
         }
@@ -141,22 +138,7 @@ impl<'a> FastTable<'a> {
         if q >= x[n - 1] {
             return y[n - 1];
         }
-        let mut i = self.hint.get().min(n - 2);
-        // walk from the hint (one or two cells along a trajectory), else search
-        if q < x[i] {
-            if i > 0 && q >= x[i - 1] {
-                i -= 1;
-            } else {
-                i = x.partition_point(|&xi| xi <= q) - 1;
-            }
-        } else if q >= x[i + 1] {
-            if i + 2 < n && q < x[i + 2] {
-                i += 1;
-            } else {
-                i = x.partition_point(|&xi| xi <= q) - 1;
-            }
-        }
-        self.hint.set(i);
+        let i = edl_core::table::cell_near(x, q, &self.hint);
         let t = (q - x[i]) / (x[i + 1] - x[i]);
         if t == 0.0 {
             y[i]
@@ -453,7 +435,11 @@ impl<'a> Model<'a> {
     #[inline]
     fn velocities(&self, y: &State) -> (f64, Vector3<f64>, Vector3<f64>) {
         let r = position(y);
-        let h = if self.air.calm { self.height(&r) } else { 0.0 };
+        let h = if self.air.wind.is_calm() {
+            self.height(&r)
+        } else {
+            0.0
+        };
         self.velocities_at(y, h)
     }
 
@@ -462,7 +448,7 @@ impl<'a> Model<'a> {
     fn velocities_at(&self, y: &State, h: f64) -> (f64, Vector3<f64>, Vector3<f64>) {
         let r = position(y);
         let v_rel = self.v_rel(&r, &velocity(y));
-        if self.air.calm {
+        if self.air.wind.is_calm() {
             (h, v_rel, v_rel)
         } else {
             let l = self.geo.planet.local(&r);
@@ -489,7 +475,7 @@ impl<'a> Model<'a> {
         let r = position(y);
         let l = self.geo.planet.local(&r);
         let v_rel = self.v_rel(&r, &velocity(y));
-        let w = if self.air.calm {
+        let w = if self.air.wind.is_calm() {
             Vector3::zeros()
         } else {
             self.air.wind.wind_ned_near(l.height_m, &self.wind_hint)
@@ -616,7 +602,11 @@ impl edl_ode::OdeSystem<6> for Model<'_> {
             }
             // with wind, `velocities_at` finds the height with the local frame
             None => (
-                if self.air.calm { self.height(&r) } else { 0.0 },
+                if self.air.wind.is_calm() {
+                    self.height(&r)
+                } else {
+                    0.0
+                },
                 self.geo.planet.gravity(&r),
             ),
         };

@@ -87,27 +87,7 @@ impl WindTable {
     #[inline]
     pub fn wind_ned_near(&self, altitude_m: f64, hint: &Cell<usize>) -> Vector3<f64> {
         self.eval(altitude_m, |z| {
-            // z[j] <= altitude_m < z[j + 1] identifies j uniquely: the hint, a neighbour, or
-            // the binary search of `wind_ned` give the same interval
-            let last = z.len() - 2;
-            let i = hint.get().min(last);
-            let j = if altitude_m < z[i] {
-                if i > 0 && altitude_m >= z[i - 1] {
-                    i - 1
-                } else {
-                    z.partition_point(|&a| a <= altitude_m) - 1
-                }
-            } else if altitude_m >= z[i + 1] {
-                if i < last && altitude_m < z[i + 2] {
-                    i + 1
-                } else {
-                    z.partition_point(|&a| a <= altitude_m) - 1
-                }
-            } else {
-                i
-            };
-            hint.set(j);
-            j
+            edl_core::table::cell_near(z, altitude_m, hint)
         })
     }
 
