@@ -35,7 +35,8 @@
 //!   thermodynamics, in the University of Wyoming TEXT:LIST format ([`sounding::uwyo`]: hPa,
 //!   geopotential metres converted to geometric altitude, °C, degrees from, knots; the station
 //!   header; blank columns are missing values) or the documented CSV ([`sounding::csv`]).
-//!   [`SoundingFiles`] shares a file read for both wind and atmosphere.
+//!   [`SoundingFiles`] shares a file read for both wind and atmosphere, [`SoundingCache`] the
+//!   files of many set-ups (a study's runs).
 //! - [`SoundingAtmosphere`] ([`blended`]): a sounding's temperature and pressure below its top,
 //!   blended into US76 above over a blending height.
 //! - [`AtmosphereModel`] ([`model`]): the choice of one of these in a case file.
@@ -143,7 +144,7 @@ pub use constant::ConstantAir;
 pub use error::AtmosError;
 pub use exponential::Exponential;
 pub use model::{AtmosphereModel, LoadedAtmosphere};
-pub use sounding::{Sounding, SoundingFiles, SoundingFormat, StationInfo};
+pub use sounding::{Sounding, SoundingCache, SoundingFiles, SoundingFormat, StationInfo};
 pub use tabulated::Tabulated;
 pub use us76::Us76;
 pub use wind::{LoadedWind, SurfaceLayer, WindPerturbation, WindProfile};

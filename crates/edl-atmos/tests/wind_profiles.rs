@@ -315,6 +315,39 @@ fn a_file_serving_as_wind_and_atmosphere_is_parsed_once() {
     std::fs::remove_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
 }
 
+/// A study's runs share one cache: the file is parsed once for all set-ups (the same parsed
+/// sounding), a missing file is reported each time and never remembered, and a file that
+/// appears later is then read.
+#[test]
+fn set_ups_sharing_a_cache_parse_a_file_once() {
+    let dir = temp_dir("cache");
+    std::fs::write(
+        dir.join("s.csv"),
+        "altitude_m,north_m_s,east_m_s\n0,1,2\n1000,3,4\n",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let cache = edl_atmos::SoundingCache::new();
+    let read = |name: &str| cache.files().get(Some(&dir), name, SoundingFormat::Csv);
+    let first = read("s.csv").unwrap_or_else(|e| panic!("{e}"));
+    let second = read("s.csv").unwrap_or_else(|e| panic!("{e}"));
+    assert!(std::sync::Arc::ptr_eq(&first, &second));
+    assert_eq!(cache.len(), 1);
+    assert!(read("later.csv").is_err());
+    assert!(read("later.csv").is_err());
+    assert_eq!(cache.len(), 1);
+    std::fs::copy(dir.join("s.csv"), dir.join("later.csv")).unwrap_or_else(|e| panic!("{e}"));
+    let later = read("later.csv").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(later.wind_levels().len(), 2);
+    assert_eq!(cache.len(), 2);
+    // a set-up without the cache reads the file itself: another parsed value, equal levels
+    let own = SoundingFiles::new()
+        .get(Some(&dir), "s.csv", SoundingFormat::Csv)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(!std::sync::Arc::ptr_eq(&own, &first));
+    assert_eq!(*own, *first);
+    std::fs::remove_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+}
+
 #[test]
 fn the_profile_round_trips_through_json_values_and_ron() {
     let profiles = [

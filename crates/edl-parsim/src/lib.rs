@@ -133,8 +133,8 @@
 //! Speed, Mach, q, heat flux, deceleration, body drag, total force and every stage's load are
 //! maximised over the continuous solution, not over the samples: every step's end value is a
 //! candidate, and where the one-sided slopes at the two ends of a step change sign from + to −
-//! a golden-section search on the step's interpolant locates the interior maximum (to 1e-7 of
-//! the step). The heat load is integrated step by step with the end-corrected trapezoidal rule
+//! a search on the step's interpolant (Brent's method: parabolic steps with golden-section
+//! safeguards) locates the interior maximum (to 1e-7 of the step). The heat load is integrated step by step with the end-corrected trapezoidal rule
 //! h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') (Euler–Maclaurin, fourth order, the slopes from the
 //! same one-sided differences).
 //!
@@ -419,6 +419,7 @@ mod case;
 mod error;
 mod events;
 mod geometry;
+mod max_search;
 mod model;
 pub mod opening;
 mod output;
@@ -451,7 +452,7 @@ pub fn run(case: &ParSimCase) -> Result<RunOutput, SimError> {
 /// [`run`] with a relative sounding-file path in the case resolved against `base_dir` (the
 /// case file's folder).
 pub fn run_in(case: &ParSimCase, base_dir: Option<&Path>) -> Result<RunOutput, SimError> {
-    let (nominal, air) = run_with(case, base_dir, true)?;
+    let (nominal, air) = run_with(case, base_dir, &mut edl_atmos::SoundingFiles::new(), true)?;
     Ok(RunOutput {
         case: case.clone(),
         stage_names: case.stages.iter().map(|s| s.name.clone()).collect(),
@@ -472,20 +473,31 @@ pub fn run_in(case: &ParSimCase, base_dir: Option<&Path>) -> Result<RunOutput, S
 /// on every step's dense output, not on the output grid) are computed exactly as there; only
 /// the output rows and their phase configurations are not stored.
 pub fn run_summary_in(case: &ParSimCase, base_dir: Option<&Path>) -> Result<Summary, SimError> {
-    run_with(case, base_dir, false).map(|(nominal, _)| nominal.summary)
+    run_summary_shared(case, base_dir, &edl_atmos::SoundingCache::new())
 }
 
-/// Validates `case`, resolves its atmosphere and runs the nominal mass (its summary's warnings:
+/// [`run_summary_in`] reading its sounding files through `soundings`, shared with other runs
+/// (a study's: each file is parsed once for all of them). The same summary, bit for bit.
+pub fn run_summary_shared(
+    case: &ParSimCase,
+    base_dir: Option<&Path>,
+    soundings: &edl_atmos::SoundingCache,
+) -> Result<Summary, SimError> {
+    run_with(case, base_dir, &mut soundings.files(), false).map(|(nominal, _)| nominal.summary)
+}
+
+/// Validates `case`, resolves its atmosphere (files through `files`) and runs the nominal mass (its summary's warnings:
 /// [`case_warnings`], then those of the run) (keeping its output rows
 /// if `keep_rows`) and the mass variants; returns the nominal run (its summary with the mass
 /// variants) and the atmosphere.
 fn run_with(
     case: &ParSimCase,
     base_dir: Option<&Path>,
+    files: &mut edl_atmos::SoundingFiles,
     keep_rows: bool,
 ) -> Result<(sim::RunData, model::Air), SimError> {
     case.validate()?;
-    let air = load_air(case, base_dir)?;
+    let air = load_air(case, base_dir, files)?;
     let mut budget = sim::Budget::start(&case.budget);
     let mut nominal = sim::run_once(case, air.clone(), 1.0, keep_rows, &mut budget)?;
     let mut warnings = case_warnings(case);
@@ -506,7 +518,11 @@ fn run_with(
 
 /// Loads the atmosphere and the wind of a (validated) case once, before the run (the only
 /// file access): a bad file is the validation error [`ParSimCase::validate_in`] gives.
-pub(crate) fn load_air(case: &ParSimCase, base_dir: Option<&Path>) -> Result<model::Air, SimError> {
-    let (atmosphere, wind) = validate::environment(case, base_dir)?;
+pub(crate) fn load_air(
+    case: &ParSimCase,
+    base_dir: Option<&Path>,
+    files: &mut edl_atmos::SoundingFiles,
+) -> Result<model::Air, SimError> {
+    let (atmosphere, wind) = validate::environment(case, base_dir, files)?;
     Ok(model::Air::new(atmosphere, wind, case.ground_altitude_m))
 }

@@ -2,9 +2,8 @@
 //! accepted step's dense output, and the heat load.
 //!
 //! Maxima: every step's end value is a candidate; where the one-sided finite-difference slopes
-//! at the two ends of a step change sign from + to −, a golden-section search on the step's
-//! interpolant locates the interior maximum (to 1e-7 of the step, at most
-//! [`MAX_GOLDEN_ITERATIONS`] iterations). Heat load: the end-corrected trapezoidal rule
+//! at the two ends of a step change sign from + to −, a search on the step's interpolant
+//! ([`crate::max_search`], Brent's method) locates the interior maximum (to 1e-7 of the step). Heat load: the end-corrected trapezoidal rule
 //! h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') per step. The recorder never stores more than
 //! [`MAX_TRAJECTORY_SAMPLES`] rows; the first non-finite quantity is remembered for the error.
 //!
@@ -18,6 +17,8 @@
 
 use edl_ode::DenseStep;
 
+use crate::max_search::brent_max;
+
 use nalgebra::Vector3;
 
 use crate::geometry::Geometry;
@@ -26,44 +27,6 @@ use crate::model::{
     position,
 };
 use crate::output::MAX_TRAJECTORY_SAMPLES;
-
-/// Most iterations of the golden-section search: 0.618^100 ≈ 1e-21, far below its tolerance
-/// (1e-7 of the step, reached after 34), so the count ends only a search whose tolerance has
-/// underflowed (a step of 1e-300 s) or that rounding keeps from shrinking.
-const MAX_GOLDEN_ITERATIONS: u32 = 100;
-
-/// Golden-section search for the maximum of `f` on `[a, b]`; `f(t)` gives (value, altitude).
-/// Ends when the bracket is below `1e-7·(b − a)` or after [`MAX_GOLDEN_ITERATIONS`]; returns
-/// (t, value, altitude) of the better inner point.
-pub(crate) fn golden_max(mut f: impl FnMut(f64) -> (f64, f64), a: f64, b: f64) -> (f64, f64, f64) {
-    const INV_PHI: f64 = 0.618_033_988_749_894_8;
-    let (mut lo, mut hi) = (a, b);
-    let mut x1 = hi - INV_PHI * (hi - lo);
-    let mut x2 = lo + INV_PHI * (hi - lo);
-    let (mut f1, mut h1) = f(x1);
-    let (mut f2, mut h2) = f(x2);
-    let tol = 1e-7 * (b - a);
-    let mut iterations = 0;
-    while hi - lo > tol && iterations < MAX_GOLDEN_ITERATIONS {
-        iterations += 1;
-        if f1 < f2 {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            h1 = h2;
-            x2 = lo + INV_PHI * (hi - lo);
-            (f2, h2) = f(x2);
-        } else {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            h2 = h1;
-            x1 = hi - INV_PHI * (hi - lo);
-            (f1, h1) = f(x1);
-        }
-    }
-    if f1 >= f2 { (x1, f1, h1) } else { (x2, f2, h2) }
-}
 
 /// Maxima bookkeeping: value, time, altitude.
 #[derive(Clone, Copy, Debug)]
@@ -255,8 +218,8 @@ impl Recorder {
         }
     }
 
-    /// The maximum of quantity `k` on [a, b] of the step's interpolant ([`golden_max`]).
-    fn golden(&mut self, model: &Model<'_>, step: &DenseStep<'_, 6>, k: usize, a: f64, b: f64) {
+    /// The maximum of quantity `k` on [a, b] of the step's interpolant ([`brent_max`]).
+    fn search_max(&mut self, model: &Model<'_>, step: &DenseStep<'_, 6>, k: usize, a: f64, b: f64) {
         let mut loads = std::mem::take(&mut self.tmp_loads);
         let mut vals = std::mem::take(&mut self.vg);
         let f = |t: f64| -> (f64, f64) {
@@ -264,13 +227,13 @@ impl Recorder {
             let h = model.quantities(t, &y, &mut loads, &mut vals);
             (vals[k], h)
         };
-        let (t, v, h) = golden_max(f, a, b);
+        let (t, v, h) = brent_max(f, a, b);
         self.tmp_loads = loads;
         self.vg = vals;
         self.candidate(k, v, t, h);
     }
 
-    /// One accepted step: maxima (endpoint values, and a golden-section search where the
+    /// One accepted step: maxima (endpoint values, and a search for the maximum where the
     /// one-sided finite-difference slopes at the two ends change sign from + to −), output
     /// samples, heat load. The slope at a step's start is the previous step's end slope (the
     /// solution is smooth inside a phase); only a phase's first step differences forward.
@@ -316,7 +279,7 @@ impl Recorder {
         }
         for k in 0..self.nq {
             if self.rising[k] && vc[k] < vb[k] {
-                self.golden(model, step, k, ts, te);
+                self.search_max(model, step, k, ts, te);
             }
             self.candidate(k, vc[k], te, alt_e);
             self.rising[k] = vc[k] > vb[k];
@@ -352,26 +315,5 @@ impl Recorder {
         self.va = va;
         self.vb = vb;
         self.vc = vc;
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A bracket whose tolerance cannot be reached (two adjacent doubles: 1e-7 of their
-    /// distance is below their spacing) used to loop for ever.
-    #[test]
-    fn golden_search_ends_when_its_tolerance_underflows() {
-        let a = 1.0_f64;
-        let b = a.next_up();
-        let (t, v, _) = golden_max(|t| (-(t - a).powi(2), 0.0), a, b);
-        assert!(t == a || t == b);
-        assert!(v <= 0.0);
-        let (t, v, h) = golden_max(|t| (1.0 - (t - 0.3).powi(2), 7.0), 0.0, 1.0);
-        assert!((t - 0.3).abs() < 1e-7 && (v - 1.0).abs() < 1e-14 && h == 7.0);
-        // a zero-width bracket and a non-finite one end too
-        assert_eq!(golden_max(|_| (1.0, 0.0), 5.0, 5.0).1, 1.0);
-        let _ = golden_max(|t| (t, 0.0), 0.0, f64::INFINITY);
     }
 }

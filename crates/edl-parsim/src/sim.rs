@@ -577,7 +577,7 @@ mod tests {
     }
 
     fn run_unchecked(case: &ParSimCase) -> Result<RunData, SimError> {
-        let air = match crate::load_air(case, None) {
+        let air = match crate::load_air(case, None, &mut edl_atmos::SoundingFiles::new()) {
             Ok(a) => a,
             Err(e) => panic!("{e}"),
         };

@@ -348,24 +348,25 @@ pub(crate) fn atmosphere_range(case: &ParSimCase, air: &LoadedAtmosphere) -> R {
 
 /// What needs the case file's folder: the atmosphere's and the wind's files.
 pub(crate) fn files(case: &ParSimCase, base_dir: Option<&Path>) -> R {
-    environment(case, base_dir).map(|_| ())
+    environment(case, base_dir, &mut edl_atmos::SoundingFiles::new()).map(|_| ())
 }
 
 /// The atmosphere and the wind of a case, loaded (files read, a file serving both parsed
-/// once) and checked: the atmosphere must cover the release altitude and the ground.
+/// once through `files`) and checked: the atmosphere must cover the release altitude and the
+/// ground.
 pub(crate) fn environment(
     case: &ParSimCase,
     base_dir: Option<&Path>,
+    files: &mut edl_atmos::SoundingFiles,
 ) -> Result<(LoadedAtmosphere, edl_atmos::LoadedWind), CaseError> {
-    let mut files = edl_atmos::SoundingFiles::new();
     let air = case
         .atmosphere
-        .load_with(base_dir, &mut files)
+        .load_with(base_dir, files)
         .map_err(|e| atmos_error("atmosphere", &e))?;
     atmosphere_range(case, &air)?;
     let wind = case
         .wind
-        .load_with(base_dir, &case.wind_perturbation, &mut files)
+        .load_with(base_dir, &case.wind_perturbation, files)
         .map_err(|e| atmos_error("wind", &e))?
         .with_ground(case.ground_altitude_m);
     Ok((air, wind))

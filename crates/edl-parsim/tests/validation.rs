@@ -448,7 +448,7 @@ fn maxima_on_dense_output() {
         assert!(m >= sampled * (1.0 - 1e-12), "{col}");
         assert!(m <= sampled * 1.01, "{col}");
     }
-    // the speed maximum is interior to a step: the golden-section search found it where the
+    // the speed maximum is interior to a step: the search on the interpolant found it where the
     // acceleration vanishes (drag balances the along-track gravity)
     let t = s.max_speed.time_s;
     let times = out.series("time_s").unwrap();

@@ -13,6 +13,7 @@ use std::fmt;
 use std::marker::PhantomData;
 use std::path::{Path, PathBuf};
 
+use edl_atmos::SoundingCache;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
@@ -64,6 +65,8 @@ enum RunFn<C> {
     Plain(fn(&C) -> Result<Value, String>),
     /// With the folder relative file paths in the case are resolved against.
     InDir(fn(&C, Option<&Path>) -> Result<Value, String>),
+    /// With that folder and the simulator's sounding cache (files parsed once for all runs).
+    Shared(fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, String>),
 }
 
 impl<C> Clone for RunFn<C> {
@@ -85,6 +88,8 @@ pub struct TypedSim<C> {
     validate_in: Option<ValidateIn<C>>,
     run: RunFn<C>,
     base_dir: Option<PathBuf>,
+    /// The sounding files of all runs through this simulator, parsed once.
+    soundings: SoundingCache,
     _case: PhantomData<fn() -> C>,
 }
 
@@ -110,6 +115,7 @@ impl<C> TypedSim<C> {
             validate_in: None,
             run: RunFn::Plain(run),
             base_dir: None,
+            soundings: SoundingCache::new(),
             _case: PhantomData,
         }
     }
@@ -128,6 +134,26 @@ impl<C> TypedSim<C> {
             validate_in: None,
             run: RunFn::InDir(run),
             base_dir: None,
+            soundings: SoundingCache::new(),
+            _case: PhantomData,
+        }
+    }
+
+    /// Like [`TypedSim::new_in`], with a run function that reads sounding files through the
+    /// simulator's cache: each file is parsed once for all the runs of a study (the runs do not
+    /// change the files; [`Simulator::check_files`] reads them before the first run).
+    pub fn new_shared(
+        name: &'static str,
+        validate: fn(&C) -> Result<(), String>,
+        run: fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, String>,
+    ) -> Self {
+        Self {
+            name,
+            validate,
+            validate_in: None,
+            run: RunFn::Shared(run),
+            base_dir: None,
+            soundings: SoundingCache::new(),
             _case: PhantomData,
         }
     }
@@ -190,6 +216,7 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
         match self.run {
             RunFn::Plain(run) => run(&typed),
             RunFn::InDir(run) => run(&typed, self.base_dir.as_deref()),
+            RunFn::Shared(run) => run(&typed, self.base_dir.as_deref(), &self.soundings),
         }
         .map_err(RunFailure::Failed)
     }
@@ -197,13 +224,15 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
 
 /// The ParSim simulator (relative paths against the working directory; see
 /// [`TypedSim::with_base_dir`]). A run computes only the summary
-/// ([`edl_parsim::run_summary_in`]: the same summary as a full run, without the trajectory).
+/// ([`edl_parsim::run_summary_shared`]: the same summary as a full run, without the
+/// trajectory; sounding files parsed once for all runs).
 pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
-    TypedSim::<edl_parsim::ParSimCase>::new_in(
+    TypedSim::<edl_parsim::ParSimCase>::new_shared(
         "parsim",
         |c| c.validate().map_err(|e| e.to_string()),
-        |c, dir| {
-            let summary = edl_parsim::run_summary_in(c, dir).map_err(|e| e.to_string())?;
+        |c, dir, soundings| {
+            let summary =
+                edl_parsim::run_summary_shared(c, dir, soundings).map_err(|e| e.to_string())?;
             crate::finite::to_value(&summary).map_err(|e| format!("the summary: {e}"))
         },
     )

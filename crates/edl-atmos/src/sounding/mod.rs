@@ -21,14 +21,17 @@
 //! other file is CSV.
 //!
 //! **Sharing**: a [`SoundingFiles`] remembers the files read while one simulation is set up, so
-//! that a file serving both as wind and as atmosphere is parsed once (shared by [`Arc`]). There
-//! is no cache across set-ups: each `load` reads its files afresh.
+//! that a file serving both as wind and as atmosphere is parsed once (shared by [`Arc`]). Across
+//! set-ups a file is read afresh, unless the set-ups share a [`SoundingCache`]: a study's runs
+//! do (its files were read and checked before the first run, and a run draws one of them), so
+//! that a 10 000-run Monte Carlo parses each sounding once, not 10 000 times. A file that fails
+//! to read is not remembered (the next set-up reports the same error).
 
 pub mod csv;
 pub mod uwyo;
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use serde::{Deserialize, Serialize};
 
@@ -224,11 +227,16 @@ impl Sounding {
     }
 }
 
+/// Parsed soundings by (resolved path, format).
+type Parsed = Vec<(PathBuf, SoundingFormat, Arc<Sounding>)>;
+
 /// The sounding files read while one simulation is set up: the same file (same resolved path
-/// and format) is parsed once and shared. Start a new one for each set-up.
+/// and format) is parsed once and shared. Start a new one for each set-up
+/// ([`SoundingFiles::new`], or [`SoundingCache::files`] to share files across set-ups).
 #[derive(Debug, Default)]
 pub struct SoundingFiles {
-    files: Vec<(PathBuf, SoundingFormat, Arc<Sounding>)>,
+    files: Parsed,
+    shared: Option<SoundingCache>,
 }
 
 impl SoundingFiles {
@@ -238,7 +246,7 @@ impl SoundingFiles {
     }
 
     /// The sounding at `path` (relative to `base_dir` when given and `path` is relative),
-    /// read on first request.
+    /// read on first request (or taken from the shared cache).
     pub fn get(
         &mut self,
         base_dir: Option<&Path>,
@@ -246,14 +254,13 @@ impl SoundingFiles {
         format: SoundingFormat,
     ) -> Result<Arc<Sounding>, AtmosError> {
         let full = resolve_path(base_dir, path);
-        if let Some((_, _, s)) = self
-            .files
-            .iter()
-            .find(|(p, f, _)| *p == full && *f == format)
-        {
-            return Ok(Arc::clone(s));
+        if let Some(s) = find(&self.files, &full, format) {
+            return Ok(s);
         }
-        let sounding = Arc::new(Sounding::from_path(&full, format)?);
+        let sounding = match &self.shared {
+            Some(cache) => cache.get(&full, format)?,
+            None => Arc::new(Sounding::from_path(&full, format)?),
+        };
         self.files.push((full, format, Arc::clone(&sounding)));
         Ok(sounding)
     }
@@ -266,6 +273,69 @@ impl SoundingFiles {
     /// Whether no file was read.
     pub fn is_empty(&self) -> bool {
         self.files.is_empty()
+    }
+}
+
+/// The parsed sounding of `full` in `format` among `files`.
+fn find(files: &Parsed, full: &Path, format: SoundingFormat) -> Option<Arc<Sounding>> {
+    files
+        .iter()
+        .find(|(p, f, _)| p == full && *f == format)
+        .map(|(_, _, s)| Arc::clone(s))
+}
+
+/// Soundings parsed once and shared by many set-ups, across threads (a study's runs): clones
+/// share one store. Only successful reads are kept; the store holds one entry per distinct
+/// (path, format), so it grows no larger than the set of files the set-ups name.
+#[derive(Clone, Debug, Default)]
+pub struct SoundingCache {
+    parsed: Arc<Mutex<Parsed>>,
+}
+
+impl SoundingCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        SoundingCache::default()
+    }
+
+    /// A set of files for one set-up that reads through this cache.
+    pub fn files(&self) -> SoundingFiles {
+        SoundingFiles {
+            files: Vec::new(),
+            shared: Some(self.clone()),
+        }
+    }
+
+    /// The sounding of `full` in `format`, parsed on first request. The file is parsed outside
+    /// the lock (two threads asking for a new file at once may both parse it; the first one
+    /// stored is kept: the same content).
+    fn get(&self, full: &Path, format: SoundingFormat) -> Result<Arc<Sounding>, AtmosError> {
+        // A panic elsewhere while holding the lock leaves the list intact (entries are pushed
+        // whole): a poisoned lock is used as it is.
+        let lookup = |parsed: &Mutex<Parsed>| {
+            let guard = parsed.lock().unwrap_or_else(|p| p.into_inner());
+            find(&guard, full, format)
+        };
+        if let Some(s) = lookup(&self.parsed) {
+            return Ok(s);
+        }
+        let sounding = Arc::new(Sounding::from_path(full, format)?);
+        let mut guard = self.parsed.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(s) = find(&guard, full, format) {
+            return Ok(s);
+        }
+        guard.push((full.to_path_buf(), format, Arc::clone(&sounding)));
+        Ok(sounding)
+    }
+
+    /// Number of distinct files parsed.
+    pub fn len(&self) -> usize {
+        self.parsed.lock().unwrap_or_else(|p| p.into_inner()).len()
+    }
+
+    /// Whether no file was parsed.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 }
 
