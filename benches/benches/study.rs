@@ -8,7 +8,8 @@
 //!
 //! Target (issue 13): examples/stratos3_wind_montecarlo.ron (the same dispersions plus the wind's
 //! speed factor, rotation and one of three soundings per run, over the rotating WGS-84 Earth)
-//! ≤ 3 s wall on 2 cores: `mc10k_wind_threads_2`.
+//! ≤ 3 s wall on 2 cores: `mc10k_wind_threads_2`; `mc10k_wind_sphere_threads_2` is the same
+//! study on the paper's non-rotating sphere (the Earth model of the paper's cases).
 //!
 //! Benchmarks:
 //! - `mc10k_threads_1`, `mc10k_threads_2`: the whole study on a rayon pool of 1 and 2 threads.
@@ -200,12 +201,32 @@ fn wind_monte_carlo(c: &mut Criterion) {
         Ok(s) => s,
         Err(e) => panic!("{e}"),
     };
+    // The same study on the paper's non-rotating sphere (the example is on WGS-84 with J2).
+    let mut sphere_base = study.base().clone();
+    sphere_base["earth"]["model"] = Value::from("Spherical");
+    let examples = wind_study_path().parent().map(std::path::Path::to_path_buf);
+    let sphere = match Study::new(
+        study.spec.clone(),
+        study.text.clone(),
+        study.file.clone(),
+        Arc::new(edl_study::sim::parsim().with_base_dir(examples.as_deref())),
+        sphere_base,
+    ) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    };
     let dir = out_dir("wind");
     timed("mc10k wind 2 threads", || run(&study, 2, &dir));
+    timed("mc10k wind on the sphere 2 threads", || {
+        run(&sphere, 2, &dir)
+    });
     let mut group = c.benchmark_group("study");
     group.sample_size(10);
     group.bench_function("mc10k_wind_threads_2", |b| {
         b.iter(|| black_box(run(&study, 2, &dir)))
+    });
+    group.bench_function("mc10k_wind_sphere_threads_2", |b| {
+        b.iter(|| black_box(run(&sphere, 2, &dir)))
     });
     group.finish();
     let _ = std::fs::remove_dir_all(&dir);

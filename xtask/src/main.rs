@@ -15,6 +15,7 @@
 //!
 //! `cargo xtask fuzz` is the mutation suite of issue 11 (see the `fuzz` module).
 
+mod crosscheck;
 mod fuzz;
 mod manifest;
 mod model;
@@ -96,6 +97,7 @@ enum Task {
     Us76,
     Nesc(usize),
     Case(usize),
+    ParSimAgainstTumSim,
 }
 
 fn run(args: &[String]) -> Result<ExitCode> {
@@ -111,6 +113,7 @@ fn run(args: &[String]) -> Result<ExitCode> {
     let mut tasks = vec![Task::Us76];
     tasks.extend((0..nesc::CASES.len()).map(Task::Nesc));
     tasks.extend((0..manifest.cases.len()).map(Task::Case));
+    tasks.push(Task::ParSimAgainstTumSim);
 
     let results: Vec<CaseResult> = tasks
         .par_iter()
@@ -118,6 +121,7 @@ fn run(args: &[String]) -> Result<ExitCode> {
             Task::Us76 => us76::run(us76_dir.as_deref()),
             Task::Nesc(n) => nesc::run(*n, &root, nesc_dir.as_deref()),
             Task::Case(i) => manifest::run_case(&manifest, *i, &root, &references),
+            Task::ParSimAgainstTumSim => crosscheck::run(&root),
         })
         .collect();
     let mut sections: Vec<Section> = Vec::new();
