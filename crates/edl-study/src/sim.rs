@@ -63,10 +63,9 @@ pub trait Simulator: Send + Sync + fmt::Debug {
 enum RunFn<C> {
     /// Without a folder (e.g. the toy).
     Plain(fn(&C) -> Result<Value, String>),
-    /// With the folder relative file paths in the case are resolved against.
-    InDir(fn(&C, Option<&Path>) -> Result<Value, String>),
-    /// With that folder and the simulator's sounding cache (files parsed once for all runs).
-    Shared(fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, String>),
+    /// With the folder relative file paths in the case are resolved against, and the
+    /// simulator's sounding cache (files parsed once for all runs).
+    InDir(fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, String>),
 }
 
 impl<C> Clone for RunFn<C> {
@@ -121,28 +120,11 @@ impl<C> TypedSim<C> {
     }
 
     /// A simulator whose run function also takes the folder that relative file paths in the
-    /// case (a sounding file) are resolved against: the one set by [`TypedSim::with_base_dir`]
-    /// (None: the working directory).
+    /// case (a sounding file) are resolved against (the one set by [`TypedSim::with_base_dir`];
+    /// None: the working directory) and the simulator's sounding cache: each file is parsed once
+    /// for all the runs of a study (the runs do not change the files;
+    /// [`Simulator::check_files`] reads them before the first run).
     pub fn new_in(
-        name: &'static str,
-        validate: fn(&C) -> Result<(), String>,
-        run: fn(&C, Option<&Path>) -> Result<Value, String>,
-    ) -> Self {
-        Self {
-            name,
-            validate,
-            validate_in: None,
-            run: RunFn::InDir(run),
-            base_dir: None,
-            soundings: SoundingCache::new(),
-            _case: PhantomData,
-        }
-    }
-
-    /// Like [`TypedSim::new_in`], with a run function that reads sounding files through the
-    /// simulator's cache: each file is parsed once for all the runs of a study (the runs do not
-    /// change the files; [`Simulator::check_files`] reads them before the first run).
-    pub fn new_shared(
         name: &'static str,
         validate: fn(&C) -> Result<(), String>,
         run: fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, String>,
@@ -151,7 +133,7 @@ impl<C> TypedSim<C> {
             name,
             validate,
             validate_in: None,
-            run: RunFn::Shared(run),
+            run: RunFn::InDir(run),
             base_dir: None,
             soundings: SoundingCache::new(),
             _case: PhantomData,
@@ -215,8 +197,7 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
         let typed = self.typed(case)?;
         match self.run {
             RunFn::Plain(run) => run(&typed),
-            RunFn::InDir(run) => run(&typed, self.base_dir.as_deref()),
-            RunFn::Shared(run) => run(&typed, self.base_dir.as_deref(), &self.soundings),
+            RunFn::InDir(run) => run(&typed, self.base_dir.as_deref(), &self.soundings),
         }
         .map_err(RunFailure::Failed)
     }
@@ -227,7 +208,7 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
 /// ([`edl_parsim::run_summary_shared`]: the same summary as a full run, without the
 /// trajectory; sounding files parsed once for all runs).
 pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
-    TypedSim::<edl_parsim::ParSimCase>::new_shared(
+    TypedSim::<edl_parsim::ParSimCase>::new_in(
         "parsim",
         |c| c.validate().map_err(|e| e.to_string()),
         |c, dir, soundings| {
@@ -240,13 +221,13 @@ pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
 }
 
 /// The TumSim simulator (relative paths against the working directory; see
-/// [`TypedSim::with_base_dir`]).
+/// [`TypedSim::with_base_dir`]; sounding files parsed once for all runs).
 pub fn tumsim() -> TypedSim<edl_tumsim::TumSimCase> {
     TypedSim::<edl_tumsim::TumSimCase>::new_in(
         "tumsim",
         |c| c.validate().map_err(|e| e.to_string()),
-        |c, dir| {
-            let out = edl_tumsim::run_in(c, dir).map_err(|e| e.to_string())?;
+        |c, dir, soundings| {
+            let out = edl_tumsim::run_shared(c, dir, soundings).map_err(|e| e.to_string())?;
             crate::finite::to_value(out.summary()).map_err(|e| format!("the summary: {e}"))
         },
     )

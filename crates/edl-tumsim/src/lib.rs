@@ -87,4 +87,4 @@ mod run;
 pub use case::TumSimCase;
 pub use error::{CaseError, SimError};
 pub use output::{COLUMNS, Event, EventKind, RunOutput, Sample, StateReport, Summary};
-pub use run::{MAX_TRAJECTORY_SAMPLES, run, run_in};
+pub use run::{MAX_TRAJECTORY_SAMPLES, run, run_in, run_shared};

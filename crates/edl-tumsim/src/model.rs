@@ -102,7 +102,13 @@ pub(crate) struct Model {
 }
 
 impl Model {
-    pub(crate) fn new(case: &TumSimCase, base_dir: Option<&Path>) -> Result<Model, SimError> {
+    /// The model of a validated case; its sounding files are read through `soundings` (a file
+    /// serving as atmosphere and wind is parsed once).
+    pub(crate) fn new(
+        case: &TumSimCase,
+        base_dir: Option<&Path>,
+        soundings: &mut SoundingFiles,
+    ) -> Result<Model, SimError> {
         let frame = match case.earth {
             EarthModel::Wgs84 => Frame::Rotating {
                 ellipsoid: Ellipsoid::WGS84,
@@ -129,20 +135,18 @@ impl Model {
                 reason: "is singular".into(),
             })
         })?;
-        // A sounding serving as both atmosphere and wind is read once.
-        let mut soundings = SoundingFiles::new();
         Ok(Model {
             frame,
             gravity: case.gravity,
             atmosphere: case
                 .atmosphere
-                .load_with(base_dir, &mut soundings)
+                .load_with(base_dir, soundings)
                 .map_err(|e| SimError::AtmosphereSetup {
                     message: e.to_string(),
                 })?,
             wind: case
                 .wind
-                .load_with(base_dir, &case.wind_perturbation, &mut soundings)
+                .load_with(base_dir, &case.wind_perturbation, soundings)
                 .map_err(|e| SimError::AtmosphereSetup {
                     message: e.to_string(),
                 })?

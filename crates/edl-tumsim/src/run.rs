@@ -112,12 +112,26 @@ pub fn run(case: &TumSimCase) -> Result<RunOutput, SimError> {
 /// [`run`] with relative file paths in the case (a sounding file) resolved against
 /// `base_dir` (the case file's folder).
 pub fn run_in(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, SimError> {
+    run_shared(case, base_dir, &edl_atmos::SoundingCache::new())
+}
+
+/// [`run_in`] reading its sounding files through `soundings`, shared with other runs (a
+/// study's: each file is parsed once for all of them). The same output, bit for bit.
+pub fn run_shared(
+    case: &TumSimCase,
+    base_dir: Option<&Path>,
+    soundings: &edl_atmos::SoundingCache,
+) -> Result<RunOutput, SimError> {
     case.validate()?;
-    run_validated(case, base_dir)
+    run_validated(case, base_dir, &mut soundings.files())
 }
 
 /// [`run_in`] after validation (the unit tests run cases validation would reject through it).
-fn run_validated(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput, SimError> {
+fn run_validated(
+    case: &TumSimCase,
+    base_dir: Option<&Path>,
+    soundings: &mut edl_atmos::SoundingFiles,
+) -> Result<RunOutput, SimError> {
     let started = Instant::now();
     let t_end = case.stop.end_time_s;
     let dt = case.output.output_step_s;
@@ -129,7 +143,7 @@ fn run_validated(case: &TumSimCase, base_dir: Option<&Path>) -> Result<RunOutput
             limit: MAX_TRAJECTORY_SAMPLES,
         });
     }
-    let model = Model::new(case, base_dir)?;
+    let model = Model::new(case, base_dir, soundings)?;
     let y0 = model.initial_state(case);
     let events = Events {
         model: &model,
@@ -394,7 +408,7 @@ mod tests {
     fn a_mass_of_1e_308_kg_fails_as_non_finite() {
         let mut case = stratos3();
         case.body.mass_kg = 1e-308;
-        match run_validated(&case, None) {
+        match run_validated(&case, None, &mut edl_atmos::SoundingFiles::new()) {
             Err(e @ SimError::NonFinite { .. }) => {
                 let msg = e.to_string();
                 assert!(msg.starts_with("non-finite "), "{msg}");
@@ -411,7 +425,7 @@ mod tests {
         let mut case = stratos3();
         case.output.output_step_s = 1e-300;
         let t0 = Instant::now();
-        match run_validated(&case, None) {
+        match run_validated(&case, None, &mut edl_atmos::SoundingFiles::new()) {
             Err(SimError::OutputTooLarge { requested, limit }) => {
                 assert_eq!(limit, MAX_TRAJECTORY_SAMPLES);
                 assert!(requested > 1e300);
