@@ -307,6 +307,15 @@ fn a_malformed_row_is_reported_with_its_line_number() {
     let (line, reason) = error_line(&text);
     assert_eq!(line, 18, "{reason}");
     assert!(reason.contains("Station latitude"), "{reason}");
+
+    // a station number that is not digits (a number written as -inf) on line 16
+    let text = listing(&test_rows()).replace("number: 99999", "number: -inf");
+    let (line, reason) = error_line(&text);
+    assert_eq!(line, 16, "{reason}");
+    assert!(
+        reason.contains("Station number") && reason.contains("-inf"),
+        "{reason}"
+    );
 }
 
 #[test]

@@ -31,7 +31,8 @@
 //! line, or line starting with `<`. After it, lines `name: value` of the "Station information
 //! and sounding indices" block are read for `Station identifier`, `Station number`,
 //! `Observation time`, `Station latitude`, `Station longitude` and `Station elevation`
-//! ([`super::StationInfo`]); the sounding indices are ignored. One sounding per file: a second
+//! ([`super::StationInfo`]; the station number must be digits, the latitude within ±90°, the
+//! longitude within ±360°, the numbers finite); the sounding indices are ignored. One sounding per file: a second
 //! header is an error.
 //!
 //! # Units and conversions
@@ -357,7 +358,19 @@ fn read_station_line(
     };
     match key.trim() {
         "Station identifier" => station.identifier = Some(value.to_string()),
-        "Station number" => station.number = Some(value.to_string()),
+        "Station number" => {
+            // a WMO block and station number: digits only (UWyo prints five)
+            if value.is_empty() || value.len() > 10 || !value.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(sounding_error(
+                    name,
+                    line_no,
+                    format!(
+                        "Station number = {value:?} is not a WMO station number (1 to 10 digits)"
+                    ),
+                ));
+            }
+            station.number = Some(value.to_string());
+        }
         "Observation time" => station.observation_time = Some(value.to_string()),
         "Station latitude" => {
             let v = number("Station latitude")?;
