@@ -316,6 +316,14 @@ fn a_malformed_row_is_reported_with_its_line_number() {
         reason.contains("Station number") && reason.contains("-inf"),
         "{reason}"
     );
+
+    // an observation time that is not yymmdd/hhmm on line 17: a mutated number, a month 13
+    for bad in ["inf/0000", "001301/0000", "000101/2400"] {
+        let text = listing(&test_rows()).replace("time: 000101/0000", &format!("time: {bad}"));
+        let (line, reason) = error_line(&text);
+        assert_eq!(line, 17, "{reason}");
+        assert!(reason.contains("Observation time"), "{reason}");
+    }
 }
 
 #[test]

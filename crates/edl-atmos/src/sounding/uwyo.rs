@@ -31,7 +31,8 @@
 //! line, or line starting with `<`. After it, lines `name: value` of the "Station information
 //! and sounding indices" block are read for `Station identifier`, `Station number`,
 //! `Observation time`, `Station latitude`, `Station longitude` and `Station elevation`
-//! ([`super::StationInfo`]; the station number must be digits, the latitude within ±90°, the
+//! ([`super::StationInfo`]; the station number must be digits, the observation time
+//! `yymmdd/hhmm` with a valid month, day, hour and minute, the latitude within ±90°, the
 //! longitude within ±360°, the numbers finite); the sounding indices are ignored. One sounding per file: a second
 //! header is an error.
 //!
@@ -336,6 +337,32 @@ fn read_row(line: &str, cols: &Columns, name: &str, line_no: usize) -> Result<Ro
     })
 }
 
+/// Whether `value` is a UWyo observation time `yymmdd/hhmm` (UTC) with a valid month, day,
+/// hour and minute.
+fn is_observation_time(value: &str) -> bool {
+    let b = value.as_bytes();
+    if b.len() != 11 || b[6] != b'/' {
+        return false;
+    }
+    let digits = |r: std::ops::Range<usize>| -> Option<u32> {
+        b[r].iter().try_fold(0u32, |acc, &c| {
+            c.is_ascii_digit().then(|| acc * 10 + u32::from(c - b'0'))
+        })
+    };
+    match (
+        digits(0..2),
+        digits(2..4),
+        digits(4..6),
+        digits(7..9),
+        digits(9..11),
+    ) {
+        (Some(_), Some(month), Some(day), Some(hour), Some(minute)) => {
+            (1..=12).contains(&month) && (1..=31).contains(&day) && hour < 24 && minute < 60
+        }
+        _ => false,
+    }
+}
+
 fn read_station_line(
     line: &str,
     station: &mut StationInfo,
@@ -371,7 +398,19 @@ fn read_station_line(
             }
             station.number = Some(value.to_string());
         }
-        "Observation time" => station.observation_time = Some(value.to_string()),
+        "Observation time" => {
+            if !is_observation_time(value) {
+                return Err(sounding_error(
+                    name,
+                    line_no,
+                    format!(
+                        "Observation time = {value:?} is not yymmdd/hhmm (month 1-12, day 1-31, \
+                         hour 0-23, minute 0-59)"
+                    ),
+                ));
+            }
+            station.observation_time = Some(value.to_string());
+        }
         "Station latitude" => {
             let v = number("Station latitude")?;
             if !(-90.0..=90.0).contains(&v) {
