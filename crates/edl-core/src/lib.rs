@@ -9,6 +9,8 @@
 //! - [`gravity`]: point-mass, J2 and WGS-84 normal gravitation behind one trait.
 //! - [`planet`]: the planet of a simulation (sphere, rotating ellipsoid, flat): height, local
 //!   frame, gravity, initial state, distance and bearing from a launch site, downrange.
+//! - [`tangent_plane`]: the azimuthal equidistant tangent plane about a point (east/north ⇄
+//!   latitude/longitude) and Vincenty's direct geodesic, for landing dispersions.
 //! - [`rotation`]: 3-2-1 Euler angles, direction cosine matrices and quaternions with the
 //!   NASA NESC convention (body x forward, y right, z down, relative to NED), quaternion
 //!   kinematics.
@@ -58,6 +60,7 @@ pub mod planet;
 pub mod rotation;
 pub mod source_location;
 pub mod table;
+pub mod tangent_plane;
 pub mod warning;
 
 pub use error::CoreError;
