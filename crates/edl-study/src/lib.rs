@@ -18,6 +18,7 @@
 //! runs.csv, statistics.csv, violations.csv, sensitivity.csv, summary.md, SVG plots.
 #![warn(missing_docs)]
 
+pub mod dispersion;
 pub mod dist;
 pub mod error;
 pub mod finite;
@@ -35,6 +36,7 @@ pub mod staging;
 pub mod stats;
 pub mod study;
 pub mod table;
+pub mod zones;
 
 pub use error::StudyError;
 pub use load::{

@@ -556,7 +556,7 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-fn fmt_sig(x: f64) -> String {
+pub(crate) fn fmt_sig(x: f64) -> String {
     if x == 0.0 {
         "0".into()
     } else if x.abs() >= 1e5 || x.abs() < 1e-3 {
