@@ -8,6 +8,11 @@
 //! - [`study`]: a loaded study and its parallel execution (rayon; run i depends only on
 //!   (seed, i)); [`load`]: reading files, running a study into a directory, shards.
 //! - [`table`], [`stats`], [`output`], [`plots`]: results, statistics, sensitivity, report.
+//! - Landing dispersion: [`landing`] (the analysis of a study's landing points),
+//!   [`dispersion`] (mean, covariance, ellipses, CEP), [`zones`] (recovery and keep-out zones,
+//!   point in polygon), [`study_geo`] (surface, launch site, zones, nominal track),
+//!   [`map_features`] with its exports [`geojson`] (RFC 7946) and [`kml`] (KML 2.2),
+//!   [`landing_map`] (the SVG map) and [`landing_outputs`] (the files).
 //! - [`sim`]: the small trait over the simulators (ParSim, TumSim, and a toy for tests).
 //! - [`staging`]: outputs written into a temporary directory and moved into place, stale
 //!   files of earlier runs removed; [`finite`]: JSON that refuses non-finite numbers.
@@ -22,8 +27,14 @@ pub mod dispersion;
 pub mod dist;
 pub mod error;
 pub mod finite;
+pub mod geojson;
 pub mod hash;
+pub mod kml;
+pub mod landing;
+pub mod landing_map;
+pub mod landing_outputs;
 pub mod load;
+pub mod map_features;
 pub mod metrics;
 pub mod output;
 pub mod path;
@@ -35,6 +46,7 @@ pub mod spec;
 pub mod staging;
 pub mod stats;
 pub mod study;
+pub mod study_geo;
 pub mod table;
 pub mod zones;
 

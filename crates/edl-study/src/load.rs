@@ -286,6 +286,7 @@ pub fn load_study_with(path: &Path, overrides: &Overrides) -> Result<Study, Stud
 pub fn check_study(path: &Path, overrides: &Overrides) -> Result<(Study, RunRecord), StudyError> {
     let study = load_study_with(path, overrides)?;
     let nominal = study.run_nominal_checked()?;
+    crate::study_geo::StudyGeo::prepare(&study, &nominal, false)?;
     Ok((study, nominal))
 }
 
@@ -392,6 +393,7 @@ pub fn run_study(
     let total = study.len();
     let range = options.runs.clone().unwrap_or(0..total);
     let nominal = study.run_nominal_checked()?;
+    let geo = crate::study_geo::StudyGeo::prepare(study, &nominal, true)?;
     let staging = crate::staging::Staging::begin(dir)?;
     let records = with_threads(options.threads, || study.execute(range.clone(), progress))?;
     let parameters: Vec<String> = study
@@ -413,6 +415,7 @@ pub fn run_study(
         provenance: &provenance,
         simulator: study.simulator_name(),
         overrides: &study.overrides,
+        geo: Some(&geo),
     };
     let analysis = if options.runs.is_some() {
         output::write_shard(staging.dir(), &ctx, &table, total, [range.start, range.end])?;

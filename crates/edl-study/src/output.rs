@@ -42,6 +42,8 @@ use crate::provenance::Provenance;
 use crate::spec::{Constraint, Method, Objective, StudyFile};
 use crate::stats::{self, QUANTILES};
 use crate::study::RunRecord;
+use crate::study_geo::StudyGeo;
+use crate::landing::LandingAnalysis;
 use crate::table::{ResultTable, Row, num, read_rows_csv, write_rows_csv};
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
@@ -80,6 +82,9 @@ pub struct Context<'a> {
     pub simulator: &'a str,
     /// Command-line overrides of the case (`budget.max_steps=50000`), listed in the report.
     pub overrides: &'a [String],
+    /// The study's geography for the landing analysis (surface, launch site, zones, nominal
+    /// track; [`crate::study_geo`]); None: WGS-84, no site, no zones, no track.
+    pub geo: Option<&'a StudyGeo>,
 }
 
 /// Shard metadata (shard.json).
@@ -104,9 +109,10 @@ pub struct ShardInfo {
     pub files: BTreeMap<String, String>,
 }
 
-const SHARD_FORMAT: &str = "edl-study-shard-2";
-/// The files of a shard that shard.json holds checksums of.
-const SHARD_FILES: [&str; 3] = ["runs.csv", "nominal.csv", "study.ron"];
+const SHARD_FORMAT: &str = "edl-study-shard-3";
+/// The files of a shard that shard.json holds checksums of (`geo.json`: the study's geography,
+/// [`crate::study_geo`], which the merge cannot rebuild without the study's folder).
+const SHARD_FILES: [&str; 4] = ["runs.csv", "nominal.csv", "study.ron", "geo.json"];
 
 fn non_finite(path: &Path, message: String) -> StudyError {
     StudyError::NonFinite(format!("{}: {message}", path.display()))
@@ -133,6 +139,9 @@ pub fn write_shard(
     create_dir(dir)?;
     write_csvs(dir, ctx, table)?;
     write_atomic(&dir.join("study.ron"), ctx.text.as_bytes())?;
+    let geo_path = dir.join("geo.json");
+    let geo = crate::finite::to_string_pretty(&ctx.geo).map_err(|e| non_finite(&geo_path, e.0))?;
+    write_atomic(&geo_path, geo.as_bytes())?;
     let mut files = BTreeMap::new();
     for name in SHARD_FILES {
         let path = dir.join(name);
@@ -204,6 +213,8 @@ pub struct Analysis {
     /// What was left out and why (statistics or a fit that would not be finite, a plot whose
     /// axis range is not finite), for the report.
     pub notes: Vec<String>,
+    /// The landing analysis (None when the runs report no landing point; [`crate::landing`]).
+    pub landing: Option<LandingAnalysis>,
 }
 
 /// A constraint with its metric resolved to a column.
@@ -211,6 +222,8 @@ enum Resolved {
     Envelopes(Vec<usize>),
     AtMost(Option<usize>, f64),
     AtLeast(Option<usize>, f64),
+    InRecoveryZone,
+    OutsideKeepOutZones,
 }
 
 fn resolve(table: &ResultTable, c: &Constraint) -> Resolved {
@@ -226,22 +239,44 @@ fn resolve(table: &ResultTable, c: &Constraint) -> Resolved {
         Constraint::AtLeast { metric, value } => {
             Resolved::AtLeast(table.metric_index(metric), *value)
         }
+        Constraint::InRecoveryZone => Resolved::InRecoveryZone,
+        Constraint::OutsideKeepOutZones => Resolved::OutsideKeepOutZones,
     }
 }
 
-fn satisfies(row: &Row, c: &Resolved) -> bool {
+/// Whether row `i` of the table satisfies a constraint; `zones` is the landing analysis's
+/// zone membership by row (a run without a landing point violates a zone constraint).
+fn satisfies(row: &Row, i: usize, c: &Resolved, zones: &[crate::landing::RowZones]) -> bool {
     if !row.is_ok() {
         return false;
     }
+    let z = zones.get(i).copied().unwrap_or_default();
     match c {
         Resolved::Envelopes(checks) => checks.iter().all(|&k| row.values[k] != Some(0.0)),
         Resolved::AtMost(k, value) => k.and_then(|k| row.values[k]).is_some_and(|x| x <= *value),
         Resolved::AtLeast(k, value) => k.and_then(|k| row.values[k]).is_some_and(|x| x >= *value),
+        Resolved::InRecoveryZone => z.landed && z.in_recovery,
+        Resolved::OutsideKeepOutZones => z.landed && !z.in_keep_out,
     }
 }
 
-/// Computes statistics, violations, feasibility, optimum and sensitivity.
+/// Computes statistics, violations, feasibility, optimum and sensitivity (no zones: the
+/// study's geography is the default one, see [`analyse_with`]).
 pub fn analyse(spec: &StudyFile, table: &ResultTable) -> Analysis {
+    analyse_with(spec, table, None)
+}
+
+/// Computes statistics, violations, feasibility, optimum, sensitivity and the landing
+/// analysis with the study's geography (zones for the zone constraints).
+pub fn analyse_with(spec: &StudyFile, table: &ResultTable, geo: Option<&StudyGeo>) -> Analysis {
+    let default_geo = StudyGeo::default();
+    let landing = LandingAnalysis::compute(
+        table,
+        geo.unwrap_or(&default_geo),
+        &crate::landing::probabilities(spec),
+    );
+    let row_zones: &[crate::landing::RowZones] =
+        landing.as_ref().map_or(&[], |l| l.row_zones.as_slice());
     let mut notes = Vec::new();
     let statistics: Vec<Option<stats::Summary>> = (0..table.metrics.len())
         .into_par_iter()
@@ -279,12 +314,19 @@ pub fn analyse(spec: &StudyFile, table: &ResultTable) -> Analysis {
     }
     let resolved: Vec<Resolved> = spec.constraints.iter().map(|c| resolve(table, c)).collect();
     for (c, r) in spec.constraints.iter().zip(&resolved) {
-        let violated = ok_rows.iter().filter(|row| !satisfies(row, r)).count();
+        let violated = (0..table.rows.len())
+            .filter(|&i| table.rows[i].is_ok() && !satisfies(&table.rows[i], i, r, row_zones))
+            .count();
         violations.push((format!("violates: {}", c.label()), violated, ok_rows.len()));
     }
     let failures = (table.rows.len() - ok_rows.len(), table.rows.len());
     let feasible: Vec<usize> = (0..table.rows.len())
-        .filter(|&i| table.rows[i].is_ok() && resolved.iter().all(|c| satisfies(&table.rows[i], c)))
+        .filter(|&i| {
+            table.rows[i].is_ok()
+                && resolved
+                    .iter()
+                    .all(|c| satisfies(&table.rows[i], i, c, row_zones))
+        })
         .collect();
     let optimum = spec.objective.as_ref().and_then(|o| {
         let k = table.metric_index(o.metric())?;
@@ -328,6 +370,7 @@ pub fn analyse(spec: &StudyFile, table: &ResultTable) -> Analysis {
         sensitivity,
         warnings: (with_warnings, all_warnings),
         notes,
+        landing,
     }
 }
 
@@ -459,8 +502,10 @@ pub fn write_full(
 ) -> Result<Analysis, StudyError> {
     create_dir(dir)?;
     // runs.csv and nominal.csv are written while the analysis runs (both deterministic).
-    let (analysis, written) =
-        rayon::join(|| analyse(ctx.spec, table), || write_csvs(dir, ctx, table));
+    let (analysis, written) = rayon::join(
+        || analyse_with(ctx.spec, table, ctx.geo),
+        || write_csvs(dir, ctx, table),
+    );
     written?;
     let line = ctx.provenance.line();
 
@@ -537,9 +582,12 @@ pub fn write_full(
         write_atomic(&path, &bytes)?;
     }
     let mut analysis = analysis;
-    let (plots, skipped) =
+    let (mut plots, skipped) =
         crate::plots::write_plots(dir, ctx, table, &key_metrics(ctx.spec, table), &analysis)?;
     analysis.notes.extend(skipped);
+    let (landing_files, landing_notes) = crate::landing_outputs::write(dir, ctx, table, &analysis)?;
+    analysis.notes.extend(landing_notes);
+    plots.extend(landing_files);
     write_atomic(
         &dir.join("summary.md"),
         report(ctx, table, &analysis, &plots).as_bytes(),
@@ -567,38 +615,88 @@ pub(crate) fn fmt_sig(x: f64) -> String {
     }
 }
 
-/// The landing-point spread of a study whose runs report `landing.north_m` and
-/// `landing.east_m` (a 3-D ParSim study; None otherwise), in one line: mean ± standard
-/// deviation of north and east over the completed runs, and the distance from the launch
-/// site (`landing.drift_m`) at p50, p95, p99 and its maximum. Printed by `edl study` and
-/// written into summary.md.
-pub fn landing_spread(table: &ResultTable, a: &Analysis) -> Option<String> {
-    let stat = |name: &str| {
-        table
-            .metric_index(name)
-            .and_then(|k| a.statistics.get(k).cloned().flatten())
+/// The landing dispersion of a study in a few lines (None when its runs report no landing
+/// point): the mean landing point, σ east/north, the ellipses with their containment, CEP50,
+/// CEP95 and the farthest landing ([`crate::dispersion::Dispersion::summary_line`]), then
+/// P(outside the recovery zone) and P(in each keep-out zone) with Wilson intervals. Printed by
+/// `edl study` and written into summary.md.
+pub fn landing_spread(_table: &ResultTable, a: &Analysis) -> Option<String> {
+    a.landing.as_ref().map(|l| l.summary_lines().join("\n"))
+}
+
+/// The "Landing dispersion" section of summary.md.
+fn landing_section(s: &mut String, a: &Analysis) {
+    let Some(l) = &a.landing else {
+        return;
     };
-    let (north, east) = (stat("landing.north_m")?, stat("landing.east_m")?);
-    let mut line = format!(
-        "Landing points ({} runs): north {} ± {} m, east {} ± {} m (mean ± standard deviation)",
-        north.n,
-        fmt_sig(north.mean),
-        fmt_sig(north.std),
-        fmt_sig(east.mean),
-        fmt_sig(east.std)
+    let _ = writeln!(s, "\n## Landing dispersion\n");
+    let Some(d) = &l.dispersion else {
+        let _ = writeln!(
+            s,
+            "{} landing points: too few for statistics (3 needed).",
+            l.points.len()
+        );
+        return;
+    };
+    let (lat, lon) = crate::dispersion::mean_degrees(d);
+    let (se, sn, rho) = d.std_east_north();
+    let _ = writeln!(
+        s,
+        "{} landing points. Mean landing point {lat:.6}° N, {lon:.6}° E; in the tangent plane there: σ east {} m, \
+         σ north {} m, correlation {rho:+.3}, major axis at {:.1}° from north. CEP50 {} m, CEP95 {} m (empirical, about \
+         the mean); farthest landing: run {} at {} m from the mean. dispersion.json has it all; landing.geojson and \
+         landing.kml map it.\n",
+        d.n,
+        fmt_sig(se),
+        fmt_sig(sn),
+        d.orientation_deg,
+        fmt_sig(d.cep50_m),
+        fmt_sig(d.cep95_m),
+        d.farthest.0,
+        fmt_sig(d.farthest.1)
     );
-    if let Some(d) = stat("landing.drift_m") {
-        let _ = write!(
-            line,
-            "; distance from the launch site p50 {} m, p95 {} m, p99 {} m, max {} m",
-            fmt_sig(d.quantiles[2]),
-            fmt_sig(d.quantiles[3]),
-            fmt_sig(d.quantiles[4]),
-            fmt_sig(d.max)
+    let _ = writeln!(
+        s,
+        "| ellipse | semi-major [m] | semi-minor [m] | azimuth of major axis [deg] | normal probability | containment | 95 % CI (Wilson) |\n|---|---|---|---|---|---|---|"
+    );
+    for e in d.ellipses() {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.1} | {:.4} | {:.4} | [{:.4}, {:.4}] |",
+            e.label,
+            fmt_sig(e.semi_major_m),
+            fmt_sig(e.semi_minor_m),
+            e.orientation_deg,
+            e.probability,
+            e.containment(),
+            e.wilson.0,
+            e.wilson.1
         );
     }
-    line.push('.');
-    Some(line)
+    let _ = writeln!(
+        s,
+        "\nWhere the interval of the containment misses the normal probability, the landing cloud is not normal."
+    );
+    if !l.zones.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n| zone event | count | landings | probability | 95 % CI (Wilson) | runs (first 20) |\n|---|---|---|---|---|---|"
+        );
+        for z in &l.zones {
+            let runs: Vec<String> = z.runs.iter().take(20).map(|r| r.to_string()).collect();
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.4} | [{:.4}, {:.4}] | {} |",
+                z.label(),
+                z.count,
+                z.n,
+                z.probability(),
+                z.wilson.0,
+                z.wilson.1,
+                runs.join(" ")
+            );
+        }
+    }
 }
 
 /// For each string parameter (a Choice of strings, left out of the sensitivity fit): the
@@ -776,10 +874,8 @@ fn report(ctx: &Context<'_>, table: &ResultTable, a: &Analysis, plots: &[String]
          are left out here; statistics.csv has them all.",
         QUANTILES.map(|q| q.0).join(", ")
     );
-    if let Some(line) = landing_spread(table, a) {
-        let _ = writeln!(s, "\n{line}");
-    }
     by_string_value(&mut s, table, &key_metrics(spec, table));
+    landing_section(&mut s, a);
     let _ = writeln!(s, "\n## Envelope checks and constraints\n");
     let _ = writeln!(
         s,
@@ -1172,12 +1268,33 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
     }
     let nominal = nominal.ok_or_else(|| StudyError::Merge("no nominal run".into()))?;
     let table = ResultTable::build(parameters, &nominal, &records).with_labels(labels);
+    // The study's geography (zones, launch site, nominal track): the same in every shard.
+    let mut geo: Option<Option<StudyGeo>> = None;
+    for (dir, info) in &infos {
+        let bytes = verify_checksum(dir, info, "geo.json")?;
+        let this: Option<StudyGeo> = serde_json::from_slice(&bytes).map_err(|e| {
+            StudyError::Merge(format!("{}: geo.json is not a study geography: {e}", dir.display()))
+        })?;
+        match &geo {
+            None => geo = Some(this),
+            Some(g) if *g == this => {}
+            Some(_) => {
+                return Err(StudyError::Merge(format!(
+                    "{}: geo.json differs from that of {}",
+                    dir.display(),
+                    infos[0].0.display()
+                )));
+            }
+        }
+    }
+    let geo = geo.flatten();
     let ctx = Context {
         spec: &spec,
         text: &text,
         provenance: &first.provenance,
         simulator: &first.simulator,
         overrides: &first.overrides,
+        geo: geo.as_ref(),
     };
     let staging = crate::staging::Staging::begin(out)?;
     let analysis = write_full(staging.dir(), &ctx, &table)?;

@@ -53,7 +53,20 @@
 //!
 //! Constraints: `Envelopes` (every envelope check of the summary, i.e. every boolean metric,
 //! must be true), `AtMost(metric, value)` (metric ≤ value), `AtLeast(metric, value)`
-//! (metric ≥ value). A run that failed, or lacks the metric, violates the constraint.
+//! (metric ≥ value), `InRecoveryZone` (the landing point lies in `landing.recovery_zone`),
+//! `OutsideKeepOutZones` (it lies in none of `landing.keep_out`). A run that failed, or lacks
+//! the metric (or the landing point), violates the constraint.
+//!
+//! Landing dispersion (see [`crate::landing`], [`crate::dispersion`], [`crate::zones`]):
+//!
+//! ```ron
+//!     landing: Some((
+//!         probabilities: [0.5, 0.95, 0.99],          // containment ellipses (default)
+//!         color_by: Some("landing.speed_m_s"),       // the landing map's colour (default)
+//!         recovery_zone: Some((name: "recovery area", shape: Circle(latitude_deg: 36.6, longitude_deg: -7.4, radius_m: 20000.0))),
+//!         keep_out: [(name: "coast", shape: GeoJson(path: "zones/coast.geojson"))],
+//!     )),
+//! ```
 
 use serde::{Deserialize, Serialize};
 
@@ -98,6 +111,40 @@ pub struct StudyFile {
     /// The metrics to plot (default: landing, peak loads and maxima found in the summary).
     #[serde(default)]
     pub key_metrics: Vec<String>,
+    /// Landing dispersion options: containment probabilities, the map's colour metric,
+    /// recovery and keep-out zones (default: none; the dispersion of a study whose runs report
+    /// a landing point is computed either way).
+    #[serde(default)]
+    pub landing: Option<Landing>,
+}
+
+/// Most containment probabilities of `landing.probabilities`.
+pub const MAX_PROBABILITIES: usize = 8;
+/// The range of each containment probability.
+pub const PROBABILITY_BOUNDS: edl_core::limits::Bounds =
+    edl_core::limits::Bounds::closed(0.01, 0.9999, "");
+
+fn default_probabilities() -> Vec<f64> {
+    crate::dispersion::DEFAULT_PROBABILITIES.to_vec()
+}
+
+/// Landing dispersion options of a study (see [`crate::landing`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Landing {
+    /// Containment probabilities of the ellipses besides 1σ, 2σ, 3σ (default 0.5, 0.95, 0.99;
+    /// at most [`MAX_PROBABILITIES`], each in [0.01, 0.9999]).
+    #[serde(default = "default_probabilities")]
+    pub probabilities: Vec<f64>,
+    /// The metric colouring the points of the landing map (default `landing.speed_m_s`).
+    #[serde(default)]
+    pub color_by: Option<String>,
+    /// The recovery zone: P(landing outside) is reported.
+    #[serde(default)]
+    pub recovery_zone: Option<crate::zones::ZoneSpec>,
+    /// Keep-out zones: P(landing inside) of each is reported.
+    #[serde(default)]
+    pub keep_out: Vec<crate::zones::ZoneSpec>,
 }
 
 /// The base case of a study.
@@ -331,6 +378,10 @@ pub enum Constraint {
         /// Lower bound.
         value: f64,
     },
+    /// The run lands inside `landing.recovery_zone`.
+    InRecoveryZone,
+    /// The run lands outside every zone of `landing.keep_out`.
+    OutsideKeepOutZones,
 }
 
 impl Constraint {
@@ -344,6 +395,8 @@ impl Constraint {
             Constraint::AtLeast { metric, value } => {
                 format!("{metric} >= {}", edl_core::limits::format_number(*value))
             }
+            Constraint::InRecoveryZone => "lands in the recovery zone".to_string(),
+            Constraint::OutsideKeepOutZones => "lands outside every keep-out zone".to_string(),
         }
     }
 }
