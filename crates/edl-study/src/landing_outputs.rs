@@ -183,6 +183,17 @@ fn map_input(
             .nominal
             .map(|p| to_plane(p.longitude_deg, p.latitude_deg)),
         mean: mean.map(|m| plane.east_north(&m)),
+        track: geo
+            .track
+            .as_ref()
+            .map(|t| {
+                t.longitude_deg
+                    .iter()
+                    .zip(&t.latitude_deg)
+                    .map(|(&lon, &lat)| to_plane(lon, lat))
+                    .collect()
+            })
+            .unwrap_or_default(),
         wind: geo.surface_wind_m_s.map(|[n, e]| (n, e)),
     })
 }
