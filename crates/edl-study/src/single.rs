@@ -11,6 +11,11 @@
 //!   (`stages[..].deploy.east_m`/`north_m` of summary.json) and the landing point
 //!   (`landing.east_m`/`north_m`) marked and labelled ([`crate::plots::ground_plot`]); TumSim:
 //!   `altitude.svg`, `speed.svg`, `euler_angles.svg`, `body_rates.svg` (Figs. 17–20).
+//! - `trajectory.geojson` (RFC 7946) and `trajectory.kml` (KML 2.2, the track with
+//!   `altitudeMode` absolute): the trajectory (thinned to at most
+//!   [`crate::study_geo::MAX_TRACK_POINTS`] rows, the last kept) as a LineString with the
+//!   altitude, the landing point (its last row) and, for ParSim, the launch site
+//!   ([`crate::study_geo::parsim_surface_and_site`]); see [`crate::map_features::run_features`].
 //!
 //! The case is read and validated (with the command-line [`Overrides`] of its budget applied)
 //! before anything is created; the outputs are staged beside `dir` and moved into place when
@@ -135,6 +140,40 @@ pub fn run_case(path: &Path, dir: &Path, overrides: &Overrides) -> Result<CaseRu
     }
 }
 
+/// trajectory.geojson and trajectory.kml of a run (module docs); none without finite
+/// latitude, longitude and altitude series.
+fn track_exports(
+    series: &dyn Fn(&str) -> Option<Vec<f64>>,
+    site: Option<[f64; 2]>,
+    title: &str,
+    provenance: &Provenance,
+    out: &Path,
+) -> Result<Vec<(String, String)>, StudyError> {
+    let s = |c: &str| series(c).unwrap_or_default();
+    let Some(track) = crate::study_geo::Track::thinned(
+        &s("time_s"),
+        &s("latitude_deg"),
+        &s("longitude_deg"),
+        &s("altitude_m"),
+    ) else {
+        return Ok(Vec::new());
+    };
+    let speed = series("speed_m_s").and_then(|v| v.last().copied());
+    let features = crate::map_features::run_features(site, &track, speed);
+    let line = provenance.line();
+    let bad = |name: &str, e: String| StudyError::NonFinite(format!("{}: {e}", out.join(name).display()));
+    Ok(vec![
+        (
+            "trajectory.geojson".to_string(),
+            crate::geojson::to_geojson(&features, &line).map_err(|e| bad("trajectory.geojson", e))?,
+        ),
+        (
+            "trajectory.kml".to_string(),
+            crate::kml::to_kml(&features, title, &line).map_err(|e| bad("trajectory.kml", e))?,
+        ),
+    ])
+}
+
 fn write_outputs<W1, W2>(
     out: &Path,
     provenance: &Provenance,
@@ -142,6 +181,7 @@ fn write_outputs<W1, W2>(
     trajectory: W1,
     events: W2,
     plots: Vec<(String, Result<String, String>)>,
+    maps: Vec<(String, String)>,
 ) -> Result<(), StudyError>
 where
     W1: FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
@@ -172,6 +212,9 @@ where
             &dir.join(&name),
             crate::plots::stamp(svg, &provenance.line()).as_bytes(),
         )?;
+    }
+    for (name, text) in maps {
+        write_atomic(&dir.join(&name), text.as_bytes())?;
     }
     staging.commit()
 }
@@ -276,6 +319,8 @@ fn run_parsim(
     .into_iter()
     .flatten()
     .collect();
+    let site = crate::study_geo::parsim_surface_and_site(case).1;
+    let maps = track_exports(&series, Some(site), &case.name, provenance, dir)?;
     write_outputs(
         dir,
         provenance,
@@ -283,6 +328,7 @@ fn run_parsim(
         |w| out.write_trajectory_csv(w),
         |w| out.write_events_csv(w),
         plots,
+        maps,
     )?;
     Ok(CaseRun {
         report: out.print_report(),
@@ -327,6 +373,7 @@ fn run_tumsim(
     .into_iter()
     .flatten()
     .collect();
+    let maps = track_exports(&series, None, "edl TumSim run", provenance, dir)?;
     write_outputs(
         dir,
         provenance,
@@ -334,6 +381,7 @@ fn run_tumsim(
         |w| out.write_trajectory_csv(w),
         |w| out.write_events_csv(w),
         plots,
+        maps,
     )?;
     Ok(CaseRun {
         report: out.print_report(),

@@ -145,6 +145,37 @@ fn case_dir(study: &Study) -> PathBuf {
     }
 }
 
+/// The surface and the launch site [latitude, longitude] of a ParSim case (module docs).
+pub fn parsim_surface_and_site(case: &edl_parsim::ParSimCase) -> (Ellipsoid, [f64; 2]) {
+    use edl_parsim::EarthModel;
+    let ellipsoid = match case.earth.model {
+        EarthModel::Wgs84 => Ellipsoid::WGS84,
+        EarthModel::Spherical | EarthModel::RotatingSphere => Ellipsoid::sphere(case.earth.radius_m),
+        EarthModel::Flat => Ellipsoid::sphere(FLAT_MAP_RADIUS_M),
+    };
+    let site = match &case.launch_site {
+        Some(site) => [site.latitude_deg, site.longitude_deg],
+        None => {
+            let release =
+                Geodetic::from_degrees(case.initial.latitude_deg, case.initial.longitude_deg, 0.0);
+            // `range_m` already flown: the site lies that far back along the heading.
+            let (azimuth_deg, distance) = if case.initial.range_m >= 0.0 {
+                (case.initial.heading_deg + 180.0, case.initial.range_m)
+            } else {
+                (case.initial.heading_deg, -case.initial.range_m)
+            };
+            let g = edl_core::tangent_plane::geodesic_direct(
+                &ellipsoid,
+                &release,
+                azimuth_deg.to_radians(),
+                distance,
+            );
+            [g.latitude_rad.to_degrees(), g.longitude_rad.to_degrees()]
+        }
+    };
+    (ellipsoid, site)
+}
+
 impl StudyGeo {
     /// Checks the `landing` options of a study against its nominal run and loads its zones;
     /// with `with_track` also runs the nominal case once more for its trajectory (module docs).
@@ -293,40 +324,12 @@ impl StudyGeo {
     }
 
     fn parsim(&mut self, study: &Study, with_track: bool) {
-        use edl_parsim::EarthModel;
         let Ok(case) = edl_parsim::ParSimCase::deserialize(study.base()) else {
             return;
         };
-        self.ellipsoid = match case.earth.model {
-            EarthModel::Wgs84 => Ellipsoid::WGS84,
-            EarthModel::Spherical | EarthModel::RotatingSphere => {
-                Ellipsoid::sphere(case.earth.radius_m)
-            }
-            EarthModel::Flat => Ellipsoid::sphere(FLAT_MAP_RADIUS_M),
-        };
-        self.launch_site = Some(match &case.launch_site {
-            Some(site) => [site.latitude_deg, site.longitude_deg],
-            None => {
-                let release = Geodetic::from_degrees(
-                    case.initial.latitude_deg,
-                    case.initial.longitude_deg,
-                    0.0,
-                );
-                // `range_m` already flown: the site lies that far back along the heading.
-                let (azimuth_deg, distance) = if case.initial.range_m >= 0.0 {
-                    (case.initial.heading_deg + 180.0, case.initial.range_m)
-                } else {
-                    (case.initial.heading_deg, -case.initial.range_m)
-                };
-                let site = edl_core::tangent_plane::geodesic_direct(
-                    &self.ellipsoid,
-                    &release,
-                    azimuth_deg.to_radians(),
-                    distance,
-                );
-                [site.latitude_rad.to_degrees(), site.longitude_rad.to_degrees()]
-            }
-        });
+        let (ellipsoid, site) = parsim_surface_and_site(&case);
+        self.ellipsoid = ellipsoid;
+        self.launch_site = Some(site);
         if !with_track {
             return;
         }
