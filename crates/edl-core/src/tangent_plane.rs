@@ -46,7 +46,12 @@ fn wrap_pi(a: f64) -> f64 {
 
 /// The ground point (height 0) at `distance_m` from `p1` along the geodesic of initial azimuth
 /// `azimuth_rad` (clockwise from north) on `e`: Vincenty's direct method (module docs).
-pub fn geodesic_direct(e: &Ellipsoid, p1: &Geodetic, azimuth_rad: f64, distance_m: f64) -> Geodetic {
+pub fn geodesic_direct(
+    e: &Ellipsoid,
+    p1: &Geodetic,
+    azimuth_rad: f64,
+    distance_m: f64,
+) -> Geodetic {
     let a = e.semi_major_axis_m;
     let f = e.flattening;
     let b = a * (1.0 - f);
@@ -143,9 +148,15 @@ mod tests {
                         let az = (k as f64 * 30.0 + 7.0).to_radians();
                         let p = geodesic_direct(&e, &o, az, s);
                         let (s2, az2) = geodesic_inverse(&e, &o, &p);
-                        assert!((s2 - s).abs() < 1e-3, "{e:?} {lat} {lon} s {s} az {az}: {s2}");
+                        assert!(
+                            (s2 - s).abs() < 1e-3,
+                            "{e:?} {lat} {lon} s {s} az {az}: {s2}"
+                        );
                         let daz = wrap_pi(az2 - az).abs();
-                        assert!(daz * s < 1e-3, "{e:?} {lat} {lon} s {s}: azimuth {az2} vs {az}");
+                        assert!(
+                            daz * s < 1e-3,
+                            "{e:?} {lat} {lon} s {s}: azimuth {az2} vs {az}"
+                        );
                     }
                 }
             }
@@ -173,10 +184,18 @@ mod tests {
     #[test]
     fn plane_round_trip_and_axes() {
         let plane = TangentPlane::new(Ellipsoid::WGS84, Geodetic::from_degrees(37.0, -7.0, 0.0));
-        for &(e, n) in &[(0.0, 0.0), (1000.0, 0.0), (0.0, -2500.0), (-31_000.0, 47_000.0)] {
+        for &(e, n) in &[
+            (0.0, 0.0),
+            (1000.0, 0.0),
+            (0.0, -2500.0),
+            (-31_000.0, 47_000.0),
+        ] {
             let p = plane.geodetic(e, n);
             let (e2, n2) = plane.east_north(&p);
-            assert!((e2 - e).abs() < 1e-3 && (n2 - n).abs() < 1e-3, "{e} {n} -> {e2} {n2}");
+            assert!(
+                (e2 - e).abs() < 1e-3 && (n2 - n).abs() < 1e-3,
+                "{e} {n} -> {e2} {n2}"
+            );
         }
         // 1 km north: the latitude grows by 1000 m / M(37°) (meridian radius of curvature).
         let p = plane.geodetic(0.0, 1000.0);

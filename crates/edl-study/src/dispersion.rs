@@ -197,8 +197,7 @@ fn sphere_mean(points: &[LandingPoint]) -> Option<Geodetic> {
         z += sf;
     }
     let r = (x * x + y * y + z * z).sqrt();
-    (r > 1e-9 * points.len() as f64)
-        .then(|| Geodetic::new(z.atan2(x.hypot(y)), y.atan2(x), 0.0))
+    (r > 1e-9 * points.len() as f64).then(|| Geodetic::new(z.atan2(x.hypot(y)), y.atan2(x), 0.0))
 }
 
 fn project(plane: &TangentPlane, points: &[LandingPoint]) -> Vec<(f64, f64)> {
@@ -467,6 +466,9 @@ mod tests {
         let truth = std::f64::consts::PI * 5000.0 * 2000.0;
         // A 72-gon inscribed in the ellipse has area (72/2π) sin(2π/72) of it: −0.127 %.
         let inscribed = truth * 72.0 / std::f64::consts::TAU * (std::f64::consts::TAU / 72.0).sin();
-        assert!((area_m2 / inscribed - 1.0).abs() < 2e-3, "{area_m2} vs {inscribed}");
+        assert!(
+            (area_m2 / inscribed - 1.0).abs() < 2e-3,
+            "{area_m2} vs {inscribed}"
+        );
     }
 }

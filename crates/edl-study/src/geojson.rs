@@ -26,9 +26,7 @@ fn geometry(shape: &Shape) -> Geometry {
             Geometry::new_polygon(polys[0].iter().map(|r| r.iter().copied()))
         }
         Shape::Polygons(polys) => Geometry::new(GeometryValue::new_multi_polygon(
-            polys
-                .iter()
-                .map(|p| p.iter().map(|r| r.iter().copied())),
+            polys.iter().map(|p| p.iter().map(|r| r.iter().copied())),
         )),
     }
 }
@@ -75,7 +73,13 @@ mod tests {
             shape: Shape::Point([-6.739, 37.097]),
             properties: serde_json::Map::new(),
         };
-        let square = vec![vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]]];
+        let square = vec![vec![
+            [0.0, 0.0],
+            [1.0, 0.0],
+            [1.0, 1.0],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ]];
         let g = MapFeature {
             shape: Shape::Polygons(vec![square]),
             ..f.clone()
@@ -87,12 +91,17 @@ mod tests {
         let c = &v["features"][0]["geometry"]["coordinates"];
         // El Arenosillo: longitude −6.739 first, latitude 37.097 second.
         assert_eq!((c[0].as_f64(), c[1].as_f64()), (Some(-6.739), Some(37.097)));
-        let ring = v["features"][1]["geometry"]["coordinates"][0].as_array().unwrap();
+        let ring = v["features"][1]["geometry"]["coordinates"][0]
+            .as_array()
+            .unwrap();
         let pts: Vec<[f64; 2]> = ring
             .iter()
             .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
             .collect();
-        assert!(crate::zones::ring_area(&pts) > 0.0, "exterior counter-clockwise");
+        assert!(
+            crate::zones::ring_area(&pts) > 0.0,
+            "exterior counter-clockwise"
+        );
         assert_eq!(pts.first(), pts.last());
         assert_eq!(v["features"][1]["geometry"]["type"], "Polygon");
         let bad = MapFeature {

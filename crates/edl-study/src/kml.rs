@@ -41,7 +41,15 @@ pub fn escape(s: &str) -> String {
 }
 
 /// (line colour, line width, fill colour or None, icon colour or None, icon scale) of a style.
-fn look(s: Style) -> (&'static str, f64, Option<&'static str>, Option<&'static str>, f64) {
+fn look(
+    s: Style,
+) -> (
+    &'static str,
+    f64,
+    Option<&'static str>,
+    Option<&'static str>,
+    f64,
+) {
     match s {
         Style::LandingOk => ("ff00b000", 1.0, None, Some("ff00b000"), 0.5),
         Style::LandingWarning => ("ff0090ff", 1.0, None, Some("ff0090ff"), 0.6),
@@ -67,10 +75,16 @@ fn style_xml(s: &mut String, style: Style) {
             "<IconStyle><color>{c}</color><scale>{scale}</scale><Icon><href>{DOT}</href></Icon></IconStyle>"
         );
     }
-    let _ = write!(s, "<LineStyle><color>{line}</color><width>{width}</width></LineStyle>");
+    let _ = write!(
+        s,
+        "<LineStyle><color>{line}</color><width>{width}</width></LineStyle>"
+    );
     match fill {
         Some(c) => {
-            let _ = write!(s, "<PolyStyle><color>{c}</color><fill>1</fill><outline>1</outline></PolyStyle>");
+            let _ = write!(
+                s,
+                "<PolyStyle><color>{c}</color><fill>1</fill><outline>1</outline></PolyStyle>"
+            );
         }
         None => s.push_str("<PolyStyle><fill>0</fill><outline>1</outline></PolyStyle>"),
     }
@@ -91,7 +105,11 @@ fn ring_xml(s: &mut String, tag: &str, ring: &[[f64; 2]]) {
 fn geometry_xml(s: &mut String, shape: &Shape) {
     match shape {
         Shape::Point(p) => {
-            let _ = write!(s, "<Point><coordinates>{},{}</coordinates></Point>", p[0], p[1]);
+            let _ = write!(
+                s,
+                "<Point><coordinates>{},{}</coordinates></Point>",
+                p[0], p[1]
+            );
         }
         Shape::Track(pts) => {
             s.push_str("<LineString><altitudeMode>absolute</altitudeMode><coordinates>");
@@ -141,10 +159,18 @@ pub fn to_kml(features: &[MapFeature], title: &str, provenance: &str) -> Result<
         let finite = match &f.shape {
             Shape::Point(p) => p.iter().all(|x| x.is_finite()),
             Shape::Track(pts) => pts.iter().flatten().all(|x| x.is_finite()),
-            Shape::Polygons(p) => p.iter().flatten().flatten().flatten().all(|x| x.is_finite()),
+            Shape::Polygons(p) => p
+                .iter()
+                .flatten()
+                .flatten()
+                .flatten()
+                .all(|x| x.is_finite()),
         };
         if !finite {
-            return Err(format!("the feature `{}` has a non-finite coordinate", f.name));
+            return Err(format!(
+                "the feature `{}` has a non-finite coordinate",
+                f.name
+            ));
         }
     }
     let mut s = String::with_capacity(300 * features.len() + 4096);
@@ -199,7 +225,10 @@ mod tests {
             name: "<launch>".into(),
             style: Style::Site,
             shape: Shape::Point([-6.739, 37.097]),
-            properties: serde_json::Map::from_iter([("kind".to_string(), serde_json::json!("launch-site"))]),
+            properties: serde_json::Map::from_iter([(
+                "kind".to_string(),
+                serde_json::json!("launch-site"),
+            )]),
         };
         let t = MapFeature {
             folder: "Sites & points",
@@ -210,7 +239,9 @@ mod tests {
         };
         let k = to_kml(&[f, t], "t", "edl -- x").unwrap();
         assert!(k.contains("<Folder><name>Sites &amp; points</name>"));
-        assert!(k.contains("<name>&lt;launch&gt;</name><styleUrl>#launch-site</styleUrl><ExtendedData>"));
+        assert!(k.contains(
+            "<name>&lt;launch&gt;</name><styleUrl>#launch-site</styleUrl><ExtendedData>"
+        ));
         // Longitude first, as KML writes coordinates.
         assert!(k.contains("<coordinates>-6.739,37.097</coordinates>"));
         assert!(k.contains("<altitudeMode>absolute</altitudeMode><coordinates>-7,36.8,100000 -7.1,36.7,0</coordinates>"));
@@ -218,7 +249,10 @@ mod tests {
         // styleUrl precedes the geometry in every placemark (KML 2.2 schema order).
         for p in k.split("<Placemark>").skip(1) {
             let style = p.find("<styleUrl>").unwrap();
-            let geom = p.find("<Point>").or_else(|| p.find("<LineString>")).unwrap();
+            let geom = p
+                .find("<Point>")
+                .or_else(|| p.find("<LineString>"))
+                .unwrap();
             assert!(style < geom);
         }
     }

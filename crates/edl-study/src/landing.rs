@@ -104,9 +104,10 @@ fn point_of(row: &Row, lat: usize, lon: usize) -> Option<LandingPoint> {
 
 /// The containment probabilities of a study (`landing.probabilities` or the default).
 pub fn probabilities(spec: &StudyFile) -> Vec<f64> {
-    spec.landing
-        .as_ref()
-        .map_or_else(|| DEFAULT_PROBABILITIES.to_vec(), |l| l.probabilities.clone())
+    spec.landing.as_ref().map_or_else(
+        || DEFAULT_PROBABILITIES.to_vec(),
+        |l| l.probabilities.clone(),
+    )
 }
 
 impl LandingAnalysis {

@@ -90,10 +90,21 @@ fn extent(points: impl Iterator<Item = (f64, f64)>, pad: f64) -> Option<View> {
 pub fn clip_to_view(ring: &[(f64, f64)], v: View) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = ring.iter().copied().filter(finite).collect();
     // Each edge: inside test and intersection of segment a–b with the edge line.
-    let edges: [(usize, f64, bool); 4] = [(0, v.0, true), (0, v.1, false), (1, v.2, true), (1, v.3, false)];
+    let edges: [(usize, f64, bool); 4] = [
+        (0, v.0, true),
+        (0, v.1, false),
+        (1, v.2, true),
+        (1, v.3, false),
+    ];
     for (axis, c, keep_above) in edges {
         let coord = |p: (f64, f64)| if axis == 0 { p.0 } else { p.1 };
-        let inside = |p: (f64, f64)| if keep_above { coord(p) >= c } else { coord(p) <= c };
+        let inside = |p: (f64, f64)| {
+            if keep_above {
+                coord(p) >= c
+            } else {
+                coord(p) <= c
+            }
+        };
         let cut = |a: (f64, f64), b: (f64, f64)| {
             let t = (c - coord(a)) / (coord(b) - coord(a));
             (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
@@ -166,14 +177,24 @@ fn draw_panel(
             if pts.len() < 3 {
                 continue;
             }
-            chart.draw_series(std::iter::once(Polygon::new(pts.clone(), c.mix(0.08).filled())))?;
-            chart.draw_series(std::iter::once(PathElement::new(pts.clone(), c.stroke_width(2))))?;
+            chart.draw_series(std::iter::once(Polygon::new(
+                pts.clone(),
+                c.mix(0.08).filled(),
+            )))?;
+            chart.draw_series(std::iter::once(PathElement::new(
+                pts.clone(),
+                c.stroke_width(2),
+            )))?;
             if label_at.is_none() {
                 label_at = pts.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
             }
         }
         if let Some(top) = label_at {
-            let kind = if *recovery { "recovery zone" } else { "keep-out zone" };
+            let kind = if *recovery {
+                "recovery zone"
+            } else {
+                "keep-out zone"
+            };
             let dy = 0.02 * (v.3 - v.2);
             chart.draw_series(std::iter::once(Text::new(
                 format!("{name} ({kind})"),
@@ -186,11 +207,18 @@ fn draw_panel(
         let c = RGBColor(230, 170, 0);
         chart
             .draw_series(std::iter::once(PathElement::new(
-                m.track.iter().copied().filter(finite).filter(inside).collect::<Vec<_>>(),
+                m.track
+                    .iter()
+                    .copied()
+                    .filter(finite)
+                    .filter(inside)
+                    .collect::<Vec<_>>(),
                 c.stroke_width(2),
             )))?
             .label("nominal ground track")
-            .legend(move |(px, py)| PathElement::new(vec![(px, py), (px + 20, py)], c.stroke_width(2)));
+            .legend(move |(px, py)| {
+                PathElement::new(vec![(px, py), (px + 20, py)], c.stroke_width(2))
+            });
     }
     let (vmin, vmax) = m
         .points
@@ -206,7 +234,11 @@ fn draw_panel(
                 .iter()
                 .filter(|p| finite(&(p.0, p.1)) && inside(&(p.0, p.1)))
                 .map(|p| {
-                    let t = if vmax > vmin { (p.2 - vmin) / span } else { 0.5 };
+                    let t = if vmax > vmin {
+                        (p.2 - vmin) / span
+                    } else {
+                        0.5
+                    };
                     Circle::new((p.0, p.1), radius, colour(t).mix(0.65).filled())
                 }),
         )?;
@@ -239,7 +271,11 @@ fn draw_panel(
         )))?;
         if detail {
             // σ labels at one end of the major axis, the probabilities at the other.
-            let at = if *sigma { pts.first() } else { pts.get(half(&pts)) };
+            let at = if *sigma {
+                pts.first()
+            } else {
+                pts.get(half(&pts))
+            };
             if let Some(&p) = at {
                 chart.draw_series(std::iter::once(Text::new(
                     label.clone(),
@@ -249,7 +285,11 @@ fn draw_panel(
             }
         }
     }
-    let mark = |chart: &mut ChartContext<'_, SVGBackend<'_>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>,
+    let mark = |chart: &mut ChartContext<
+        '_,
+        SVGBackend<'_>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
                 p: (f64, f64),
                 label: &str,
                 c: RGBColor| {
@@ -269,14 +309,22 @@ fn draw_panel(
     if m.origin_is_site && inside(&(0.0, 0.0)) {
         let c = RGBColor(200, 120, 0);
         chart
-            .draw_series(std::iter::once(TriangleMarker::new((0.0, 0.0), 8, c.filled())))?
+            .draw_series(std::iter::once(TriangleMarker::new(
+                (0.0, 0.0),
+                8,
+                c.filled(),
+            )))?
             .label("launch site")
             .legend(move |(px, py)| TriangleMarker::new((px + 10, py), 6, c.filled()));
     }
     if let (true, Some((wn, we))) = (detail, m.wind.filter(finite)) {
         let speed = wn.hypot(we);
         let len = 0.12 * (v.1 - v.0);
-        let (ue, un) = if speed > 0.0 { (we / speed, wn / speed) } else { (0.0, 0.0) };
+        let (ue, un) = if speed > 0.0 {
+            (we / speed, wn / speed)
+        } else {
+            (0.0, 0.0)
+        };
         let tail = (v.0 + 0.1 * (v.1 - v.0), v.3 - 0.12 * (v.1 - v.0));
         let head = (tail.0 + len * ue, tail.1 + len * un);
         let c = RGBColor(120, 0, 160);
@@ -287,7 +335,10 @@ fn draw_panel(
                 head.1 - barb * (un * 0.866 + s * ue * 0.5),
             )
         };
-        chart.draw_series(std::iter::once(PathElement::new(vec![tail, head], c.stroke_width(3))))?;
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![tail, head],
+            c.stroke_width(3),
+        )))?;
         chart.draw_series(std::iter::once(PathElement::new(
             vec![side(1.0), head, side(-1.0)],
             c.stroke_width(3),
@@ -352,9 +403,19 @@ mod tests {
     #[test]
     fn clipping_keeps_the_part_inside() {
         // A 10 × 10 square clipped to [5, 20] × [−5, 5]: the 5 × 5 quarter inside.
-        let sq = vec![(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0), (0.0, 0.0)];
+        let sq = vec![
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 10.0),
+            (0.0, 10.0),
+            (0.0, 0.0),
+        ];
         let c = clip_to_view(&sq, (5.0, 20.0, -5.0, 5.0));
-        let area: f64 = c.windows(2).map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1).sum::<f64>() / 2.0;
+        let area: f64 = c
+            .windows(2)
+            .map(|w| w[0].0 * w[1].1 - w[1].0 * w[0].1)
+            .sum::<f64>()
+            / 2.0;
         assert!((area - 25.0).abs() < 1e-9, "{area} {c:?}");
         assert!(c.iter().all(|p| p.0 >= 5.0 - 1e-12 && p.1 <= 5.0 + 1e-12));
         assert!(clip_to_view(&sq, (20.0, 30.0, 0.0, 1.0)).is_empty());
@@ -365,17 +426,42 @@ mod tests {
         let m = MapInput {
             title: "t".into(),
             origin_is_site: true,
-            points: vec![(1000.0, 2000.0, 1.0), (1500.0, 2500.0, 2.0), (1200.0, 1800.0, 3.0)],
+            points: vec![
+                (1000.0, 2000.0, 1.0),
+                (1500.0, 2500.0, 2.0),
+                (1200.0, 1800.0, 3.0),
+            ],
             color_metric: "landing.speed_m_s".into(),
-            ellipses: vec![("1σ (39.3 %)".into(), true, vec![(900.0, 1900.0), (1600.0, 2600.0), (900.0, 1900.0)])],
-            zones: vec![("sea".into(), true, vec![vec![(0.0, 0.0), (5000.0, 0.0), (5000.0, 5000.0), (0.0, 0.0)]])],
+            ellipses: vec![(
+                "1σ (39.3 %)".into(),
+                true,
+                vec![(900.0, 1900.0), (1600.0, 2600.0), (900.0, 1900.0)],
+            )],
+            zones: vec![(
+                "sea".into(),
+                true,
+                vec![vec![
+                    (0.0, 0.0),
+                    (5000.0, 0.0),
+                    (5000.0, 5000.0),
+                    (0.0, 0.0),
+                ]],
+            )],
             track: vec![(0.0, 0.0), (1200.0, 2200.0)],
             nominal: Some((1200.0, 2200.0)),
             mean: Some((1233.0, 2100.0)),
             wind: Some((3.0, 4.0)),
         };
         let svg = landing_map(&m).unwrap();
-        for s in ["overview", "landing area", "launch site", "sea (recovery zone)", "1σ (39.3 %)", "surface wind 5.0 m/s, towards 53°", "nominal landing"] {
+        for s in [
+            "overview",
+            "landing area",
+            "launch site",
+            "sea (recovery zone)",
+            "1σ (39.3 %)",
+            "surface wind 5.0 m/s, towards 53°",
+            "nominal landing",
+        ] {
             assert!(svg.contains(s), "{s}");
         }
     }

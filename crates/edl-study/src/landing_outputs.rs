@@ -50,7 +50,8 @@ pub fn write(
     let violates: Vec<bool> = (0..table.rows.len())
         .map(|i| !ctx.spec.constraints.is_empty() && table.rows[i].is_ok() && !feasible[i])
         .collect();
-    let estimate = landing.points.len().min(MAX_EXPORTED_POINTS) * (600 + 40 * table.parameters.len());
+    let estimate =
+        landing.points.len().min(MAX_EXPORTED_POINTS) * (600 + 40 * table.parameters.len());
     if estimate > MAX_EXPORT_BYTES {
         notes.push(format!(
             "landing.geojson and landing.kml left out: about {estimate} bytes, above the budget of {MAX_EXPORT_BYTES}"

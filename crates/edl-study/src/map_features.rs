@@ -321,7 +321,10 @@ pub fn flight_features(site: Option<[f64; 2]>, track: Option<&Track>) -> Vec<Map
                 Shape::Track(pts),
                 props(vec![
                     ("points", json!(t.time_s.len())),
-                    ("duration_s", json!(t.time_s.last().copied().unwrap_or(0.0) - t.time_s[0])),
+                    (
+                        "duration_s",
+                        json!(t.time_s.last().copied().unwrap_or(0.0) - t.time_s[0]),
+                    ),
                 ]),
             ));
         }

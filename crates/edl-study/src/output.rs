@@ -38,12 +38,12 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::StudyError;
+use crate::landing::LandingAnalysis;
 use crate::provenance::Provenance;
 use crate::spec::{Constraint, Method, Objective, StudyFile};
 use crate::stats::{self, QUANTILES};
 use crate::study::RunRecord;
 use crate::study_geo::StudyGeo;
-use crate::landing::LandingAnalysis;
 use crate::table::{ResultTable, Row, num, read_rows_csv, write_rows_csv};
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
@@ -1273,7 +1273,10 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
     for (dir, info) in &infos {
         let bytes = verify_checksum(dir, info, "geo.json")?;
         let this: Option<StudyGeo> = serde_json::from_slice(&bytes).map_err(|e| {
-            StudyError::Merge(format!("{}: geo.json is not a study geography: {e}", dir.display()))
+            StudyError::Merge(format!(
+                "{}: geo.json is not a study geography: {e}",
+                dir.display()
+            ))
         })?;
         match &geo {
             None => geo = Some(this),

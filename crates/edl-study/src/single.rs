@@ -161,11 +161,13 @@ fn track_exports(
     let speed = series("speed_m_s").and_then(|v| v.last().copied());
     let features = crate::map_features::run_features(site, &track, speed);
     let line = provenance.line();
-    let bad = |name: &str, e: String| StudyError::NonFinite(format!("{}: {e}", out.join(name).display()));
+    let bad =
+        |name: &str, e: String| StudyError::NonFinite(format!("{}: {e}", out.join(name).display()));
     Ok(vec![
         (
             "trajectory.geojson".to_string(),
-            crate::geojson::to_geojson(&features, &line).map_err(|e| bad("trajectory.geojson", e))?,
+            crate::geojson::to_geojson(&features, &line)
+                .map_err(|e| bad("trajectory.geojson", e))?,
         ),
         (
             "trajectory.kml".to_string(),

@@ -136,11 +136,7 @@ fn case_dir(study: &Study) -> PathBuf {
         .map(Path::to_path_buf)
         .unwrap_or_default();
     match &study.spec.base {
-        Base::File(rel) => dir
-            .join(rel)
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or(dir),
+        Base::File(rel) => dir.join(rel).parent().map(Path::to_path_buf).unwrap_or(dir),
         Base::ParSim(_) | Base::TumSim(_) => dir,
     }
 }
@@ -150,7 +146,9 @@ pub fn parsim_surface_and_site(case: &edl_parsim::ParSimCase) -> (Ellipsoid, [f6
     use edl_parsim::EarthModel;
     let ellipsoid = match case.earth.model {
         EarthModel::Wgs84 => Ellipsoid::WGS84,
-        EarthModel::Spherical | EarthModel::RotatingSphere => Ellipsoid::sphere(case.earth.radius_m),
+        EarthModel::Spherical | EarthModel::RotatingSphere => {
+            Ellipsoid::sphere(case.earth.radius_m)
+        }
         EarthModel::Flat => Ellipsoid::sphere(FLAT_MAP_RADIUS_M),
     };
     let site = match &case.launch_site {
@@ -179,7 +177,11 @@ pub fn parsim_surface_and_site(case: &edl_parsim::ParSimCase) -> (Ellipsoid, [f6
 impl StudyGeo {
     /// Checks the `landing` options of a study against its nominal run and loads its zones;
     /// with `with_track` also runs the nominal case once more for its trajectory (module docs).
-    pub fn prepare(study: &Study, nominal: &RunRecord, with_track: bool) -> Result<StudyGeo, StudyError> {
+    pub fn prepare(
+        study: &Study,
+        nominal: &RunRecord,
+        with_track: bool,
+    ) -> Result<StudyGeo, StudyError> {
         let spec = &study.spec;
         let mut geo = StudyGeo::default();
         let study_dir = Path::new(&study.file)
@@ -270,7 +272,10 @@ impl StudyGeo {
                         study,
                         format!("landing.keep_out[{k}].name"),
                         &needles,
-                        format!("the name \"{}\" is used by an earlier keep-out zone", z.name),
+                        format!(
+                            "the name \"{}\" is used by an earlier keep-out zone",
+                            z.name
+                        ),
                     ));
                 }
                 geo.zones.keep_out.push(
@@ -279,29 +284,26 @@ impl StudyGeo {
                 );
             }
         }
-        let zone_constraint = spec.constraints.iter().enumerate().find_map(|(k, c)| match c {
-            Constraint::InRecoveryZone => Some((k, "InRecoveryZone", geo.zones.recovery.is_none())),
-            Constraint::OutsideKeepOutZones => {
-                Some((k, "OutsideKeepOutZones", geo.zones.keep_out.is_empty()))
-            }
-            _ => None,
-        });
-        if let Some((k, name, missing)) = zone_constraint {
-            if missing {
-                return Err(invalid(
-                    study,
-                    format!("constraints[{k}]"),
-                    &["constraints", name],
-                    format!(
-                        "`{name}` needs {} in `landing`",
-                        if name == "InRecoveryZone" {
-                            "a `recovery_zone`"
-                        } else {
-                            "at least one `keep_out` zone"
-                        }
-                    ),
-                ));
-            }
+        let missing_zone = spec
+            .constraints
+            .iter()
+            .enumerate()
+            .find_map(|(k, c)| match c {
+                Constraint::InRecoveryZone if geo.zones.recovery.is_none() => {
+                    Some((k, "InRecoveryZone", "a `recovery_zone`"))
+                }
+                Constraint::OutsideKeepOutZones if geo.zones.keep_out.is_empty() => {
+                    Some((k, "OutsideKeepOutZones", "at least one `keep_out` zone"))
+                }
+                _ => None,
+            });
+        if let Some((k, name, what)) = missing_zone {
+            return Err(invalid(
+                study,
+                format!("constraints[{k}]"),
+                &["constraints", name],
+                format!("`{name}` needs {what} in `landing`"),
+            ));
         }
         let uses_zones = geo.zones.recovery.is_some() || !geo.zones.keep_out.is_empty();
         if uses_zones && has_landing == Some(false) {

@@ -431,9 +431,10 @@ impl Zone {
                     &mut count,
                 )?])
             }
-            Shape::GeoJson { path } => {
-                ZoneGeometry::Polygons(load_geojson(&dir.join(path), &format!("{field}.shape.path"))?)
-            }
+            Shape::GeoJson { path } => ZoneGeometry::Polygons(load_geojson(
+                &dir.join(path),
+                &format!("{field}.shape.path"),
+            )?),
         };
         Ok(Zone {
             name: spec.name.clone(),
@@ -495,8 +496,9 @@ fn load_geojson(path: &Path, field: &str) -> Result<Vec<ZonePolygon>, ZoneError>
             }
         };
         for (k, rings) in polygons.iter().enumerate() {
-            let poly = ZonePolygon::from_rings(rings, &format!("{what}, polygon {k}, ring"), &mut count)
-                .map_err(|e| err(format!("{}: {}", e.field, e.message)))?;
+            let poly =
+                ZonePolygon::from_rings(rings, &format!("{what}, polygon {k}, ring"), &mut count)
+                    .map_err(|e| err(format!("{}: {}", e.field, e.message)))?;
             out.push(poly);
         }
     }
@@ -530,7 +532,13 @@ mod tests {
     fn square_with_a_hole() {
         // 10° × 10° square with a 4° × 4° hole in the middle (hole wound clockwise).
         let p = polygon(&[
-            &[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0], [0.0, 0.0]],
+            &[
+                [0.0, 0.0],
+                [10.0, 0.0],
+                [10.0, 10.0],
+                [0.0, 10.0],
+                [0.0, 0.0],
+            ],
             &[[3.0, 3.0], [3.0, 7.0], [7.0, 7.0], [7.0, 3.0], [3.0, 3.0]],
         ]);
         assert!(p.contains(1.0, 1.0));
@@ -543,7 +551,13 @@ mod tests {
         let r = p.rfc7946_rings();
         assert!(ring_area(&r[0]) > 0.0 && ring_area(&r[1]) < 0.0);
         // Given clockwise, the exterior is reversed for the export.
-        let cw = polygon(&[&[[0.0, 0.0], [0.0, 10.0], [10.0, 10.0], [10.0, 0.0], [0.0, 0.0]]]);
+        let cw = polygon(&[&[
+            [0.0, 0.0],
+            [0.0, 10.0],
+            [10.0, 10.0],
+            [10.0, 0.0],
+            [0.0, 0.0],
+        ]]);
         assert!(ring_area(&cw.rings[0]) < 0.0);
         assert!(ring_area(&cw.rfc7946_rings()[0]) > 0.0);
         assert!(cw.contains(5.0, 5.0));
@@ -572,8 +586,20 @@ mod tests {
     fn across_the_antimeridian() {
         // From 179° E to 179° W (2° wide, across ±180°), written with either sign convention.
         for ext in [
-            [[179.0, -1.0], [-179.0, -1.0], [-179.0, 1.0], [179.0, 1.0], [179.0, -1.0]],
-            [[179.0, -1.0], [181.0, -1.0], [181.0, 1.0], [179.0, 1.0], [179.0, -1.0]],
+            [
+                [179.0, -1.0],
+                [-179.0, -1.0],
+                [-179.0, 1.0],
+                [179.0, 1.0],
+                [179.0, -1.0],
+            ],
+            [
+                [179.0, -1.0],
+                [181.0, -1.0],
+                [181.0, 1.0],
+                [179.0, 1.0],
+                [179.0, -1.0],
+            ],
         ] {
             let p = polygon(&[&ext]);
             assert!(p.contains(179.5, 0.0));
@@ -594,16 +620,32 @@ mod tests {
         assert_eq!(e.field, "c[0]");
         assert!(e.message.contains("not closed"), "{}", e.message);
         let short = vec![ring(&[[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]])];
-        assert!(ZonePolygon::from_rings(&short, "c", &mut 0).unwrap_err().message.contains("at least 4"));
+        assert!(
+            ZonePolygon::from_rings(&short, "c", &mut 0)
+                .unwrap_err()
+                .message
+                .contains("at least 4")
+        );
         let bad_lat = vec![ring(&[[0.0, 0.0], [1.0, 95.0], [1.0, 1.0], [0.0, 0.0]])];
         let e = ZonePolygon::from_rings(&bad_lat, "c", &mut 0).unwrap_err();
         assert_eq!(e.field, "c[0][1]");
         assert!(e.message.contains("latitude 95"), "{}", e.message);
-        let wide = vec![ring(&[[0.0, 0.0], [100.0, 0.0], [200.0, 1.0], [0.0, 1.0], [0.0, 0.0]])];
+        let wide = vec![ring(&[
+            [0.0, 0.0],
+            [100.0, 0.0],
+            [200.0, 1.0],
+            [0.0, 1.0],
+            [0.0, 0.0],
+        ])];
         assert!(ZonePolygon::from_rings(&wide, "c", &mut 0).is_err());
         let mut count = MAX_ZONE_VERTICES - 2;
         let square = vec![ring(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 0.0]])];
-        assert!(ZonePolygon::from_rings(&square, "c", &mut count).unwrap_err().message.contains("more than"));
+        assert!(
+            ZonePolygon::from_rings(&square, "c", &mut count)
+                .unwrap_err()
+                .message
+                .contains("more than")
+        );
     }
 
     #[test]
@@ -617,7 +659,8 @@ mod tests {
             },
         };
         let e = Ellipsoid::WGS84;
-        let plane = edl_core::tangent_plane::TangentPlane::new(e, Geodetic::from_degrees(37.0, -7.0, 0.0));
+        let plane =
+            edl_core::tangent_plane::TangentPlane::new(e, Geodetic::from_degrees(37.0, -7.0, 0.0));
         let at = |east: f64, north: f64| {
             let g = plane.geodetic(east, north);
             LandingPoint {
