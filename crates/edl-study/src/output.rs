@@ -615,21 +615,65 @@ pub(crate) fn fmt_sig(x: f64) -> String {
     }
 }
 
-/// The landing dispersion of a study in a few lines (None when its runs report no landing
-/// point): the mean landing point, σ east/north, the ellipses with their containment, CEP50,
+/// The landing points of a study in a few lines (None when its runs report no landing
+/// point): as seen from the launch site ([`launch_site_spread`]), then their dispersion: the
+/// mean landing point, σ east/north, the ellipses with their containment, CEP50,
 /// CEP95 and the farthest landing ([`crate::dispersion::Dispersion::summary_line`]), then
 /// P(outside the recovery zone) and P(in each keep-out zone) with Wilson intervals. Printed by
 /// `edl study` and written into summary.md.
-pub fn landing_spread(_table: &ResultTable, a: &Analysis) -> Option<String> {
-    a.landing.as_ref().map(|l| l.summary_lines().join("\n"))
+pub fn landing_spread(table: &ResultTable, a: &Analysis) -> Option<String> {
+    let mut lines: Vec<String> = launch_site_spread(table, a).into_iter().collect();
+    if let Some(l) = &a.landing {
+        lines.extend(l.summary_lines());
+    }
+    (!lines.is_empty()).then(|| lines.join("\n"))
+}
+
+/// The landing points seen from the launch site, in one line (None without
+/// `landing.north_m` and `landing.east_m`, a 3-D ParSim study): mean ± standard deviation of
+/// north and east over the completed runs, and the distance from the launch site
+/// (`landing.drift_m`) at p50, p95, p99 and its maximum.
+fn launch_site_spread(table: &ResultTable, a: &Analysis) -> Option<String> {
+    let stat = |name: &str| {
+        table
+            .metric_index(name)
+            .and_then(|k| a.statistics.get(k).cloned().flatten())
+    };
+    let (north, east) = (stat("landing.north_m")?, stat("landing.east_m")?);
+    let mut line = format!(
+        "Landing points ({} runs): north {} ± {} m, east {} ± {} m (mean ± standard deviation)",
+        north.n,
+        fmt_sig(north.mean),
+        fmt_sig(north.std),
+        fmt_sig(east.mean),
+        fmt_sig(east.std)
+    );
+    if let Some(d) = stat("landing.drift_m") {
+        let _ = write!(
+            line,
+            "; distance from the launch site p50 {} m, p95 {} m, p99 {} m, max {} m",
+            fmt_sig(d.quantiles[2]),
+            fmt_sig(d.quantiles[3]),
+            fmt_sig(d.quantiles[4]),
+            fmt_sig(d.max)
+        );
+    }
+    line.push('.');
+    Some(line)
 }
 
 /// The "Landing dispersion" section of summary.md.
-fn landing_section(s: &mut String, a: &Analysis) {
+fn landing_section(s: &mut String, table: &ResultTable, a: &Analysis) {
     let Some(l) = &a.landing else {
+        if let Some(line) = launch_site_spread(table, a) {
+            let _ = writeln!(s, "\n{line}");
+        }
         return;
     };
     let _ = writeln!(s, "\n## Landing dispersion\n");
+    if let Some(line) = launch_site_spread(table, a) {
+        let _ = writeln!(s, "{line}\n");
+    }
     let Some(d) = &l.dispersion else {
         let _ = writeln!(
             s,
@@ -875,7 +919,7 @@ fn report(ctx: &Context<'_>, table: &ResultTable, a: &Analysis, plots: &[String]
         QUANTILES.map(|q| q.0).join(", ")
     );
     by_string_value(&mut s, table, &key_metrics(spec, table));
-    landing_section(&mut s, a);
+    landing_section(&mut s, table, a);
     let _ = writeln!(s, "\n## Envelope checks and constraints\n");
     let _ = writeln!(
         s,
