@@ -42,7 +42,10 @@ fn bench(c: &mut Criterion) {
         .expect("examples/stratos3_dispersion.ron");
     let text = text.replace("runs: 2000,", "runs: 10000,").replace(
         "base: File(\"stratos3_wind.ron\")",
-        &format!("base: File(\"{}\")", examples.join("stratos3_wind.ron").display()),
+        &format!(
+            "base: File(\"{}\")",
+            examples.join("stratos3_wind.ron").display()
+        ),
     );
     let tmp = std::env::temp_dir().join(format!("edl-bench-dispersion-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).expect("a temporary folder");
@@ -61,7 +64,9 @@ fn bench(c: &mut Criterion) {
             "whole 10 000-run dispersion study with every output, 2 threads: {wall:.2} s wall, {:.2} s CPU",
             b - a
         ),
-        _ => println!("whole 10 000-run dispersion study with every output, 2 threads: {wall:.2} s wall"),
+        _ => println!(
+            "whole 10 000-run dispersion study with every output, 2 threads: {wall:.2} s wall"
+        ),
     }
     let table = outcome.table;
     let nominal = study.run_nominal_checked().expect("the nominal run");
@@ -91,7 +96,11 @@ fn bench(c: &mut Criterion) {
                 .as_ref()
                 .map(|l| {
                     (0..table.rows.len())
-                        .filter(|&i| l.row_zones[i].landed && l.row_zones[i].in_recovery && !l.row_zones[i].in_keep_out)
+                        .filter(|&i| {
+                            l.row_zones[i].landed
+                                && l.row_zones[i].in_recovery
+                                && !l.row_zones[i].in_keep_out
+                        })
                         .collect()
                 })
                 .unwrap_or_default();
@@ -106,7 +115,9 @@ fn bench(c: &mut Criterion) {
                 notes: Vec::new(),
                 landing,
             };
-            black_box(edl_study::landing_outputs::write(&out, &ctx, &table, &a).expect("the outputs"))
+            black_box(
+                edl_study::landing_outputs::write(&out, &ctx, &table, &a).expect("the outputs"),
+            )
         })
     });
     g.finish();

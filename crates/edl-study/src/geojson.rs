@@ -32,13 +32,13 @@ fn geometry(shape: &Shape) -> Geometry {
 }
 
 /// The GeoJSON text of `features` (compact, one line), with the provenance line as a foreign
-/// member; Err names a non-finite value.
-pub fn to_geojson(features: &[MapFeature], provenance: &str) -> Result<String, String> {
+/// member; Err names a non-finite value (checked on the collection before it is written).
+pub fn to_geojson(features: Vec<MapFeature>, provenance: &str) -> Result<String, String> {
     let features: Vec<Feature> = features
-        .iter()
+        .into_iter()
         .map(|f| {
-            let mut properties = f.properties.clone();
-            properties.insert("name".to_string(), serde_json::json!(f.name));
+            let mut properties = f.properties;
+            properties.insert("name".to_string(), serde_json::Value::from(f.name));
             Feature {
                 bbox: None,
                 geometry: Some(geometry(&f.shape)),
@@ -55,8 +55,13 @@ pub fn to_geojson(features: &[MapFeature], provenance: &str) -> Result<String, S
         features,
         foreign_members: Some(members),
     };
-    let value = crate::finite::to_value(&fc).map_err(|e| e.0)?;
-    serde_json::to_string(&value).map_err(|e| e.to_string())
+    if let Some((path, v)) = edl_core::finite::first_non_finite(&fc) {
+        return Err(format!(
+            "`{path}` is {}: a non-finite number cannot be written to JSON",
+            edl_core::limits::format_number(v)
+        ));
+    }
+    serde_json::to_string(&fc).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
@@ -84,7 +89,7 @@ mod tests {
             shape: Shape::Polygons(vec![square]),
             ..f.clone()
         };
-        let text = to_geojson(&[f, g], "edl test").unwrap();
+        let text = to_geojson(vec![f, g], "edl test").unwrap();
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["type"], "FeatureCollection");
         assert_eq!(v["edl_provenance"], "edl test");
@@ -111,6 +116,6 @@ mod tests {
             shape: Shape::Point([f64::NAN, 0.0]),
             properties: serde_json::Map::new(),
         };
-        assert!(to_geojson(&[bad], "p").is_err());
+        assert!(to_geojson(vec![bad], "p").is_err());
     }
 }

@@ -25,6 +25,19 @@ use crate::map_features::{MapFeature, Shape, Style};
 /// Text escaped for XML content and attribute values.
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
+    escape_into(&mut out, s);
+    out
+}
+
+/// [`escape`], appended to `out` (most texts need no escaping and are copied as they are).
+pub fn escape_into(out: &mut String, s: &str) {
+    if !s
+        .bytes()
+        .any(|b| matches!(b, b'&' | b'<' | b'>' | b'"' | b'\'') || b < 0x20)
+    {
+        out.push_str(s);
+        return;
+    }
     for c in s.chars() {
         match c {
             '&' => out.push_str("&amp;"),
@@ -37,7 +50,6 @@ pub fn escape(s: &str) -> String {
             c => out.push(c),
         }
     }
-    out
 }
 
 /// (line colour, line width, fill colour or None, icon colour or None, icon scale) of a style.
@@ -145,13 +157,6 @@ fn geometry_xml(s: &mut String, shape: &Shape) {
     }
 }
 
-fn value_text(v: &serde_json::Value) -> String {
-    match v {
-        serde_json::Value::String(t) => t.clone(),
-        other => other.to_string(),
-    }
-}
-
 /// The KML text of `features` titled `title`, with the provenance line as an XML comment.
 /// Err names a non-finite coordinate (none is ever written).
 pub fn to_kml(features: &[MapFeature], title: &str, provenance: &str) -> Result<String, String> {
@@ -190,19 +195,22 @@ pub fn to_kml(features: &[MapFeature], title: &str, provenance: &str) -> Result<
     for folder in folders {
         let _ = writeln!(s, "<Folder><name>{}</name>", escape(folder));
         for f in features.iter().filter(|f| f.folder == folder) {
+            s.push_str("<Placemark><name>");
+            escape_into(&mut s, &f.name);
             let _ = write!(
                 s,
-                "<Placemark><name>{}</name><styleUrl>#{}</styleUrl><ExtendedData>",
-                escape(&f.name),
+                "</name><styleUrl>#{}</styleUrl><ExtendedData>",
                 f.style.id()
             );
             for (k, v) in &f.properties {
-                let _ = write!(
-                    s,
-                    "<Data name=\"{}\"><value>{}</value></Data>",
-                    escape(k),
-                    escape(&value_text(v))
-                );
+                s.push_str("<Data name=\"");
+                escape_into(&mut s, k);
+                s.push_str("\"><value>");
+                match v {
+                    serde_json::Value::String(t) => escape_into(&mut s, t),
+                    other => escape_into(&mut s, &other.to_string()),
+                }
+                s.push_str("</value></Data>");
             }
             s.push_str("</ExtendedData>");
             geometry_xml(&mut s, &f.shape);

@@ -68,22 +68,41 @@ pub fn write(
         } else {
             format!("{}: landing dispersion", ctx.spec.name)
         };
-        let path = dir.join("landing.geojson");
-        let text = crate::geojson::to_geojson(&features, &line)
-            .map_err(|e| StudyError::NonFinite(format!("{}: {e}", path.display())))?;
-        write_atomic(&path, text.as_bytes())?;
-        let path = dir.join("landing.kml");
-        let text = crate::kml::to_kml(&features, &title, &line)
-            .map_err(|e| StudyError::NonFinite(format!("{}: {e}", path.display())))?;
-        write_atomic(&path, text.as_bytes())?;
+        // The two exports and the map are independent: built in parallel.
+        // The exports and the map are independent: built in parallel (the KML first, then the
+        // GeoJSON taking the features over).
+        let (texts, map) = rayon::join(
+            || {
+                let kml = crate::kml::to_kml(&features, &title, &line);
+                (crate::geojson::to_geojson(features, &line), kml)
+            },
+            || map_input(ctx, table, a, geo).and_then(|m| landing_map(&m)),
+        );
+        for (name, text) in [("landing.geojson", texts.0), ("landing.kml", texts.1)] {
+            let path = dir.join(name);
+            let text =
+                text.map_err(|e| StudyError::NonFinite(format!("{}: {e}", path.display())))?;
+            write_atomic(&path, text.as_bytes())?;
+        }
+        return finish(dir, &line, map, notes);
     }
-    let map = map_input(ctx, table, a, geo);
+    let map = map_input(ctx, table, a, geo).and_then(|m| landing_map(&m));
+    finish(dir, &line, map, notes)
+}
+
+/// Writes the map (or notes why it is left out); returns the SVG files and the notes.
+fn finish(
+    dir: &Path,
+    line: &str,
+    map: Result<String, String>,
+    mut notes: Vec<String>,
+) -> Result<(Vec<String>, Vec<String>), StudyError> {
     let mut svgs = Vec::new();
-    match map.and_then(|m| landing_map(&m)) {
+    match map {
         Ok(svg) => {
             write_atomic(
                 &dir.join("landing_map.svg"),
-                crate::plots::stamp(svg, &line).as_bytes(),
+                crate::plots::stamp(svg, line).as_bytes(),
             )?;
             svgs.push("landing_map.svg".to_string());
         }

@@ -163,16 +163,12 @@ fn track_exports(
     let line = provenance.line();
     let bad =
         |name: &str, e: String| StudyError::NonFinite(format!("{}: {e}", out.join(name).display()));
+    let kml = crate::kml::to_kml(&features, title, &line).map_err(|e| bad("trajectory.kml", e))?;
+    let geojson =
+        crate::geojson::to_geojson(features, &line).map_err(|e| bad("trajectory.geojson", e))?;
     Ok(vec![
-        (
-            "trajectory.geojson".to_string(),
-            crate::geojson::to_geojson(&features, &line)
-                .map_err(|e| bad("trajectory.geojson", e))?,
-        ),
-        (
-            "trajectory.kml".to_string(),
-            crate::kml::to_kml(&features, title, &line).map_err(|e| bad("trajectory.kml", e))?,
-        ),
+        ("trajectory.geojson".to_string(), geojson),
+        ("trajectory.kml".to_string(), kml),
     ])
 }
 
