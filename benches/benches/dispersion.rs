@@ -84,42 +84,53 @@ fn bench(c: &mut Criterion) {
     let out = tmp.join("landing");
     std::fs::create_dir_all(&out).expect("a temporary folder");
 
+    // The machine may be shared: the process's CPU time per iteration (both threads) beside
+    // the wall time, over 10 iterations of the outputs.
+    let outputs = || {
+        let landing = LandingAnalysis::compute(&table, &geo, &probs);
+        let feasible = landing
+            .as_ref()
+            .map(|l| {
+                (0..table.rows.len())
+                    .filter(|&i| {
+                        let z = l.row_zones[i];
+                        z.landed && z.in_recovery && !z.in_keep_out
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let a = Analysis {
+            statistics: Vec::new(),
+            violations: Vec::new(),
+            failures: (0, table.rows.len()),
+            feasible,
+            optimum: None,
+            sensitivity: Vec::new(),
+            warnings: (0, 0),
+            notes: Vec::new(),
+            landing,
+        };
+        edl_study::landing_outputs::write(&out, &ctx, &table, &a).expect("the outputs")
+    };
+    let (wall, cpu) = (Instant::now(), cpu_seconds());
+    for _ in 0..10 {
+        black_box(outputs());
+    }
+    let wall = wall.elapsed().as_secs_f64() / 10.0;
+    if let (Some(a), Some(b)) = (cpu, cpu_seconds()) {
+        println!(
+            "landing analysis and outputs of 10 000 runs: {:.0} ms wall, {:.0} ms CPU per iteration",
+            1e3 * wall,
+            1e3 * (b - a) / 10.0
+        );
+    }
+
     let mut g = c.benchmark_group("dispersion");
     g.sample_size(20);
     g.bench_function("landing_10k_analysis", |b| {
         b.iter(|| black_box(LandingAnalysis::compute(black_box(&table), &geo, &probs)))
     });
-    g.bench_function("landing_10k_outputs", |b| {
-        b.iter(|| {
-            let landing = LandingAnalysis::compute(&table, &geo, &probs);
-            let feasible = landing
-                .as_ref()
-                .map(|l| {
-                    (0..table.rows.len())
-                        .filter(|&i| {
-                            l.row_zones[i].landed
-                                && l.row_zones[i].in_recovery
-                                && !l.row_zones[i].in_keep_out
-                        })
-                        .collect()
-                })
-                .unwrap_or_default();
-            let a = Analysis {
-                statistics: Vec::new(),
-                violations: Vec::new(),
-                failures: (0, table.rows.len()),
-                feasible,
-                optimum: None,
-                sensitivity: Vec::new(),
-                warnings: (0, 0),
-                notes: Vec::new(),
-                landing,
-            };
-            black_box(
-                edl_study::landing_outputs::write(&out, &ctx, &table, &a).expect("the outputs"),
-            )
-        })
-    });
+    g.bench_function("landing_10k_outputs", |b| b.iter(|| black_box(outputs())));
     g.finish();
     let _ = std::fs::remove_dir_all(&tmp);
 }

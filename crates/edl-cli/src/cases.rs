@@ -130,8 +130,13 @@ pub fn run(args: &RunArgs) -> ExitCode {
     match edl_study::run_case(&args.case, &args.out, &args.budget.overrides()) {
         Ok(run) => {
             say(&run.report);
+            let maps = if args.out.join("trajectory.geojson").is_file() {
+                ", trajectory.geojson, trajectory.kml"
+            } else {
+                ""
+            };
             say(&format!(
-                "wrote trajectory.csv, events.csv, summary.json and plots to {}",
+                "wrote trajectory.csv, events.csv, summary.json{maps} and plots to {}",
                 args.out.display()
             ));
             print_warnings(&args.case, &run.warnings);
@@ -273,8 +278,14 @@ pub fn study(args: &StudyArgs) -> ExitCode {
                         ));
                     }
                 }
-                if let Some(line) = edl_study::output::landing_spread(&outcome.table, a) {
-                    say(&line);
+                if let Some(lines) = edl_study::output::landing_spread(&outcome.table, a) {
+                    say(&lines);
+                    if a.landing.is_some() {
+                        say(&format!(
+                            "landing map: {}; GIS: landing.geojson, landing.kml; statistics: dispersion.json",
+                            out.join("landing_map.svg").display()
+                        ));
+                    }
                 }
                 say(&format!("report: {}", out.join("summary.md").display()));
             }

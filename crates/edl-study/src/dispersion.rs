@@ -178,6 +178,17 @@ pub struct Dispersion {
     pub farthest: (usize, f64),
 }
 
+/// `36.562940° N, 7.388117° W`: a latitude and longitude for the reports.
+pub fn lat_lon_text(latitude_deg: f64, longitude_deg: f64) -> String {
+    let ns = if latitude_deg < 0.0 { 'S' } else { 'N' };
+    let ew = if longitude_deg < 0.0 { 'W' } else { 'E' };
+    format!(
+        "{:.6}° {ns}, {:.6}° {ew}",
+        latitude_deg.abs(),
+        longitude_deg.abs()
+    )
+}
+
 /// A mean landing point's latitude and longitude \[deg\].
 pub fn mean_degrees(d: &Dispersion) -> (f64, f64) {
     (
@@ -389,10 +400,11 @@ impl Dispersion {
             })
             .collect();
         format!(
-            "Landing dispersion ({} runs): mean {lat:.6}°, {lon:.6}°; σ east {} m, σ north {} m, \
+            "Landing dispersion ({} runs): mean {}; σ east {} m, σ north {} m, \
              correlation {rho:+.3}; major axis at {:.1}° from north; ellipses (semi-axes) {}; \
              CEP50 {} m, CEP95 {} m; farthest: run {} at {} m from the mean.",
             self.n,
+            lat_lon_text(lat, lon),
             fmt_sig(se),
             fmt_sig(sn),
             self.orientation_deg,

@@ -1,6 +1,8 @@
 //! The landing map of a study (`landing_map.svg`, plotters' SVG backend).
 //!
-//! A plan view in metres, east on x and north on y at equal scales
+//! Two panels, an overview (launch site, nominal ground track, zones, the cloud of at most
+//! [`OVERVIEW_POINTS`] landing points, the widest ellipse) and the landing area (the rest
+//! below), each a plan view in metres, east on x and north on y at equal scales
 //! ([`crate::plots::equal_scale`]), about the launch site (or, without one, the mean landing
 //! point): every position (landing points, ellipse outlines, zone rings, the nominal landing)
 //! is mapped from its latitude and longitude into the azimuthal equidistant plane about that
@@ -17,6 +19,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::plots::equal_scale;
+
+/// Most landing points drawn in the overview panel (every k-th of them).
+pub const OVERVIEW_POINTS: usize = 2000;
 
 /// Everything on the map, in plane metres (east, north).
 #[derive(Clone, Debug, Default)]
@@ -229,9 +234,17 @@ fn draw_panel(
     if !m.points.is_empty() {
         let span = (vmax - vmin).max(f64::MIN_POSITIVE);
         let radius = if detail { 2 } else { 1 };
+        // The overview shows the cloud's place and shape: every k-th point, at most
+        // OVERVIEW_POINTS of them.
+        let stride = if detail {
+            1
+        } else {
+            m.points.len().div_ceil(OVERVIEW_POINTS).max(1)
+        };
         let series = chart.draw_series(
             m.points
                 .iter()
+                .step_by(stride)
                 .filter(|p| finite(&(p.0, p.1)) && inside(&(p.0, p.1)))
                 .map(|p| {
                     let t = if vmax > vmin {

@@ -10,16 +10,21 @@
 //! - `sensitivity.csv`: per metric and input the SRC, the Spearman correlation and the fit's
 //!   R², ranked by |SRC| within each metric;
 //! - grids: `feasible.csv` (the feasible runs) and the optimum in summary.md;
+//! - when the runs report a landing point: `dispersion.json`, `landing.geojson`,
+//!   `landing.kml` and `landing_map.svg` ([`crate::landing`], [`crate::landing_outputs`]); the
+//!   zone constraints `InRecoveryZone` and `OutsideKeepOutZones` are evaluated on the landing
+//!   analysis's zone membership ([`analyse_with`]);
 //! - `summary.md`: the report; SVG plots; `study.ron`: a copy of the study file.
 //!
 //! A shard directory (`--runs A..B`) holds `runs.csv` (its rows only), `nominal.csv`,
-//! `shard.json` and `study.ron`; [`merge`] joins shards into the full directory, byte for byte
+//! `shard.json`, `study.ron` and `geo.json` (the study's geography, [`crate::study_geo`]: the
+//! merge has no study folder to load the zones and the nominal track from); [`merge`] joins shards into the full directory, byte for byte
 //! what a single machine writes. Every file carries the provenance (a `#` comment line in CSV,
 //! an XML comment in SVG, a section in summary.md, a key in JSON). The writers fill a staging
 //! directory ([`crate::staging`]) that is moved into `--out` when complete.
 //!
 //! Merge trusts nothing it is given. shard.json records the FNV-1a 64 checksum of each of the
-//! shard's files (runs.csv, nominal.csv, study.ron) when written, and merge verifies them (an
+//! shard's files (runs.csv, nominal.csv, study.ron, geo.json) when written, and merge verifies them (an
 //! accidental edit or a copied file is caught; a deliberate forger who also rewrites
 //! shard.json is caught by the content checks where the edit breaks them). Further: every
 //! shard's study.ron hashes to the study hash, and so does the `input_hash` in the header of
@@ -686,11 +691,12 @@ fn landing_section(s: &mut String, table: &ResultTable, a: &Analysis) {
     let (se, sn, rho) = d.std_east_north();
     let _ = writeln!(
         s,
-        "{} landing points. Mean landing point {lat:.6}° N, {lon:.6}° E; in the tangent plane there: σ east {} m, \
+        "{} landing points. Mean landing point {}; in the tangent plane there: σ east {} m, \
          σ north {} m, correlation {rho:+.3}, major axis at {:.1}° from north. CEP50 {} m, CEP95 {} m (empirical, about \
          the mean); farthest landing: run {} at {} m from the mean. dispersion.json has it all; landing.geojson and \
          landing.kml map it.\n",
         d.n,
+        crate::dispersion::lat_lon_text(lat, lon),
         fmt_sig(se),
         fmt_sig(sn),
         d.orientation_deg,

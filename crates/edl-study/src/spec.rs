@@ -47,9 +47,9 @@
 //!
 //! Plots of a study (see [`crate::plots`]): histograms and input scatter plots of the key
 //! metrics, the landing-range distribution, and, when the runs report `landing.east_m` and
-//! `landing.north_m` (3-D ParSim), the landing points at equal scales (`landing_points.svg`).
-//! summary.md and `edl study` then also give the landing spread
-//! ([`crate::output::landing_spread`]).
+//! `landing.north_m` (3-D ParSim), the landing points at equal scales (`landing_points.svg`)
+//! and the landing map (`landing_map.svg`, [`crate::landing_map`]). summary.md and `edl study`
+//! then also give the landing spread and dispersion ([`crate::output::landing_spread`]).
 //!
 //! Constraints: `Envelopes` (every envelope check of the summary, i.e. every boolean metric,
 //! must be true), `AtMost(metric, value)` (metric ≤ value), `AtLeast(metric, value)`
