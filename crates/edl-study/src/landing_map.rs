@@ -23,6 +23,28 @@ use crate::plots::equal_scale;
 /// Most landing points drawn in the overview panel (every k-th of them).
 pub const OVERVIEW_POINTS: usize = 2000;
 
+/// An ellipse of the map.
+#[derive(Clone, Debug, Default)]
+pub struct MapEllipse {
+    /// Its label.
+    pub label: String,
+    /// A σ ellipse (else a requested probability).
+    pub sigma: bool,
+    /// The outline (vertex 0 at the end of the major axis).
+    pub outline: Vec<(f64, f64)>,
+}
+
+/// A zone of the map.
+#[derive(Clone, Debug, Default)]
+pub struct MapZone {
+    /// Its name.
+    pub name: String,
+    /// The recovery zone (else a keep-out zone).
+    pub recovery: bool,
+    /// Its rings.
+    pub rings: Vec<Vec<(f64, f64)>>,
+}
+
 /// Everything on the map, in plane metres (east, north).
 #[derive(Clone, Debug, Default)]
 pub struct MapInput {
@@ -34,10 +56,10 @@ pub struct MapInput {
     pub points: Vec<(f64, f64, f64)>,
     /// The colour metric's name.
     pub color_metric: String,
-    /// Ellipses: label, whether a σ ellipse, outline (vertex 0 at the end of the major axis).
-    pub ellipses: Vec<(String, bool, Vec<(f64, f64)>)>,
-    /// Zones: name, recovery (else keep-out), rings.
-    pub zones: Vec<(String, bool, Vec<Vec<(f64, f64)>>)>,
+    /// The ellipses.
+    pub ellipses: Vec<MapEllipse>,
+    /// The zones.
+    pub zones: Vec<MapZone>,
     /// The nominal ground track.
     pub track: Vec<(f64, f64)>,
     /// The nominal landing.
@@ -170,7 +192,12 @@ fn draw_panel(
         .y_labels(8)
         .draw()?;
     let inside = |p: &(f64, f64)| p.0 >= v.0 && p.0 <= v.1 && p.1 >= v.2 && p.1 <= v.3;
-    for (name, recovery, rings) in &m.zones {
+    for MapZone {
+        name,
+        recovery,
+        rings,
+    } in &m.zones
+    {
         let c = if *recovery {
             RGBColor(0, 150, 0)
         } else {
@@ -268,7 +295,8 @@ fn draw_panel(
         }
     }
     let half = |ring: &Vec<(f64, f64)>| ring.len() / 2;
-    for (k, (label, sigma, ring)) in m.ellipses.iter().enumerate() {
+    for (k, e) in m.ellipses.iter().enumerate() {
+        let (label, sigma, ring) = (&e.label, &e.sigma, &e.outline);
         if !detail && k + 1 != m.ellipses.len() {
             continue; // the overview draws only the last (widest requested) ellipse
         }
@@ -381,14 +409,18 @@ pub fn landing_map(m: &MapInput) -> Result<String, String> {
         m.points
             .iter()
             .map(|p| (p.0, p.1))
-            .chain(m.ellipses.iter().flat_map(|e| e.2.iter().copied()))
+            .chain(m.ellipses.iter().flat_map(|e| e.outline.iter().copied()))
             .chain(m.nominal)
             .chain(m.mean)
     };
     let zoom = extent(cloud(), 0.08).ok_or("no finite landing point")?;
     let overview = extent(
         cloud()
-            .chain(m.zones.iter().flat_map(|z| z.2.iter().flatten().copied()))
+            .chain(
+                m.zones
+                    .iter()
+                    .flat_map(|z| z.rings.iter().flatten().copied()),
+            )
             .chain(m.track.iter().copied())
             .chain(m.origin_is_site.then_some((0.0, 0.0))),
         0.05,
@@ -445,21 +477,21 @@ mod tests {
                 (1200.0, 1800.0, 3.0),
             ],
             color_metric: "landing.speed_m_s".into(),
-            ellipses: vec![(
-                "1σ (39.3 %)".into(),
-                true,
-                vec![(900.0, 1900.0), (1600.0, 2600.0), (900.0, 1900.0)],
-            )],
-            zones: vec![(
-                "sea".into(),
-                true,
-                vec![vec![
+            ellipses: vec![MapEllipse {
+                label: "1σ (39.3 %)".into(),
+                sigma: true,
+                outline: vec![(900.0, 1900.0), (1600.0, 2600.0), (900.0, 1900.0)],
+            }],
+            zones: vec![MapZone {
+                name: "sea".into(),
+                recovery: true,
+                rings: vec![vec![
                     (0.0, 0.0),
                     (5000.0, 0.0),
                     (5000.0, 5000.0),
                     (0.0, 0.0),
                 ]],
-            )],
+            }],
             track: vec![(0.0, 0.0), (1200.0, 2200.0)],
             nominal: Some((1200.0, 2200.0)),
             mean: Some((1233.0, 2100.0)),

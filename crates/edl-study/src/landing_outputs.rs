@@ -14,7 +14,7 @@ use edl_core::geodesy::Geodetic;
 use edl_core::tangent_plane::TangentPlane;
 
 use crate::error::StudyError;
-use crate::landing_map::{MapInput, landing_map};
+use crate::landing_map::{MapEllipse, MapInput, MapZone, landing_map};
 use crate::map_features::{MAX_EXPORTED_POINTS, study_features};
 use crate::output::{Analysis, Context, write_atomic};
 use crate::study_geo::{DEFAULT_COLOR_METRIC, StudyGeo};
@@ -163,7 +163,11 @@ fn map_input(
                     } else {
                         e.label.clone()
                     };
-                    (label, k < sigma, ring)
+                    MapEllipse {
+                        label,
+                        sigma: k < sigma,
+                        outline: ring,
+                    }
                 })
                 .collect()
         })
@@ -182,7 +186,11 @@ fn map_input(
             .flatten()
             .map(|r| r.iter().map(|q| to_plane(q[0], q[1])).collect())
             .collect();
-        zones.push((z.name.clone(), recovery, rings));
+        zones.push(MapZone {
+            name: z.name.clone(),
+            recovery,
+            rings,
+        });
     }
     Ok(MapInput {
         title: if ctx.spec.name.is_empty() {
