@@ -621,7 +621,7 @@ pub(crate) fn fmt_sig(x: f64) -> String {
 }
 
 /// The landing points of a study in a few lines (None when its runs report no landing
-/// point): as seen from the launch site ([`launch_site_spread`]), then their dispersion: the
+/// point): as seen from the launch site (`launch_site_spread`), then their dispersion: the
 /// mean landing point, σ east/north, the ellipses with their containment, CEP50,
 /// CEP95 and the farthest landing ([`crate::dispersion::Dispersion::summary_line`]), then
 /// P(outside the recovery zone) and P(in each keep-out zone) with Wilson intervals. Printed by

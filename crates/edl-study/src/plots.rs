@@ -274,10 +274,10 @@ pub fn equal_scale(
     ((xc - hx)..(xc + hx), (yc - hy)..(yc + hy))
 }
 
-/// A labelled point of a ground plot: (label, east [m], north [m]).
+/// A labelled point of a ground plot: (label, east \[m\], north \[m\]).
 pub type GroundMark = (String, f64, f64);
 
-/// A plan view, east [m] on x against north [m] on y at equal scales (module docs): an
+/// A plan view, east \[m\] on x against north \[m\] on y at equal scales (module docs): an
 /// optional track (a line through the finite (east, north) pairs), a cloud of points, the
 /// launch site at the origin and labelled marks. Returns the SVG text.
 pub fn ground_plot(
