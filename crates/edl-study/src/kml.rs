@@ -159,7 +159,7 @@ fn geometry_xml(s: &mut String, shape: &Shape) {
 
 /// The KML text of `features` titled `title`, with the provenance line as an XML comment.
 /// Err names a non-finite coordinate (none is ever written).
-pub fn to_kml(features: &[MapFeature], title: &str, provenance: &str) -> Result<String, String> {
+pub fn to_kml(features: &[&MapFeature], title: &str, provenance: &str) -> Result<String, String> {
     for f in features {
         let finite = match &f.shape {
             Shape::Point(p) => p.iter().all(|x| x.is_finite()),
@@ -245,7 +245,7 @@ mod tests {
             shape: Shape::Track(vec![[-7.0, 36.8, 100000.0], [-7.1, 36.7, 0.0]]),
             properties: serde_json::Map::new(),
         };
-        let k = to_kml(&[f, t], "t", "edl -- x").unwrap();
+        let k = to_kml(&[&f, &t], "t", "edl -- x").unwrap();
         assert!(k.contains("<Folder><name>Sites &amp; points</name>"));
         assert!(k.contains(
             "<name>&lt;launch&gt;</name><styleUrl>#launch-site</styleUrl><ExtendedData>"

@@ -3,7 +3,8 @@
 //!
 //! Size budget, checked before anything is built: at most
 //! [`crate::map_features::MAX_EXPORTED_POINTS`] landing points go into the GeoJSON and KML
-//! (the first in run order; a note in summary.md gives how many were left out) and at most
+//! (the first in run order; a note in summary.md gives how many were left out), at most
+//! [`MAX_KML_POINTS`] into the KML (Google Earth slows down beyond that), and at most
 //! [`crate::plots::LANDING_POINTS`] into the map; the estimated size of an export
 //! (features × (600 bytes + 40 per dispersed parameter)) must stay below
 //! [`MAX_EXPORT_BYTES`], else it is left out with a note.
@@ -15,10 +16,13 @@ use edl_core::tangent_plane::TangentPlane;
 
 use crate::error::StudyError;
 use crate::landing_map::{MapEllipse, MapInput, MapZone, landing_map};
-use crate::map_features::{MAX_EXPORTED_POINTS, study_features};
+use crate::map_features::{MAX_EXPORTED_POINTS, MapFeature, study_features};
 use crate::output::{Analysis, Context, write_atomic};
 use crate::study_geo::{DEFAULT_COLOR_METRIC, StudyGeo};
 use crate::table::ResultTable;
+
+/// Most landing points in landing.kml (the first in run order).
+pub const MAX_KML_POINTS: usize = 10_000;
 
 /// Largest GeoJSON or KML file of a study \[bytes\].
 pub const MAX_EXPORT_BYTES: usize = 512 << 20;
@@ -58,6 +62,12 @@ pub fn write(
         ));
     } else {
         let (features, left_out) = study_features(table, landing, geo, &violates);
+        let kml_left_out = landing.points.len().saturating_sub(MAX_KML_POINTS);
+        if kml_left_out > 0 {
+            notes.push(format!(
+                "landing.kml holds the first {MAX_KML_POINTS} landing points; {kml_left_out} more are in landing.geojson or runs.csv"
+            ));
+        }
         if left_out > 0 {
             notes.push(format!(
                 "landing.geojson and landing.kml hold the first {MAX_EXPORTED_POINTS} landing points; {left_out} more are in runs.csv"
@@ -73,7 +83,16 @@ pub fn write(
         // GeoJSON taking the features over).
         let (texts, map) = rayon::join(
             || {
-                let kml = crate::kml::to_kml(&features, &title, &line);
+                // Google Earth is slow beyond some 10 000 placemarks: the KML holds the first
+                // MAX_KML_POINTS landing points (the features begin with the points).
+                let points = landing.points.len().min(MAX_EXPORTED_POINTS);
+                let kml_features: Vec<&MapFeature> = features
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k < MAX_KML_POINTS || *k >= points)
+                    .map(|(_, f)| f)
+                    .collect();
+                let kml = crate::kml::to_kml(&kml_features, &title, &line);
                 (crate::geojson::to_geojson(features, &line), kml)
             },
             || map_input(ctx, table, a, geo).and_then(|m| landing_map(&m)),

@@ -163,7 +163,8 @@ fn track_exports(
     let line = provenance.line();
     let bad =
         |name: &str, e: String| StudyError::NonFinite(format!("{}: {e}", out.join(name).display()));
-    let kml = crate::kml::to_kml(&features, title, &line).map_err(|e| bad("trajectory.kml", e))?;
+    let refs: Vec<&crate::map_features::MapFeature> = features.iter().collect();
+    let kml = crate::kml::to_kml(&refs, title, &line).map_err(|e| bad("trajectory.kml", e))?;
     let geojson =
         crate::geojson::to_geojson(features, &line).map_err(|e| bad("trajectory.geojson", e))?;
     Ok(vec![
