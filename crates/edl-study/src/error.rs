@@ -85,6 +85,10 @@ pub enum StudyError {
     /// A single case run that failed after it started (the simulator's message).
     #[error("the run failed: {0}")]
     Run(String),
+    /// A study stopped on request (a cancellation flag, e.g. Ctrl-C in the Python bindings)
+    /// before all its runs were done: nothing was written.
+    #[error("interrupted: the study was cancelled before its runs were done; no outputs written")]
+    Interrupted,
 }
 
 fn location(line: Option<usize>, column: Option<usize>) -> String {
@@ -101,7 +105,10 @@ impl StudyError {
     pub fn is_input_error(&self) -> bool {
         !matches!(
             self,
-            StudyError::Run(_) | StudyError::Io { .. } | StudyError::NonFinite(_)
+            StudyError::Run(_)
+                | StudyError::Io { .. }
+                | StudyError::NonFinite(_)
+                | StudyError::Interrupted
         )
     }
 

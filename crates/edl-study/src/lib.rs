@@ -8,6 +8,8 @@
 //! - [`study`]: a loaded study and its parallel execution (rayon; run i depends only on
 //!   (seed, i)); [`load`]: reading files, running a study into a directory, shards.
 //! - [`table`], [`stats`], [`output`], [`plots`]: results, statistics, sensitivity, report.
+//! - [`in_memory`]: a case from a file or a JSON value run into data (trajectory and event
+//!   columns, summary) and a study run without writing files, for the Python bindings.
 //! - [`sim`]: the small trait over the simulators (ParSim, TumSim, and a toy for tests).
 //! - [`staging`]: outputs written into a temporary directory and moved into place, stale
 //!   files of earlier runs removed; [`finite`]: JSON that refuses non-finite numbers.
@@ -22,6 +24,7 @@ pub mod dist;
 pub mod error;
 pub mod finite;
 pub mod hash;
+pub mod in_memory;
 pub mod load;
 pub mod metrics;
 pub mod output;

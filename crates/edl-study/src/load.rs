@@ -12,6 +12,7 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use edl_core::budget::{MAX_STEPS_BOUNDS, MAX_WALL_TIME_BOUNDS};
 use edl_core::limits::format_number;
@@ -224,8 +225,25 @@ pub fn load_study_with(path: &Path, overrides: &Overrides) -> Result<Study, Stud
     overrides.check()?;
     let text = read(path)?;
     let file = path.display().to_string();
+    load_study_text(
+        text,
+        file,
+        path.parent().unwrap_or(Path::new("")),
+        overrides,
+    )
+}
+
+/// [`load_study_with`] for a study's text held in memory: `file` names it in errors, and a
+/// base case file and the relative paths of an inline base case are relative to `dir` (the
+/// study file's folder for a file).
+pub fn load_study_text(
+    text: String,
+    file: String,
+    dir: &Path,
+    overrides: &Overrides,
+) -> Result<Study, StudyError> {
+    overrides.check()?;
     let spec = parse_study_text(&text, &file)?;
-    let dir = path.parent().unwrap_or(Path::new(""));
     let (sim, mut base): (Arc<dyn Simulator>, serde_json::Value) = match &spec.base {
         Base::File(rel) => {
             let case_path = dir.join(rel);
@@ -388,23 +406,25 @@ pub fn run_study(
     options: &RunOptions,
     progress: Option<&(dyn Fn() + Sync)>,
 ) -> Result<StudyOutcome, StudyError> {
+    run_study_until(study, dir, options, progress, None)
+}
+
+/// [`run_study`] stopping early when `cancel` is set ([`Study::execute_until`]): then
+/// nothing is written, `dir` is left as it was and the error is [`StudyError::Interrupted`].
+pub fn run_study_until(
+    study: &Study,
+    dir: &Path,
+    options: &RunOptions,
+    progress: Option<&(dyn Fn() + Sync)>,
+    cancel: Option<&AtomicBool>,
+) -> Result<StudyOutcome, StudyError> {
     options.check(study)?;
     let total = study.len();
     let range = options.runs.clone().unwrap_or(0..total);
     let nominal = study.run_nominal_checked()?;
     let staging = crate::staging::Staging::begin(dir)?;
-    let records = with_threads(options.threads, || study.execute(range.clone(), progress))?;
-    let parameters: Vec<String> = study
-        .parameters()
-        .iter()
-        .map(|p| p.path.as_str().to_string())
-        .collect();
-    let labels = study
-        .parameters()
-        .iter()
-        .map(|p| p.labels().map(<[String]>::to_vec))
-        .collect();
-    let table = ResultTable::build(parameters, &nominal, &records).with_labels(labels);
+    let records = execute_runs(study, options.threads, range.clone(), progress, cancel)?;
+    let table = study_table(study, &nominal, &records);
     let dir_of_study = Path::new(&study.file).parent().map(Path::to_path_buf);
     let provenance = Provenance::new(study.text.as_bytes(), study.seed(), dir_of_study.as_deref());
     let ctx = Context {
@@ -426,4 +446,36 @@ pub fn run_study(
         analysis,
         dir: dir.to_path_buf(),
     })
+}
+
+/// The indexed runs `range` of a study on `threads` workers ([`with_threads`]), checking
+/// `cancel` between chunks of runs when given ([`Study::execute_until`]).
+pub fn execute_runs(
+    study: &Study,
+    threads: Option<usize>,
+    range: Range<usize>,
+    progress: Option<&(dyn Fn() + Sync)>,
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<RunRecord>, StudyError> {
+    with_threads(threads, || match cancel {
+        Some(flag) => study.execute_until(range, progress, flag),
+        None => Some(study.execute(range, progress)),
+    })?
+    .ok_or(StudyError::Interrupted)
+}
+
+/// The result table of a study's nominal run and indexed runs (parameter names and the
+/// strings of string parameters from the study).
+pub fn study_table(study: &Study, nominal: &RunRecord, records: &[RunRecord]) -> ResultTable {
+    let parameters: Vec<String> = study
+        .parameters()
+        .iter()
+        .map(|p| p.path.as_str().to_string())
+        .collect();
+    let labels = study
+        .parameters()
+        .iter()
+        .map(|p| p.labels().map(<[String]>::to_vec))
+        .collect();
+    ResultTable::build(parameters, nominal, records).with_labels(labels)
 }

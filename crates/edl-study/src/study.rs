@@ -33,6 +33,9 @@ use crate::path::ParamPath;
 use crate::sim::{RunFailure, Simulator};
 use crate::spec::{Constraint, Dispersion, MAX_GRID_POINTS, MAX_RUNS, Method, StudyFile};
 
+/// Runs per worker thread between two cancellation checks of [`Study::execute_until`].
+pub const CANCEL_CHUNK_PER_THREAD: usize = 16;
+
 /// One varied parameter.
 #[derive(Clone, Debug)]
 pub struct Parameter {
@@ -567,6 +570,31 @@ impl Study {
                 },
             )
             .collect()
+    }
+
+    /// [`Study::execute`] in chunks, checking `cancel` before each: once it is set, the runs
+    /// not yet started are skipped and the result is None (no partial table). A chunk holds
+    /// [`CANCEL_CHUNK_PER_THREAD`] runs per worker thread of the current rayon pool, so a
+    /// cancellation takes effect within about that many run times; every run still depends
+    /// only on (study, index), so the records are those of [`Study::execute`], bit for bit.
+    pub fn execute_until(
+        &self,
+        range: Range<usize>,
+        progress: Option<&(dyn Fn() + Sync)>,
+        cancel: &std::sync::atomic::AtomicBool,
+    ) -> Option<Vec<RunRecord>> {
+        let chunk = CANCEL_CHUNK_PER_THREAD * rayon::current_num_threads().max(1);
+        let mut records = Vec::with_capacity(range.len());
+        let mut start = range.start;
+        while start < range.end {
+            if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                return None;
+            }
+            let end = range.end.min(start.saturating_add(chunk));
+            records.extend(self.execute(start..end, progress));
+            start = end;
+        }
+        Some(records)
     }
 
     /// Runs the nominal case and checks the constraint, objective and key-metric names against
