@@ -248,8 +248,55 @@ pub struct MemoryCase {
 pub enum Column {
     /// A numeric column.
     Numbers(Vec<f64>),
-    /// A text column (ParSim's `phase`, the event names).
+    /// A text column (the event names).
     Text(Vec<String>),
+    /// A text column of few distinct values (ParSim's `phase`): the values, and for each
+    /// row the position of its value among them.
+    Labels(Vec<String>, Vec<u32>),
+}
+
+impl Column {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        match self {
+            Column::Numbers(v) => v.len(),
+            Column::Text(v) => v.len(),
+            Column::Labels(_, codes) => codes.len(),
+        }
+    }
+
+    /// Whether the column has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The text of row `i` of a text column (None for numbers or past the end).
+    pub fn text(&self, i: usize) -> Option<&str> {
+        match self {
+            Column::Numbers(_) => None,
+            Column::Text(v) => v.get(i).map(String::as_str),
+            Column::Labels(labels, codes) => codes
+                .get(i)
+                .and_then(|&c| labels.get(c as usize))
+                .map(String::as_str),
+        }
+    }
+}
+
+/// A text column of few distinct values as [`Column::Labels`].
+fn labels<'a>(texts: impl IntoIterator<Item = &'a str>) -> Column {
+    let mut labels: Vec<&str> = Vec::new();
+    let codes = texts
+        .into_iter()
+        .map(|t| match labels.iter().position(|l| *l == t) {
+            Some(k) => k as u32,
+            None => {
+                labels.push(t);
+                (labels.len() - 1) as u32
+            }
+        })
+        .collect();
+    Column::Labels(labels.into_iter().map(str::to_string).collect(), codes)
 }
 
 /// What one run produced, as data.
@@ -321,21 +368,33 @@ impl MemoryCase {
         } else {
             CaseKind::ParSim
         });
-        let bad = |e: String| {
-            let field = field_of_message(&e);
-            CaseProblem::from_message(format!("{name}: {e}"), name, field)
+        // A value has no lines: the problem names `name`, the field and the message.
+        let bad = |message: String, field: Option<String>| CaseProblem {
+            file: name.to_string(),
+            line: None,
+            column: None,
+            field: field.or_else(|| field_of_message(&message)),
+            text: format!("{name}: {message}"),
+            message,
+        };
+        // The simulators' validation errors of a case built in code start with `<case>: `.
+        let unplaced = |text: String| {
+            text.strip_prefix("<case>: ")
+                .map_or(text.clone(), str::to_string)
         };
         let case = match kind {
             CaseKind::ParSim => {
                 let c = edl_parsim::ParSimCase::deserialize(&value)
-                    .map_err(|e| bad(format!("not a ParSim case: {e}")))?;
-                c.validate_in(base_dir).map_err(|e| bad(e.to_string()))?;
+                    .map_err(|e| bad(format!("not a ParSim case: {e}"), None))?;
+                c.validate_in(base_dir)
+                    .map_err(|e| bad(unplaced(e.to_string()), e.field().map(str::to_string)))?;
                 TypedCase::ParSim(Box::new(c))
             }
             CaseKind::TumSim => {
                 let c = edl_tumsim::TumSimCase::deserialize(&value)
-                    .map_err(|e| bad(format!("not a TumSim case: {e}")))?;
-                c.validate_in(base_dir).map_err(|e| bad(e.to_string()))?;
+                    .map_err(|e| bad(format!("not a TumSim case: {e}"), None))?;
+                c.validate_in(base_dir)
+                    .map_err(|e| bad(unplaced(e.to_string()), e.field().map(str::to_string)))?;
                 TypedCase::TumSim(Box::new(c))
             }
         };
@@ -388,9 +447,7 @@ impl MemoryCase {
                 for name in out.trajectory_columns() {
                     let column = match out.series(&name) {
                         Some(v) => Column::Numbers(v),
-                        None => Column::Text(
-                            out.phase_labels().into_iter().map(str::to_string).collect(),
-                        ),
+                        None => labels(out.phase_labels()),
                     };
                     trajectory.push((name, column));
                 }

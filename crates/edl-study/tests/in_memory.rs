@@ -54,9 +54,10 @@ fn a_run_in_memory_is_the_run_of_edl_run() {
                         assert_eq!(x.to_bits(), row[k].parse::<f64>().unwrap().to_bits());
                     }
                 }
-                Column::Text(v) => {
+                text => {
                     assert_eq!(column, "phase");
-                    assert!(v.iter().zip(&rows).all(|(t, row)| t == row[k]));
+                    assert_eq!(text.len(), rows.len());
+                    assert!((0..rows.len()).all(|i| text.text(i) == Some(rows[i][k])));
                 }
             }
         }
@@ -68,11 +69,7 @@ fn a_run_in_memory_is_the_run_of_edl_run() {
         let event_rows = events.lines().count() - 1;
         assert!(event_rows >= 2, "{name}: {event_rows} events");
         for (column, values) in &data.events {
-            let n = match values {
-                Column::Numbers(v) => v.len(),
-                Column::Text(v) => v.len(),
-            };
-            assert_eq!(n, event_rows, "{name} {column}");
+            assert_eq!(values.len(), event_rows, "{name} {column}");
         }
         let _ = std::fs::remove_dir_all(&dir);
     }
