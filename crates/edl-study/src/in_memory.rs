@@ -320,28 +320,32 @@ static HIDDEN_CASES: AtomicU64 = AtomicU64::new(0);
 impl MemoryCase {
     /// Reads and validates a case file (relative paths in it against its folder), as `edl run`
     /// does.
-    pub fn load(path: &Path) -> Result<Self, CaseProblem> {
+    pub fn load(path: &Path) -> Result<Self, Box<CaseProblem>> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            CaseProblem::from_study_error(&StudyError::Read {
-                path: path.to_path_buf(),
-                source: e,
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| {
+                CaseProblem::from_study_error(&StudyError::Read {
+                    path: path.to_path_buf(),
+                    source: e,
+                })
+                .unwrap_or_else(|| CaseProblem::from_message(file.clone(), &file, None))
             })
-            .unwrap_or_else(|| CaseProblem::from_message(file.clone(), &file, None))
-        })?;
+            .map_err(Box::new)?;
         let dir = path.parent();
-        let kind = detect_case_kind(&text, &file).map_err(|e| {
-            CaseProblem::from_study_error(&e)
-                .unwrap_or_else(|| CaseProblem::from_message(e.to_string(), &file, None))
-        })?;
+        let kind = detect_case_kind(&text, &file)
+            .map_err(|e| {
+                CaseProblem::from_study_error(&e)
+                    .unwrap_or_else(|| CaseProblem::from_message(e.to_string(), &file, None))
+            })
+            .map_err(Box::new)?;
         let case = match kind {
             CaseKind::ParSim => TypedCase::ParSim(Box::new(
                 edl_parsim::ParSimCase::from_ron_str_in(&text, &file, dir)
-                    .map_err(|e| CaseProblem::parsim(&e, &file))?,
+                    .map_err(|e| Box::new(CaseProblem::parsim(&e, &file)))?,
             )),
             CaseKind::TumSim => TypedCase::TumSim(Box::new(
                 edl_tumsim::TumSimCase::from_ron_str_in(&text, &file, dir)
-                    .map_err(|e| CaseProblem::tumsim(&e, &file))?,
+                    .map_err(|e| Box::new(CaseProblem::tumsim(&e, &file)))?,
             )),
         };
         let value = case_value(&case, &file)?;
@@ -362,20 +366,22 @@ impl MemoryCase {
         kind: Option<CaseKind>,
         base_dir: Option<&Path>,
         name: &str,
-    ) -> Result<Self, CaseProblem> {
+    ) -> Result<Self, Box<CaseProblem>> {
         let kind = kind.unwrap_or(if value.get("stop").is_some() {
             CaseKind::TumSim
         } else {
             CaseKind::ParSim
         });
         // A value has no lines: the problem names `name`, the field and the message.
-        let bad = |message: String, field: Option<String>| CaseProblem {
-            file: name.to_string(),
-            line: None,
-            column: None,
-            field: field.or_else(|| field_of_message(&message)),
-            text: format!("{name}: {message}"),
-            message,
+        let bad = |message: String, field: Option<String>| {
+            Box::new(CaseProblem {
+                file: name.to_string(),
+                line: None,
+                column: None,
+                field: field.or_else(|| field_of_message(&message)),
+                text: format!("{name}: {message}"),
+                message,
+            })
         };
         // The simulators' validation errors of a case built in code start with `<case>: `.
         let unplaced = |text: String| {
@@ -508,12 +514,18 @@ impl MemoryCase {
     }
 }
 
-fn case_value(case: &TypedCase, file: &str) -> Result<Value, CaseProblem> {
+fn case_value(case: &TypedCase, file: &str) -> Result<Value, Box<CaseProblem>> {
     match case {
         TypedCase::ParSim(c) => serde_json::to_value(c),
         TypedCase::TumSim(c) => serde_json::to_value(c),
     }
-    .map_err(|e| CaseProblem::from_message(format!("{file}: {e}"), file, None))
+    .map_err(|e| {
+        Box::new(CaseProblem::from_message(
+            format!("{file}: {e}"),
+            file,
+            None,
+        ))
+    })
 }
 
 fn summary_value<S: serde::Serialize>(summary: &S) -> Result<Value, StudyError> {
