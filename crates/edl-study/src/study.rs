@@ -33,8 +33,10 @@ use crate::path::ParamPath;
 use crate::sim::{RunFailure, Simulator};
 use crate::spec::{Constraint, Dispersion, MAX_GRID_POINTS, MAX_RUNS, Method, StudyFile};
 
-/// Runs per worker thread between two cancellation checks of [`Study::execute_until`].
-pub const CANCEL_CHUNK_PER_THREAD: usize = 16;
+/// Runs per worker thread between two cancellation checks of [`Study::execute_until`]: each
+/// chunk ends with a join of the pool, which costs at most about one run per thread, so 64
+/// keeps that below 2 % of a study's time while a cancellation waits at most 64 run times.
+pub const CANCEL_CHUNK_PER_THREAD: usize = 64;
 
 /// One varied parameter.
 #[derive(Clone, Debug)]

@@ -1,6 +1,7 @@
 """Type stubs of the compiled module edl._edl (re-exported by the edl package)."""
 
 import os
+import pathlib
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -32,10 +33,10 @@ class Case:
     def kind(self) -> str:
         """ "ParSim" or "TumSim"."""
     @property
-    def file(self) -> Optional[str]:
+    def file(self) -> Optional[pathlib.Path]:
         """The case file, None for a case built from a dict."""
     @property
-    def base_dir(self) -> Optional[str]:
+    def base_dir(self) -> Optional[pathlib.Path]:
         """The folder relative paths in the case are resolved against."""
     def to_dict(self) -> Dict[str, Any]:
         """The case's JSON shape, every field with its defaults."""
@@ -57,7 +58,7 @@ class RunResult:
         """The trajectory as a pandas DataFrame (needs pandas)."""
     def events_to_pandas(self) -> Any:
         """The events as a pandas DataFrame (needs pandas)."""
-    def write(self, dir: _Path) -> str:
+    def write(self, dir: _Path) -> pathlib.Path:
         """Writes what ``edl run`` writes into ``dir``; returns ``dir``."""
 
 class StudyResult:
@@ -74,7 +75,7 @@ class StudyResult:
     metrics: List[str]
     feasible: Optional[List[int]]
     optimum: Optional[int]
-    out: Optional[str]
+    out: Optional[pathlib.Path]
     def to_pandas(self, table: str = "runs") -> Any:
         """"runs", "statistics", "violations", "sensitivity" or "landing" as a DataFrame."""
 
