@@ -177,3 +177,39 @@ fn a_study_in_memory_is_the_written_study() {
     assert_eq!(analysis.statistics.len(), full.table.metrics.len());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A cancellation set during the first chunk stops the study at the chunk's end (64 runs per
+/// thread) with no records; an unset flag gives the records of `execute`.
+#[test]
+fn a_cancelled_study_stops_at_the_end_of_a_chunk() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let study = load_study(&examples().join("stratos3_grid.ron")).unwrap();
+    let cancel = AtomicBool::new(false);
+    let done = AtomicUsize::new(0);
+    let tick = || {
+        if done.fetch_add(1, Ordering::Relaxed) + 1 == 10 {
+            cancel.store(true, Ordering::Relaxed);
+        }
+    };
+    let records = edl_study::load::with_threads(Some(1), || {
+        study.execute_until(0..240, Some(&tick), &cancel)
+    })
+    .unwrap();
+    assert!(records.is_none());
+    assert_eq!(
+        done.load(Ordering::Relaxed),
+        edl_study::study::CANCEL_CHUNK_PER_THREAD
+    );
+    let all = edl_study::load::with_threads(Some(2), || {
+        study.execute_until(0..240, None, &AtomicBool::new(false))
+    })
+    .unwrap()
+    .unwrap();
+    let reference = edl_study::load::with_threads(Some(1), || study.execute(0..240, None)).unwrap();
+    assert_eq!(all.len(), 240);
+    for (a, b) in all.iter().zip(&reference) {
+        assert_eq!(a.index, b.index);
+        assert_eq!(a.inputs, b.inputs);
+        assert_eq!(a.outcome, b.outcome);
+    }
+}
