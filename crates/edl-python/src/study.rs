@@ -2,7 +2,8 @@
 //!
 //! A study is loaded from a study file (`edl_study::load_study`, as `edl study` loads it) or
 //! from a dict of its JSON shape (`edl_study::in_memory::load_study_value`: base file and
-//! relative paths against `base_dir`, default the working directory), then run in memory
+//! relative paths against `base_dir`, default the working directory; a dict's errors name
+//! `<dict>` and the field, without line and column), then run in memory
 //! (`run_study_in_memory`) or, with `out`, run and written as `edl study` writes it
 //! (`run_study_until`). The runs happen on a worker thread with the GIL released; the calling
 //! thread waits for it in steps of [`POLL`], and at each step takes the GIL to call
@@ -29,7 +30,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use edl_study::in_memory::{Column, StudyData, load_study_value, run_study_in_memory};
+use edl_study::in_memory::{CaseProblem, Column, StudyData, load_study_value, run_study_in_memory};
 use edl_study::load::{Overrides, RunOptions, load_study, run_study_until};
 use edl_study::output::Analysis;
 use edl_study::stats::wilson_interval;
@@ -476,7 +477,26 @@ pub fn study(
         })?;
         py.detach(|| load_study(Path::new(&path)))
     };
-    let study = loaded.map_err(|e| study_error(py, &e))?;
+    let from_dict = source.is_instance_of::<PyDict>();
+    let study = loaded.map_err(|e| match CaseProblem::from_study_error(&e) {
+        // Lines and columns of a dict's error would be those of its RON rendering: left out.
+        Some(p) if from_dict && p.file == "<dict>" => {
+            let text = match &p.field {
+                Some(f) => format!("<dict>: `{f}`: {}", p.message),
+                None => format!("<dict>: {}", p.message),
+            };
+            crate::errors::case_error(
+                py,
+                &CaseProblem {
+                    line: None,
+                    column: None,
+                    text,
+                    ..p
+                },
+            )
+        }
+        _ => study_error(py, &e),
+    })?;
     let options = RunOptions {
         threads,
         runs: range,

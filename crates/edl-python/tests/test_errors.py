@@ -148,6 +148,14 @@ def test_bad_studies(tmp_path):
         edl.study({"base": {"File": "x.ron"}}, progress=False)
     with pytest.raises(edl.CaseError, match="source"):
         edl.study(42, progress=False)
+    # A dict has no lines: its errors name `<dict>` and the field.
+    grid = {"base": {"File": "nope.ron"}, "method": {"Grid": {"axes": [
+        {"parameter": "body.mass_kg", "values": {"List": [10.0]}}]}}}
+    with pytest.raises(edl.CaseError) as info:
+        edl.study(grid, base_dir=EXAMPLES, progress=False)
+    e = info.value
+    assert (e.file, e.line, e.column, e.field) == ("<dict>", None, None, "base")
+    assert str(e).startswith("<dict>: `base`: the base case ") and "nope.ron does not exist" in str(e)
 
 
 def test_bad_atmospheres():
