@@ -13,6 +13,8 @@
 //!   point in polygon), [`study_geo`] (surface, launch site, zones, nominal track),
 //!   [`map_features`] with its exports [`geojson`] (RFC 7946) and [`kml`] (KML 2.2),
 //!   [`landing_map`] (the SVG map) and [`landing_outputs`] (the files).
+//! - [`in_memory`]: a case from a file or a JSON value run into data (trajectory and event
+//!   columns, summary) and a study run without writing files, for the Python bindings.
 //! - [`sim`]: the small trait over the simulators (ParSim, TumSim, and a toy for tests).
 //! - [`staging`]: outputs written into a temporary directory and moved into place, stale
 //!   files of earlier runs removed; [`finite`]: JSON that refuses non-finite numbers.
@@ -29,6 +31,7 @@ pub mod error;
 pub mod finite;
 pub mod geojson;
 pub mod hash;
+pub mod in_memory;
 pub mod kml;
 pub mod landing;
 pub mod landing_map;
