@@ -78,7 +78,6 @@ pub fn write(
         } else {
             format!("{}: landing dispersion", ctx.spec.name)
         };
-        // The two exports and the map are independent: built in parallel.
         // The exports and the map are independent: built in parallel (the KML first, then the
         // GeoJSON taking the features over).
         let (texts, map) = rayon::join(

@@ -23,6 +23,8 @@ use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 use std::path::Path;
 
+use rayon::prelude::*;
+
 use crate::error::StudyError;
 use crate::metrics::Metric;
 use crate::sim::RunFailure;
@@ -156,7 +158,7 @@ impl ResultTable {
             .map(|(i, m)| (m.as_str(), i))
             .collect();
         let rows = records
-            .iter()
+            .par_iter()
             .map(|r| to_row(r, &metrics, &column))
             .collect();
         let nominal = to_row(nominal, &metrics, &column);
@@ -209,8 +211,14 @@ impl ResultTable {
     }
 }
 
+/// Rows formatted per block by one task of [`write_rows_csv`] (blocks are concatenated in
+/// order: the bytes do not depend on the number of threads).
+const CSV_ROWS_PER_BLOCK: usize = 256;
+
 /// Writes rows as CSV (header: index, parameters, metrics, warnings, status, error). A
-/// non-finite input or metric is refused with an error naming the run and the column.
+/// non-finite input or metric is refused with an error naming the run and the column (the
+/// first such run in row order). Blocks of [`CSV_ROWS_PER_BLOCK`] rows are formatted in
+/// parallel on the current rayon pool and joined in order.
 pub fn write_rows_csv(
     provenance_line: &str,
     parameters: &[String],
@@ -219,18 +227,40 @@ pub fn write_rows_csv(
     rows: &[&Row],
     index_label: Option<&str>,
 ) -> Result<Vec<u8>, String> {
+    let mut header = vec!["index".to_string()];
+    header.extend(parameters.iter().cloned());
+    header.extend(metrics.iter().cloned());
+    header.push("warnings".into());
+    header.push("status".into());
+    header.push("error".into());
     let mut out = Vec::new();
     out.extend_from_slice(format!("# {provenance_line}\n").as_bytes());
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let mut header = vec!["index".to_string()];
-        header.extend(parameters.iter().cloned());
-        header.extend(metrics.iter().cloned());
-        header.push("warnings".into());
-        header.push("status".into());
-        header.push("error".into());
+        w.write_record(&header).map_err(|e| e.to_string())?;
+        w.flush().map_err(|e| e.to_string())?;
+    }
+    let blocks: Vec<Result<Vec<u8>, String>> = rows
+        .par_chunks(CSV_ROWS_PER_BLOCK)
+        .map(|block| csv_block(block, &header, labels, index_label))
+        .collect();
+    for block in blocks {
+        out.extend_from_slice(&block?);
+    }
+    Ok(out)
+}
+
+/// The CSV records of `rows` (no header) for [`write_rows_csv`].
+fn csv_block(
+    rows: &[&Row],
+    header: &[String],
+    labels: &[Option<Vec<String>>],
+    index_label: Option<&str>,
+) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    {
+        let mut w = csv::Writer::from_writer(&mut out);
         let e = |e: csv::Error| e.to_string();
-        w.write_record(&header).map_err(e)?;
         let mut buf = String::new();
         let mut number = ryu::Buffer::new();
         for r in rows {
