@@ -149,13 +149,7 @@ fn track_exports(
     provenance: &Provenance,
     out: &Path,
 ) -> Result<Vec<(String, String)>, StudyError> {
-    let s = |c: &str| series(c).unwrap_or_default();
-    let Some(track) = crate::study_geo::Track::thinned(
-        &s("time_s"),
-        &s("latitude_deg"),
-        &s("longitude_deg"),
-        &s("altitude_m"),
-    ) else {
+    let Some(track) = crate::study_geo::Track::from_series(series) else {
         return Ok(Vec::new());
     };
     let speed = series("speed_m_s").and_then(|v| v.last().copied());

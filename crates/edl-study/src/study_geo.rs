@@ -60,6 +60,18 @@ pub struct Track {
 }
 
 impl Track {
+    /// The track of a run's trajectory, given its columns by name (`time_s`, `latitude_deg`,
+    /// `longitude_deg`, `altitude_m`; a missing column is empty): [`Track::thinned`].
+    pub fn from_series(series: &dyn Fn(&str) -> Option<Vec<f64>>) -> Option<Track> {
+        let s = |c: &str| series(c).unwrap_or_default();
+        Track::thinned(
+            &s("time_s"),
+            &s("latitude_deg"),
+            &s("longitude_deg"),
+            &s("altitude_m"),
+        )
+    }
+
     /// A track from full series, thinned to at most [`MAX_TRACK_POINTS`] rows (module docs);
     /// None if the series are empty, of unequal lengths or not finite.
     pub fn thinned(time: &[f64], lat: &[f64], lon: &[f64], alt: &[f64]) -> Option<Track> {
@@ -338,13 +350,8 @@ impl StudyGeo {
         let Ok(out) = edl_parsim::run_in(&case, Some(&case_dir(study))) else {
             return;
         };
+        self.track = Track::from_series(&|c| out.series(c));
         let s = |c: &str| out.series(c).unwrap_or_default();
-        self.track = Track::thinned(
-            &s("time_s"),
-            &s("latitude_deg"),
-            &s("longitude_deg"),
-            &s("altitude_m"),
-        );
         let (wn, we) = (s("wind_north_m_s"), s("wind_east_m_s"));
         if let (Some(&n), Some(&e)) = (wn.last(), we.last()) {
             if n.is_finite() && e.is_finite() {
@@ -363,12 +370,6 @@ impl StudyGeo {
         let Ok(out) = edl_tumsim::run_in(&case, Some(&case_dir(study))) else {
             return;
         };
-        let s = |c: &str| out.series(c).unwrap_or_default();
-        self.track = Track::thinned(
-            &s("time_s"),
-            &s("latitude_deg"),
-            &s("longitude_deg"),
-            &s("altitude_m"),
-        );
+        self.track = Track::from_series(&|c| out.series(c));
     }
 }
