@@ -70,6 +70,11 @@ pub struct StudyResult {
     /// The landing spread line (3-D ParSim runs), None otherwise or for a shard.
     #[pyo3(get)]
     landing_spread: Option<String>,
+    /// The landing dispersion (dispersion.json's content as a dict: mean point, covariance,
+    /// ellipses with their containment, CEP, zones), None without landing points or for a
+    /// shard.
+    #[pyo3(get)]
+    dispersion: Option<Py<PyAny>>,
     /// The varied parameters (paths), in column order.
     #[pyo3(get)]
     parameters: Vec<String>,
@@ -322,7 +327,12 @@ fn sensitivity_dict<'py>(
     Ok(d)
 }
 
-fn result<'py>(py: Python<'py>, data: StudyData, out: Option<PathBuf>) -> PyResult<StudyResult> {
+fn result<'py>(
+    py: Python<'py>,
+    data: StudyData,
+    out: Option<PathBuf>,
+    provenance: &edl_study::provenance::Provenance,
+) -> PyResult<StudyResult> {
     let table = &data.table;
     let runs = runs_dict(py, table)?;
     let landing = PyDict::new(py);
@@ -344,6 +354,10 @@ fn result<'py>(py: Python<'py>, data: StudyData, out: Option<PathBuf>) -> PyResu
             .map(|a| sensitivity_dict(py, table, a).map(Bound::unbind))
             .transpose()?,
         landing_spread: analysis.and_then(|a| edl_study::output::landing_spread(table, a)),
+        dispersion: analysis
+            .and_then(|a| a.landing.as_ref())
+            .map(|l| crate::json::to_python(py, &l.to_json(provenance)).map(Bound::unbind))
+            .transpose()?,
         feasible: analysis.map(|a| a.feasible.iter().map(|&i| table.rows[i].index).collect()),
         optimum: analysis.and_then(|a| a.optimum.map(|i| table.rows[i].index)),
         parameters: table.parameters.clone(),
@@ -520,5 +534,11 @@ pub fn study(
         }
     })?;
     let data = outcome.map_err(|e| study_error(py, &e))?;
-    result(py, data, out)
+    let dir_of_study = Path::new(&study.file).parent().map(Path::to_path_buf);
+    let provenance = edl_study::provenance::Provenance::new(
+        study.text.as_bytes(),
+        study.seed(),
+        dir_of_study.as_deref(),
+    );
+    result(py, data, out, &provenance)
 }

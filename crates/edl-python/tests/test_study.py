@@ -2,6 +2,7 @@
 studies from dicts, shards, landing points, and Ctrl-C."""
 
 import csv
+import json
 import os
 import signal
 import threading
@@ -171,6 +172,24 @@ def test_landing_points_come_through():
     assert result.landing_spread.startswith("Landing points (40 runs): north ")
     drift = np.hypot(landing["north_m"], landing["east_m"])
     assert np.allclose(drift, landing["drift_m"], rtol=1e-9)
+
+
+def test_dispersion_is_that_of_dispersion_json(tmp_path):
+    """The landing dispersion of a study with a recovery zone and a keep-out zone: the same
+    dict from a study run in memory, from one writing its files, and in dispersion.json."""
+    path = EXAMPLES / "stratos3_dispersion.ron"
+    in_memory = edl.study(path, progress=False)
+    written = edl.study(path, progress=False, out=tmp_path / "disp")
+    with open(tmp_path / "disp" / "dispersion.json") as f:
+        from_file = json.load(f)
+    assert in_memory.dispersion == from_file
+    assert written.dispersion == from_file
+    assert from_file["landing_points"] == 2000
+    assert [z["kind"] for z in from_file["zones"]] == ["recovery", "keep_out"]
+    # the zone probability is the share of the listed runs
+    recovery = from_file["zones"][0]
+    assert recovery["count"] == len(recovery["run_indices"])
+    assert recovery["probability"] == pytest.approx(recovery["count"] / 2000, rel=1e-15)
 
 
 def test_to_pandas():

@@ -24,7 +24,7 @@
 //! - a study from a value: the value is deserialised as a [`StudyFile`], written as RON and
 //!   loaded by [`load_study_text`] (the loader of study files); a study is run in memory by
 //!   [`run_study_in_memory`]: [`Study::run_nominal_checked`], [`execute_runs`] (with the
-//!   cancellation flag), [`study_table`] and [`crate::output::analyse`], as
+//!   cancellation flag), [`study_table`] and [`crate::output::analyse_with`], as
 //!   [`crate::load::run_study_until`] does before writing.
 //!
 //! Errors of a case are [`CaseProblem`]s: the message the command line prints, and its file,
@@ -629,10 +629,15 @@ pub fn run_study_in_memory(
     let nominal = study.run_nominal_checked()?;
     let records = execute_runs(study, options.threads, range, progress, cancel)?;
     let table = study_table(study, &nominal, &records);
-    let analysis = options
-        .runs
-        .is_none()
-        .then(|| crate::output::analyse(&study.spec, &table));
+    // the same geography as `run_study` (zones, launch site, surface), without the nominal
+    // track (only the files and the map draw it)
+    let analysis = match options.runs {
+        Some(_) => None,
+        None => {
+            let geo = crate::study_geo::StudyGeo::prepare(study, &nominal, false)?;
+            Some(crate::output::analyse_with(&study.spec, &table, Some(&geo)))
+        }
+    };
     Ok(StudyData { table, analysis })
 }
 

@@ -71,6 +71,7 @@ class StudyResult:
     sensitivity: Optional[_Columns]
     landing: _Columns
     landing_spread: Optional[str]
+    dispersion: Optional[Dict[str, Any]]
     parameters: List[str]
     metrics: List[str]
     feasible: Optional[List[int]]
