@@ -1112,6 +1112,29 @@ fn verify_csv_provenance(path: &Path, bytes: &[u8], p: &Provenance) -> Result<()
     }
 }
 
+/// Keeps the first shard's `this` in `seen`; a later shard's must equal it (`what` names it
+/// in the error, with the shard `dir` and the first shard `first`).
+fn same_in_every_shard<T: PartialEq>(
+    seen: &mut Option<T>,
+    this: T,
+    dir: &Path,
+    first: &Path,
+    what: &str,
+) -> Result<(), StudyError> {
+    match seen {
+        None => *seen = Some(this),
+        Some(s) if *s == this => {}
+        Some(_) => {
+            return Err(StudyError::Merge(format!(
+                "{}: {what} differs from that of {}",
+                dir.display(),
+                first.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Merges shard directories into `out`, writing exactly what one machine would have written.
 /// The shards must come from the same study file (same hash), cover `0..total` without
 /// overlap, agree on the nominal run and pass every content check of the module docs. The
@@ -1271,17 +1294,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
                 )));
             }
         };
-        match &nominal {
-            None => nominal = Some(nom),
-            Some(n) if *n == nom => {}
-            Some(_) => {
-                return Err(StudyError::Merge(format!(
-                    "{}: the nominal run differs from that of {}",
-                    dir.display(),
-                    infos[0].0.display()
-                )));
-            }
-        }
+        same_in_every_shard(&mut nominal, nom, dir, &infos[0].0, "the nominal run")?;
         let rows = read_rows_csv(
             &dir.join("runs.csv"),
             &parameters,
@@ -1328,17 +1341,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
                 dir.display()
             ))
         })?;
-        match &geo {
-            None => geo = Some(this),
-            Some(g) if *g == this => {}
-            Some(_) => {
-                return Err(StudyError::Merge(format!(
-                    "{}: geo.json differs from that of {}",
-                    dir.display(),
-                    infos[0].0.display()
-                )));
-            }
-        }
+        same_in_every_shard(&mut geo, this, dir, &infos[0].0, "geo.json")?;
     }
     let geo = geo.flatten();
     let ctx = Context {
