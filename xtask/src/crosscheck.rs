@@ -173,14 +173,7 @@ fn segment(
 
 /// A number of ParSim's summary by dotted path (`stages[1].deploy.time_s`).
 fn number(v: &Value, path: &str) -> Result<f64> {
-    let mut at = v;
-    for key in path.split('.') {
-        at = match key.split_once('[') {
-            Some((k, i)) => &at[k][i.trim_end_matches(']').parse::<usize>().unwrap_or(0)],
-            None => &at[key],
-        };
-    }
-    at.as_f64()
+    crate::util::json_f64(v, path)
         .with_context(|| format!("ParSim's summary has no number `{path}`"))
 }
 
