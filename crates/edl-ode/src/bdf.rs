@@ -36,16 +36,23 @@
 //!
 //! **Dense output.** The interpolating polynomial of order k through `y_{n+1}, y_n, …,
 //! y_{n+1−k}` in Newton form (see [`crate::DenseStep::interpolate`]).
+//!
+//! **Shared with the other methods** (`skeleton`): the set-up (validation, HINIT), the event
+//! handling and observer call of each accepted step, the result. Its own, because nothing in
+//! it matches the explicit methods: the step size and order act on the table of differences
+//! (rescaled on every change), a step is rejected by the Newton iteration as well as by the
+//! error test, the Jacobian and LU are kept across steps, and the last step is cut, not
+//! stretched, to `t_end`.
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::common::{adaptive_setup, finish_step, first_derivative, initial_step, reached_end};
 use crate::dense::{DenseStep, Interpolant};
-use crate::event::{EventSet, EventTracker};
+use crate::event::EventSet;
 use crate::linalg::Lu;
 use crate::options::{OdeSystem, Options, first_non_finite};
+use crate::skeleton::{Run, adaptive_setup, empty_solution, first_derivative, initial_step};
 use crate::stats::{Solution, Stats};
-use crate::{OdeError, Solver, empty_solution};
+use crate::{OdeError, Solver};
 
 const MAX_ORDER: usize = 5;
 const NEWTON_MAXITER: usize = 4;
@@ -187,7 +194,7 @@ impl<const N: usize> Solver<N> for Bdf<N> {
         y0: SVector<f64, N>,
         t_end: f64,
         events: &E,
-        mut observer: O,
+        observer: O,
     ) -> Result<Solution<N>, OdeError> {
         let opt = &self.options;
         let Some((dir, max_step)) = adaptive_setup(opt, t0, &y0, t_end)? else {
@@ -212,19 +219,18 @@ impl<const N: usize> Solver<N> for Bdf<N> {
         let rtol_ref = tol.rtol.max().max(100.0 * f64::EPSILON);
         let newton_tol = (10.0 * f64::EPSILON / rtol_ref).max(0.03f64.min(rtol_ref.sqrt()));
 
-        let mut stats = Stats::default();
-        let mut recorded = Vec::new();
-        let mut tracker = EventTracker::new(events, t0, &y0, opt.event_tolerance_s, dir);
+        let mut run = Run::new(events, observer, t0, &y0, opt.event_tolerance_s, dir);
 
         let mut t = t0;
-        let f0 = first_derivative(system, t, &y0, &mut stats)?;
-        let mut h_abs = initial_step(system, opt, t, &y0, &f0, dir, 2, max_step, &mut stats).abs();
+        let f0 = first_derivative(system, t, &y0, &mut run.stats)?;
+        let mut h_abs =
+            initial_step(system, opt, t, &y0, &f0, dir, 2, max_step, &mut run.stats).abs();
         let mut d = [SVector::<f64, N>::zeros(); MAX_ORDER + 3];
         d[0] = y0;
         d[1] = f0 * (h_abs * dir);
         let mut order = 1usize;
         let mut n_equal_steps = 0usize;
-        let mut jac = Self::jacobian(system, t, &y0, Some(&f0), &mut stats);
+        let mut jac = Self::jacobian(system, t, &y0, Some(&f0), &mut run.stats);
         let mut lu: Option<Lu<N>> = None;
         let mut nstep = 0usize;
         let mut limits = opt.step_limits();
@@ -287,7 +293,7 @@ impl<const N: usize> Solver<N> for Bdf<N> {
 
                 let (converged, n_iter, y_try, d_try) = loop {
                     if lu.is_none() {
-                        stats.lu_decompositions += 1;
+                        run.stats.lu_decompositions += 1;
                         lu = Lu::new(id - jac * c);
                     }
                     // A singular Newton matrix counts as a failed iteration.
@@ -301,7 +307,7 @@ impl<const N: usize> Solver<N> for Bdf<N> {
                     for k in 0..NEWTON_MAXITER {
                         k_done = k + 1;
                         let f = system.rhs(t_new, &y);
-                        stats.rhs_evaluations += 1;
+                        run.stats.rhs_evaluations += 1;
                         if let Some(i) = first_non_finite(&f) {
                             last_nonfinite = Some(i);
                             break;
@@ -335,7 +341,7 @@ impl<const N: usize> Solver<N> for Bdf<N> {
                     if converged || current_jac {
                         break (converged, k_done, y, dd);
                     }
-                    jac = Self::jacobian(system, t_new, &y_predict, None, &mut stats);
+                    jac = Self::jacobian(system, t_new, &y_predict, None, &mut run.stats);
                     current_jac = true;
                     lu = None;
                 };
@@ -345,7 +351,7 @@ impl<const N: usize> Solver<N> for Bdf<N> {
                     change_d(&mut d, order, 0.5);
                     n_equal_steps = 0;
                     lu = None;
-                    stats.rejected_steps += 1;
+                    run.stats.rejected_steps += 1;
                     continue;
                 }
                 let safety = 0.9 * (2.0 * NEWTON_MAXITER as f64 + 1.0)
@@ -359,14 +365,13 @@ impl<const N: usize> Solver<N> for Bdf<N> {
                     change_d(&mut d, order, factor);
                     n_equal_steps = 0;
                     lu = None;
-                    stats.rejected_steps += 1;
+                    run.stats.rejected_steps += 1;
                     continue;
                 }
                 break (t_new, y_try, d_try, h, safety, error_norm, scale);
             };
 
             // ---- accepted ----
-            stats.accepted_steps += 1;
             n_equal_steps += 1;
             if let Some(component) = first_non_finite(&y_new) {
                 return Err(OdeError::NonFinite { t, h, component });
@@ -392,20 +397,12 @@ impl<const N: usize> Solver<N> for Bdf<N> {
                     d: &d[..=order],
                 },
             };
-            if let Some(solution) = finish_step(
-                &mut tracker,
-                events,
-                &step,
-                h,
-                &mut recorded,
-                &mut stats,
-                &mut observer,
-            )? {
+            if let Some(solution) = run.accept(&step, h)? {
                 return Ok(solution);
             }
             t = t_new;
             if last {
-                return Ok(reached_end(t, y_new, recorded, stats));
+                return Ok(run.reached_end(t, y_new));
             }
 
             // ---- order and step size for the next step ----

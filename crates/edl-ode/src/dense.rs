@@ -31,6 +31,18 @@ pub(crate) enum Interpolant<'a, const N: usize> {
     },
 }
 
+impl<const N: usize> Interpolant<'_, N> {
+    /// The right-hand-side evaluations this interpolant made on demand (DOP853's three extra
+    /// stages, once built; none for the others), to be added to the work counters.
+    #[inline(always)]
+    pub(crate) fn evaluations(&self) -> u64 {
+        match self {
+            Interpolant::Dop853(lazy) => lazy.evaluations.get(),
+            _ => 0,
+        }
+    }
+}
+
 /// One accepted step handed to the observer, with its continuous extension.
 ///
 /// The interpolant is the method's own: 4th order for Dopri5, 7th order for Dop853, the

@@ -30,6 +30,13 @@
 //! Counting: `rhs_evaluations = 1 + 1 (HINIT) + 11 per attempted step + 1 per accepted step
 //! + 3 per step whose dense output is used`. Hairer's `NFCN` starts at 2 even when the initial
 //! step is given; his `NREJCT` skips rejections before the first accepted step.
+//!
+//! Shared with the other methods (`skeleton`): the set-up, the event handling and observer
+//! call of each accepted step (including the count of the lazy dense stages), the result;
+//! shared with DOPRI5 (`skeleton::RkSteps`): the budget checks, the stretched last step and the
+//! bookkeeping around the new step size. Its own: the twelve stages (no FSAL: `f(t + h, y1)`
+//! is evaluated after the accept test), the combined 5th/3rd-order error norm and the
+//! `err^(1/8)` factor.
 
 // The coefficients are written with all the digits Hairer publishes (30); the compiler rounds
 // them correctly to f64.
@@ -39,17 +46,14 @@ use core::cell::{Cell, OnceCell};
 
 use nalgebra::SVector;
 
-use crate::common::{
-    adaptive_setup, check_step, clamped_step, find_non_finite, first_derivative, initial_step,
-    max_by_compare, next_step_after_accept, reached_end, step_to_end, stop_on_event,
-    sum_of_squares,
-};
+use crate::common::{clamped_step, find_non_finite, max_by_compare, sum_of_squares};
 use crate::dense::{DenseStep, Interpolant};
-use crate::event::{EventSet, EventTracker};
+use crate::event::EventSet;
 use crate::options::{OdeSystem, Options, first_non_finite};
 use crate::power::dop853_powers;
-use crate::stats::{Solution, Stats};
-use crate::{OdeError, Solver, empty_solution};
+use crate::skeleton::{RkSteps, Run, adaptive_setup, empty_solution, first_derivative};
+use crate::stats::Solution;
+use crate::{OdeError, Solver};
 
 const C2: f64 = 0.526_001_519_587_677_318_785_587_544_488e-1;
 const C3: f64 = 0.789_002_279_381_515_978_178_381_316_732e-1;
@@ -338,7 +342,7 @@ impl<const N: usize> Solver<N> for Dop853<N> {
         y0: SVector<f64, N>,
         t_end: f64,
         events: &E,
-        mut observer: O,
+        observer: O,
     ) -> Result<Solution<N>, OdeError> {
         let opt = &self.options;
         let Some((posneg, hmax)) = adaptive_setup(opt, t0, &y0, t_end)? else {
@@ -356,27 +360,25 @@ impl<const N: usize> Solver<N> for Dop853<N> {
         let (power_err, power_deno) = dop853_powers();
         let rhs = |t: f64, y: &SVector<f64, N>| system.rhs(t, y);
 
-        let mut stats = Stats::default();
-        let mut recorded = Vec::new();
-        let mut tracker = EventTracker::new(events, t0, &y0, opt.event_tolerance_s, posneg);
-
+        let mut run = Run::new(events, observer, t0, &y0, opt.event_tolerance_s, posneg);
         let mut t = t0;
         let mut y = y0;
-        let mut k1 = first_derivative(system, t, &y, &mut stats)?;
-        let mut h = initial_step(system, opt, t, &y, &k1, posneg, 8, hmax, &mut stats);
-        let mut reject = false;
-        let mut last = false;
-        let mut nstep: usize = 0;
-        let mut limits = opt.step_limits();
+        let mut k1 = first_derivative(system, t, &y, &mut run.stats)?;
+        let mut steps = RkSteps::start(
+            system,
+            opt,
+            t,
+            &y,
+            &k1,
+            t_end,
+            posneg,
+            hmax,
+            8,
+            &mut run.stats,
+        );
 
         loop {
-            check_step(opt, &mut limits, nstep, t, h)?;
-            if (t + 1.01 * h - t_end) * posneg > 0.0 {
-                // A call, so that this test stays a branch (see `step_to_end`).
-                h = step_to_end(t, t_end);
-                last = true;
-            }
-            nstep += 1;
+            let h = steps.begin(opt, t)?;
 
             // Each stage adds the newest derivative last, so that only one multiply-add waits
             // for the previous RHS (shorter dependency chain; the same sums to rounding).
@@ -436,7 +438,7 @@ impl<const N: usize> Solver<N> for Dop853<N> {
                     * h)
                     + k11 * (h * A1211)),
             );
-            stats.rhs_evaluations += 11;
+            run.stats.rhs_evaluations += 11;
             // The 8th-order solution; its sum without the last stage is ready before k12, so
             // that y1 and the 3rd-order estimate wait for one product and one sum only.
             let bsum_early =
@@ -479,18 +481,16 @@ impl<const N: usize> Solver<N> for Dop853<N> {
                 ]);
                 return Err(OdeError::NonFinite { t, h, component });
             }
-            let mut hnew;
-
             if err <= 1.0 {
                 // h · safe · err^(−1/8), clamped.
-                hnew = clamped_step(h, power_err.scaled(herr, SAFE * h) * deno_pow, FAC1, FAC2);
-                stats.accepted_steps += 1;
+                let h_new =
+                    clamped_step(h, power_err.scaled(herr, SAFE * h) * deno_pow, FAC1, FAC2);
                 let kn = system.rhs(tph, &y1);
-                stats.rhs_evaluations += 1;
+                run.stats.rhs_evaluations += 1;
                 if let Some(component) = first_non_finite(&kn) {
                     return Err(OdeError::NonFinite { t, h, component });
                 }
-                let t_new = if last { t_end } else { tph };
+                let t_new = steps.step_end(tph);
                 let dense = Dop853Dense {
                     t,
                     h,
@@ -508,28 +508,20 @@ impl<const N: usize> Solver<N> for Dop853<N> {
                     y_end: y1,
                     interp: Interpolant::Dop853(&dense),
                 };
-                let hit =
-                    tracker.after_step(events, &step, &mut recorded, &mut stats, &mut observer);
-                stats.rhs_evaluations += dense.evaluations.get();
-                if let Some(solution) = stop_on_event(hit, t, h, &mut recorded, &stats)? {
+                if let Some(solution) = run.accept(&step, h)? {
                     return Ok(solution);
                 }
                 k1 = kn;
                 y = y1;
                 t = t_new;
-                if last {
-                    return Ok(reached_end(t, y, recorded, stats));
+                if steps.last() {
+                    return Ok(run.reached_end(t, y));
                 }
-                hnew = next_step_after_accept(hnew, h, hmax, posneg, reject);
-                reject = false;
+                steps.accepted(h_new);
             } else {
                 let factor = power_err.scaled(herr, SAFE) * deno_pow;
-                hnew = h * if factor > FAC1 { factor } else { FAC1 };
-                reject = true;
-                stats.rejected_steps += 1;
-                last = false;
+                steps.rejected(factor, FAC1, &mut run.stats);
             }
-            h = hnew;
         }
     }
 }

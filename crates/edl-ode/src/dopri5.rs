@@ -32,22 +32,26 @@
 //! `NFCN` (`2 + 6·NSTEP`). Hairer's `NREJCT` skips rejections before the first accepted step;
 //! [`crate::Stats::rejected_steps`] counts all of them. The stiffness test of DOPRI5 is not
 //! implemented (it only prints a warning there).
+//!
+//! Shared with the other methods (`skeleton`): the set-up, the event handling and observer
+//! call of each accepted step, the result; shared with DOP853 (`skeleton::RkSteps`): the budget
+//! checks, the stretched last step and the bookkeeping around the new step size. Its own: the
+//! stages with FSAL, the error norm and the PI factor, each written for the latency of a
+//! Dopri5 step.
 
 use core::cell::OnceCell;
 
 use nalgebra::SVector;
 
-use crate::common::{
-    adaptive_setup, check_step, clamped_step, find_non_finite, finish_step, first_derivative,
-    initial_step, next_step_after_accept, reached_end, step_to_end, sum_of_squares,
-};
+use crate::common::{clamped_step, find_non_finite, sum_of_squares};
 use crate::dense::{DenseStep, Interpolant};
-use crate::event::{EventSet, EventTracker};
+use crate::event::EventSet;
 use crate::options::Tolerances;
 use crate::options::{OdeSystem, Options};
 use crate::power::dopri5_powers;
-use crate::stats::{Solution, Stats};
-use crate::{OdeError, Solver, empty_solution};
+use crate::skeleton::{RkSteps, Run, adaptive_setup, empty_solution, first_derivative};
+use crate::stats::Solution;
+use crate::{OdeError, Solver};
 
 const C2: f64 = 0.2;
 const C3: f64 = 0.3;
@@ -156,7 +160,7 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
         y0: SVector<f64, N>,
         t_end: f64,
         events: &E,
-        mut observer: O,
+        observer: O,
     ) -> Result<Solution<N>, OdeError> {
         let opt = &self.options;
         let Some((posneg, hmax)) = adaptive_setup(opt, t0, &y0, t_end)? else {
@@ -182,27 +186,25 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
         let c_reject = SAFE * (N as f64).powf(0.5 * expo1);
         let mut c_accept = c_reject * 1.0e-4_f64.powf(BETA);
 
-        let mut stats = Stats::default();
-        let mut recorded = Vec::new();
-        let mut tracker = EventTracker::new(events, t0, &y0, opt.event_tolerance_s, posneg);
-
+        let mut run = Run::new(events, observer, t0, &y0, opt.event_tolerance_s, posneg);
         let mut t = t0;
         let mut y = y0;
-        let mut k1 = first_derivative(system, t, &y, &mut stats)?;
-        let mut h = initial_step(system, opt, t, &y, &k1, posneg, 5, hmax, &mut stats);
-        let mut reject = false;
-        let mut last = false;
-        let mut nstep: usize = 0;
-        let mut limits = opt.step_limits();
+        let mut k1 = first_derivative(system, t, &y, &mut run.stats)?;
+        let mut steps = RkSteps::start(
+            system,
+            opt,
+            t,
+            &y,
+            &k1,
+            t_end,
+            posneg,
+            hmax,
+            5,
+            &mut run.stats,
+        );
 
         loop {
-            check_step(opt, &mut limits, nstep, t, h)?;
-            if (t + 1.01 * h - t_end) * posneg > 0.0 {
-                // A call, so that this test stays a branch (see `step_to_end`).
-                h = step_to_end(t, t_end);
-                last = true;
-            }
-            nstep += 1;
+            let h = steps.begin(opt, t)?;
 
             // Each stage adds the newest derivative last, so that only one multiply-add waits
             // for the previous RHS (shorter dependency chain; the same sums to rounding). In the
@@ -231,7 +233,7 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
                 w[i] = h / sk;
             }
             let k7 = system.rhs(tph, &y1);
-            stats.rhs_evaluations += 6;
+            run.stats.rhs_evaluations += 6;
             let mut scaled = SVector::<f64, N>::zeros();
             for i in 0..N {
                 scaled[i] =
@@ -251,13 +253,11 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
             // The accept test on err itself, as Hairer's (off the critical path: a branch).
             let err = (sum / N as f64).sqrt();
 
-            let mut hnew;
             if err <= 1.0 {
-                hnew = clamped_step(h, power.scaled(sum, c_accept * h), FAC1, FAC2);
+                let h_new = clamped_step(h, power.scaled(sum, c_accept * h), FAC1, FAC2);
                 // facold^β with facold = max(err, 1e-4), for the next step.
                 let err2 = sum / N as f64;
                 c_accept = power_beta.scaled(if err2 > 1.0e-8 { err2 } else { 1.0e-8 }, c_reject);
-                stats.accepted_steps += 1;
                 // Dense output coefficients: built on first use only.
                 let dense = Dopri5Dense {
                     h,
@@ -266,7 +266,7 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
                     k: [&k1, &k3, &k4, &k5, &k6, &k7],
                     cont: OnceCell::new(),
                 };
-                let t_new = if last { t_end } else { tph };
+                let t_new = steps.step_end(tph);
                 let step = DenseStep {
                     t_start: t,
                     t_end: t_new,
@@ -274,33 +274,19 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
                     y_end: y1,
                     interp: Interpolant::Dopri5(&dense),
                 };
-                if let Some(solution) = finish_step(
-                    &mut tracker,
-                    events,
-                    &step,
-                    h,
-                    &mut recorded,
-                    &mut stats,
-                    &mut observer,
-                )? {
+                if let Some(solution) = run.accept(&step, h)? {
                     return Ok(solution);
                 }
                 k1 = k7;
                 y = y1;
                 t = t_new;
-                if last {
-                    return Ok(reached_end(t, y, recorded, stats));
+                if steps.last() {
+                    return Ok(run.reached_end(t, y));
                 }
-                hnew = next_step_after_accept(hnew, h, hmax, posneg, reject);
-                reject = false;
+                steps.accepted(h_new);
             } else {
-                let factor = power.scaled(sum, c_reject);
-                hnew = h * if factor > FAC1 { factor } else { FAC1 };
-                reject = true;
-                stats.rejected_steps += 1;
-                last = false;
+                steps.rejected(power.scaled(sum, c_reject), FAC1, &mut run.stats);
             }
-            h = hnew;
         }
     }
 }

@@ -63,6 +63,7 @@ pub mod linalg;
 mod options;
 mod power;
 mod rk4;
+mod skeleton;
 mod stats;
 
 use nalgebra::SVector;
@@ -106,16 +107,5 @@ where
 {
     fn rhs(&self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
         self(t, y)
-    }
-}
-
-/// The trivial result of an integration over an empty interval.
-fn empty_solution<const N: usize>(t0: f64, y0: SVector<f64, N>) -> Solution<N> {
-    Solution {
-        t: t0,
-        y: y0,
-        stop: StopReason::ReachedEnd,
-        recorded: Vec::new(),
-        stats: Stats::default(),
     }
 }

@@ -7,20 +7,25 @@
 //! The dense output is the cubic Hermite interpolant through `(y, f)` at both ends of the step
 //! (3rd order); `f(t + h, y1)` is the next step's `k1`, so the cost stays 4 evaluations per
 //! step (plus one at the very end).
+//!
+//! Shared with the other methods (`skeleton`): the set-up, the step budget, the event handling
+//! and observer call of each accepted step, the result. Its own: the fixed grid (no error
+//! estimate, no step-size control, hence none of `skeleton::RkSteps`).
 
 use std::time::Instant;
 
 use nalgebra::SVector;
 
-use crate::common::{call_direction, find_non_finite, finish_step, first_derivative, reached_end};
+use crate::common::find_non_finite;
 use crate::dense::{DenseStep, Interpolant};
-use crate::event::{EventSet, EventTracker};
+use crate::event::EventSet;
 use crate::options::{
     DEFAULT_EVENT_TOLERANCE_S, OdeSystem, StepLimits, first_non_finite, invalid,
     validate_event_tolerance,
 };
-use crate::stats::{Solution, Stats};
-use crate::{OdeError, Solver, empty_solution};
+use crate::skeleton::{Run, call_direction, empty_solution, first_derivative};
+use crate::stats::Solution;
+use crate::{OdeError, Solver};
 
 /// Fixed-step classical Runge–Kutta of order 4.
 #[derive(Clone, Copy, Debug)]
@@ -74,7 +79,7 @@ impl<const N: usize> Solver<N> for Rk4 {
         y0: SVector<f64, N>,
         t_end: f64,
         events: &E,
-        mut observer: O,
+        observer: O,
     ) -> Result<Solution<N>, OdeError> {
         let hs = self.step_s.abs();
         if !(hs.is_finite() && hs > 0.0) {
@@ -87,16 +92,14 @@ impl<const N: usize> Solver<N> for Rk4 {
         let Some(dir) = call_direction(t0, &y0, t_end)? else {
             return Ok(empty_solution(t0, y0));
         };
-        let mut stats = Stats::default();
-        let mut recorded = Vec::new();
-        let mut tracker = EventTracker::new(events, t0, &y0, self.event_tolerance_s, dir);
+        let mut run = Run::new(events, observer, t0, &y0, self.event_tolerance_s, dir);
         let mut t = t0;
         let mut y = y0;
-        let mut k1 = first_derivative(system, t, &y, &mut stats)?;
+        let mut k1 = first_derivative(system, t, &y, &mut run.stats)?;
         let mut i: u64 = 0;
         let mut limits = StepLimits::new(self.max_steps, self.deadline);
         loop {
-            let nstep = stats.accepted_steps as usize;
+            let nstep = run.stats.accepted_steps as usize;
             if limits.due(nstep) {
                 limits.check(nstep, t, dir * hs)?;
             }
@@ -113,12 +116,11 @@ impl<const N: usize> Solver<N> for Rk4 {
             let k4 = system.rhs(t_new, &(y + k3 * h));
             let y1 = y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
             let f1 = system.rhs(t_new, &y1);
-            stats.rhs_evaluations += 4;
+            run.stats.rhs_evaluations += 4;
             if first_non_finite(&y1).is_some() || first_non_finite(&f1).is_some() {
                 let component = find_non_finite(&[&y1, &f1, &k4, &k3, &k2]);
                 return Err(OdeError::NonFinite { t, h, component });
             }
-            stats.accepted_steps += 1;
             let step = DenseStep {
                 t_start: t,
                 t_end: t_new,
@@ -132,22 +134,14 @@ impl<const N: usize> Solver<N> for Rk4 {
                     f1: &f1,
                 },
             };
-            if let Some(solution) = finish_step(
-                &mut tracker,
-                events,
-                &step,
-                h,
-                &mut recorded,
-                &mut stats,
-                &mut observer,
-            )? {
+            if let Some(solution) = run.accept(&step, h)? {
                 return Ok(solution);
             }
             t = t_new;
             y = y1;
             k1 = f1;
             if last {
-                return Ok(reached_end(t, y, recorded, stats));
+                return Ok(run.reached_end(t, y));
             }
         }
     }
