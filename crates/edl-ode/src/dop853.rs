@@ -51,7 +51,7 @@ use crate::dense::{DenseStep, Interpolant};
 use crate::event::EventSet;
 use crate::options::{OdeSystem, Options, first_non_finite};
 use crate::power::dop853_powers;
-use crate::skeleton::{RkSteps, Run, adaptive_setup, empty_solution, first_derivative};
+use crate::skeleton::{RkSteps, adaptive_setup, empty_solution};
 use crate::stats::Solution;
 use crate::{OdeError, Solver};
 
@@ -360,22 +360,11 @@ impl<const N: usize> Solver<N> for Dop853<N> {
         let (power_err, power_deno) = dop853_powers();
         let rhs = |t: f64, y: &SVector<f64, N>| system.rhs(t, y);
 
-        let mut run = Run::new(events, observer, t0, &y0, opt.event_tolerance_s, posneg);
+        let (mut run, mut k1, mut steps) = RkSteps::start(
+            system, opt, events, observer, t0, &y0, t_end, posneg, hmax, 8,
+        )?;
         let mut t = t0;
         let mut y = y0;
-        let mut k1 = first_derivative(system, t, &y, &mut run.stats)?;
-        let mut steps = RkSteps::start(
-            system,
-            opt,
-            t,
-            &y,
-            &k1,
-            t_end,
-            posneg,
-            hmax,
-            8,
-            &mut run.stats,
-        );
 
         loop {
             let h = steps.begin(opt, t)?;

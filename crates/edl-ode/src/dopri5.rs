@@ -49,7 +49,7 @@ use crate::event::EventSet;
 use crate::options::Tolerances;
 use crate::options::{OdeSystem, Options};
 use crate::power::dopri5_powers;
-use crate::skeleton::{RkSteps, Run, adaptive_setup, empty_solution, first_derivative};
+use crate::skeleton::{RkSteps, adaptive_setup, empty_solution};
 use crate::stats::Solution;
 use crate::{OdeError, Solver};
 
@@ -186,22 +186,11 @@ impl<const N: usize> Solver<N> for Dopri5<N> {
         let c_reject = SAFE * (N as f64).powf(0.5 * expo1);
         let mut c_accept = c_reject * 1.0e-4_f64.powf(BETA);
 
-        let mut run = Run::new(events, observer, t0, &y0, opt.event_tolerance_s, posneg);
+        let (mut run, mut k1, mut steps) = RkSteps::start(
+            system, opt, events, observer, t0, &y0, t_end, posneg, hmax, 5,
+        )?;
         let mut t = t0;
         let mut y = y0;
-        let mut k1 = first_derivative(system, t, &y, &mut run.stats)?;
-        let mut steps = RkSteps::start(
-            system,
-            opt,
-            t,
-            &y,
-            &k1,
-            t_end,
-            posneg,
-            hmax,
-            5,
-            &mut run.stats,
-        );
 
         loop {
             let h = steps.begin(opt, t)?;

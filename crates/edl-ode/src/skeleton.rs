@@ -235,31 +235,42 @@ pub(crate) struct RkSteps {
 }
 
 impl RkSteps {
-    /// The start: the first step by [`initial_step`] (HINIT of order `iord` unless given).
-    #[allow(clippy::too_many_arguments)]
+    /// The start of DOPRI5 and DOP853 at `(t0, y0)`: the [`Run`], `f(t0, y0)` (the first
+    /// stage, [`first_derivative`]) and the bookkeeping with the first step by
+    /// [`initial_step`] (HINIT of order `iord` unless given).
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
     #[inline(always)]
-    pub(crate) fn start<const N: usize, S: OdeSystem<N>>(
+    pub(crate) fn start<'e, const N: usize, S, E, O>(
         system: &S,
         opt: &Options<N>,
-        t: f64,
-        y: &SVector<f64, N>,
-        f0: &SVector<f64, N>,
+        events: &'e E,
+        observer: O,
+        t0: f64,
+        y0: &SVector<f64, N>,
         t_end: f64,
         dir: f64,
         h_max: f64,
         iord: i32,
-        stats: &mut Stats,
-    ) -> Self {
-        Self {
+    ) -> Result<(Run<'e, N, E, O>, SVector<f64, N>, Self), OdeError>
+    where
+        S: OdeSystem<N>,
+        E: EventSet<N>,
+        O: FnMut(&DenseStep<'_, N>),
+    {
+        let mut run = Run::new(events, observer, t0, y0, opt.event_tolerance_s, dir);
+        let f0 = first_derivative(system, t0, y0, &mut run.stats)?;
+        let h = initial_step(system, opt, t0, y0, &f0, dir, iord, h_max, &mut run.stats);
+        let steps = Self {
             t_end,
             dir,
             h_max,
-            h: initial_step(system, opt, t, y, f0, dir, iord, h_max, stats),
+            h,
             reject: false,
             last: false,
             nstep: 0,
             limits: opt.step_limits(),
-        }
+        };
+        Ok((run, f0, steps))
     }
 
     /// The top of a step from `t`: the budget and step-size checks ([`check_step`]), then the
