@@ -62,6 +62,32 @@ const KAPPA: [f64; MAX_ORDER + 1] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415,
 
 /// Variable-order (1-5) quasi-constant-step NDF/BDF for stiff systems (MATLAB `ode15s`).
 /// See the module docs of the source for the formulas.
+///
+/// The Prothero–Robinson problem `y' = λ (y − cos t) − sin t`, `y(0) = 1`, has the solution
+/// `y = cos t` for every `λ`; with `λ = −10⁶` it is stiff (an explicit method would need steps
+/// below `2/|λ|` = 2 µs). Bdf with the analytic Jacobian `λ` takes a few hundred steps to
+/// `t = 10` and stays within 1e-5 of `cos t`:
+///
+/// ```
+/// use edl_ode::{Bdf, NoEvents, OdeSystem, Options, Solver};
+/// use nalgebra::{Matrix1, SMatrix, SVector, Vector1};
+///
+/// struct ProtheroRobinson(f64);
+/// impl OdeSystem<1> for ProtheroRobinson {
+///     fn rhs(&self, t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+///         Vector1::new(self.0 * (y[0] - t.cos()) - t.sin())
+///     }
+///     fn jacobian(&self, _t: f64, _y: &SVector<f64, 1>) -> Option<SMatrix<f64, 1, 1>> {
+///         Some(Matrix1::new(self.0))
+///     }
+/// }
+///
+/// let sol = Bdf::new(Options::new(1e-6, 1e-8))
+///     .integrate(&ProtheroRobinson(-1e6), 0.0, Vector1::new(1.0), 10.0, &NoEvents, |_| {})
+///     .unwrap();
+/// assert!((sol.y[0] - 10.0_f64.cos()).abs() < 1e-5);
+/// assert!(sol.stats.steps() < 1_000, "{:?}", sol.stats);
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Bdf<const N: usize> {
     options: Options<N>,

@@ -317,6 +317,26 @@ impl<const N: usize> Dop853Dense<'_, N> {
 
 /// Hairer's DOP853: explicit Runge–Kutta 8(5,3) of Dormand & Prince with 7th-order dense output.
 /// See the module docs of the source for the exact algorithm and counting conventions.
+///
+/// `y' = y cos t` from `y(0) = 1` has the closed form `y = e^(sin t)`; at `rtol = atol =
+/// 1e-12` DOP853 meets it at `t = 20` within 1e-10, and its 7th-order dense output at the
+/// middle of every step within 1e-10:
+///
+/// ```
+/// use edl_ode::{Dop853, NoEvents, Options, Solver};
+/// use nalgebra::Vector1;
+///
+/// let f = |t: f64, y: &Vector1<f64>| y * t.cos();
+/// let mut worst: f64 = 0.0;
+/// let sol = Dop853::new(Options::new(1e-12, 1e-12))
+///     .integrate(&f, 0.0, Vector1::new(1.0), 20.0, &NoEvents, |step| {
+///         let t = 0.5 * (step.t_start() + step.t_end());
+///         worst = worst.max((step.interpolate(t)[0] - t.sin().exp()).abs());
+///     })
+///     .unwrap();
+/// assert!((sol.y[0] - 20.0_f64.sin().exp()).abs() < 1e-10);
+/// assert!(worst < 1e-10, "{worst}");
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Dop853<const N: usize> {
     options: Options<N>,

@@ -135,6 +135,26 @@ impl<const N: usize> Dopri5Dense<'_, N> {
 
 /// Hairer's DOPRI5: explicit Runge–Kutta 5(4) of Dormand & Prince with 4th-order dense output.
 /// See the module docs of the source for the exact algorithm and counting conventions.
+///
+/// Decay `y' = −2y` from `y(0) = 1`, forwards to `t = 3` and back again (`y = e^(−2t)`), at
+/// `rtol = 1e-9`, `atol = 1e-12`: within 1e-8 (relative) of the closed form both ways (the
+/// global error, about 1e-9 here, grows with the length of the run).
+///
+/// ```
+/// use edl_ode::{Dopri5, NoEvents, Options, Solver};
+/// use nalgebra::Vector1;
+///
+/// let decay = |_t: f64, y: &Vector1<f64>| y * -2.0;
+/// let mut solver = Dopri5::new(Options::new(1e-9, 1e-12));
+/// let y0 = Vector1::new(1.0);
+/// let fwd = solver.integrate(&decay, 0.0, y0, 3.0, &NoEvents, |_| {}).unwrap();
+/// let exact = (-6.0_f64).exp();
+/// assert!(((fwd.y[0] - exact) / exact).abs() < 1e-8);
+/// let back = solver.integrate(&decay, 3.0, fwd.y, 0.0, &NoEvents, |_| {}).unwrap();
+/// assert!((back.y[0] - 1.0).abs() < 1e-8);
+/// // Hairer's count: one evaluation for f(t0), one for the initial step, six per step.
+/// assert_eq!(fwd.stats.rhs_evaluations, 2 + 6 * fwd.stats.steps());
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Dopri5<const N: usize> {
     options: Options<N>,

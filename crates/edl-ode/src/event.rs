@@ -64,6 +64,32 @@ pub enum EventAction {
 }
 
 /// A set of scalar event functions g_i(t, y); a zero crossing in the given direction fires event i.
+///
+/// A ball dropped from 10 m (`x'' = −9.81`) hits the ground at `t = √(2·10/9.81)`; a `Stop`
+/// event on `g = x`, `Falling`, ends the integration there (to the event tolerance, 1e-10 s),
+/// just past the crossing:
+///
+/// ```
+/// use edl_ode::{Direction, Dopri5, EventAction, EventSet, Options, Solver, StopReason};
+/// use nalgebra::{SVector, Vector2};
+///
+/// struct Ground;
+/// impl EventSet<2> for Ground {
+///     fn len(&self) -> usize { 1 }
+///     fn value(&self, _i: usize, _t: f64, y: &SVector<f64, 2>) -> f64 { y[0] }
+///     fn direction(&self, _i: usize) -> Direction { Direction::Falling }
+///     fn action(&self, _i: usize) -> EventAction { EventAction::Stop }
+/// }
+///
+/// let fall = |_t: f64, y: &Vector2<f64>| Vector2::new(y[1], -9.81);
+/// let sol = Dopri5::new(Options::new(1e-10, 1e-10))
+///     .integrate(&fall, 0.0, Vector2::new(10.0, 0.0), 5.0, &Ground, |_| {})
+///     .unwrap();
+/// let StopReason::Event(hit) = sol.stop else { panic!("no impact") };
+/// assert_eq!(hit.index, 0);
+/// assert!((hit.t - (20.0_f64 / 9.81).sqrt()).abs() < 1e-9);
+/// assert!(hit.y[0] <= 0.0 && hit.y[0] > -1e-8);
+/// ```
 pub trait EventSet<const N: usize> {
     /// Number of event functions.
     fn len(&self) -> usize;

@@ -18,6 +18,31 @@
 //! controller and initial step, hence the same step counts (the tests check Hairer's published
 //! counts on the Arenstorf orbit).
 //!
+//! ## Example
+//! The harmonic oscillator `x'' = −x` from `x = 1, x' = 0` has the closed form
+//! `x = cos t`, `x' = −sin t`; Dopri5 at `rtol = atol = 1e-10` reaches `t = 10` within 1e-8 and
+//! its dense output, sampled on a grid of 0.5, stays as close:
+//!
+//! ```
+//! use edl_ode::{grid_times_in, Dopri5, NoEvents, Options, Solver, StopReason};
+//! use nalgebra::Vector2;
+//!
+//! let oscillator = |_t: f64, y: &Vector2<f64>| Vector2::new(y[1], -y[0]);
+//! let mut worst: f64 = 0.0;
+//! let sol = Dopri5::new(Options::new(1e-10, 1e-10))
+//!     .integrate(&oscillator, 0.0, Vector2::new(1.0, 0.0), 10.0, &NoEvents, |step| {
+//!         for t in grid_times_in(0.0, 0.5, 10.0, step.t_start(), step.t_end()) {
+//!             worst = worst.max((step.interpolate(t)[0] - t.cos()).abs());
+//!         }
+//!     })
+//!     .expect("a smooth problem integrates");
+//! assert_eq!(sol.stop, StopReason::ReachedEnd);
+//! assert_eq!(sol.t, 10.0);
+//! assert!((sol.y[0] - 10.0_f64.cos()).abs() < 1e-8);
+//! assert!((sol.y[1] + 10.0_f64.sin()).abs() < 1e-8);
+//! assert!(worst < 1e-8, "dense output error {worst}");
+//! ```
+//!
 //! ## Usage
 //! Every method implements [`Solver`]: `integrate(system, t0, y0, t_end, events, observer)`.
 //! `t_end < t0` integrates backwards (Dopri5, Dop853, Rk4 and Bdf alike); `t_end == t0` returns at
@@ -44,6 +69,13 @@
 //! read every [`DEADLINE_CHECK_INTERVAL`] steps between steps), and a non-finite state or derivative are typed errors
 //! ([`OdeError`]) carrying the time, the step size and (for non-finite values) the component. A
 //! NaN never reaches a result.
+//!
+//! ## Structure
+//! The four methods share their step skeleton (module `skeleton`: set-up and validation, the
+//! first step, the budget of steps and time, the hand-over of each accepted step to the events
+//! and the observer, the result; for Dopri5 and Dop853 also the bookkeeping of Hairer's step-size
+//! control); each method's module keeps only its stages, error estimate and step-size factor
+//! (and Bdf its Newton iteration and difference table), and says why.
 //!
 //! ## Linear algebra
 //! [`Bdf`] factors its Newton matrix with the fixed-size partial-pivoting LU of [`linalg`]

@@ -70,6 +70,22 @@ pub const DEFAULT_EVENT_TOLERANCE_S: f64 = 1e-10;
 
 /// Options of the adaptive integrators (Dopri5, Dop853, Bdf).
 ///
+/// ```
+/// use edl_ode::{Dopri5, NoEvents, OdeError, Options, Solver};
+/// use nalgebra::Vector1;
+///
+/// let opts = Options::<1>::new(1e-8, 1e-10).with_h_max(0.1).with_max_steps(1_000);
+/// assert_eq!((opts.h_max, opts.max_steps, opts.h_initial), (0.1, 1_000, None));
+/// let f = |_t: f64, y: &Vector1<f64>| -y;
+/// let sol = Dopri5::new(opts).integrate(&f, 0.0, Vector1::new(1.0), 2.0, &NoEvents, |_| {});
+/// // Steps bounded by h_max = 0.1: at least 20 of them to cover [0, 2].
+/// assert!(sol.unwrap().stats.accepted_steps >= 20);
+/// // Impossible options are a typed error before any step.
+/// let bad = Options::<1>::new(1e-8, 1e-10).with_h_max(-1.0);
+/// let err = Dopri5::new(bad).integrate(&f, 0.0, Vector1::new(1.0), 2.0, &NoEvents, |_| {});
+/// assert!(matches!(err, Err(OdeError::InvalidOptions { .. })));
+/// ```
+///
 /// Defaults (of [`Options::new`]): `h_max = ∞` (in effect `|t_end − t0|`, as in Hairer's codes),
 /// `h_min = 0`, `h_initial = None` (Hairer's initial step estimate `HINIT`), `max_steps = 100 000`,
 /// `event_tolerance_s = 1e-10`, `deadline = None`.

@@ -28,6 +28,28 @@ use crate::stats::Solution;
 use crate::{OdeError, Solver};
 
 /// Fixed-step classical Runge–Kutta of order 4.
+///
+/// The steps are `t0 + i·h`, the last one cut to end at `t_end`; the global error is `O(h⁴)`.
+/// On `y' = −y`, `y(0) = 1`, up to `t = 1` (`y = e^(−1)`): 4 evaluations per step plus the
+/// first, and halving the step divides the error by about 2⁴ = 16.
+///
+/// ```
+/// use edl_ode::{NoEvents, Rk4, Solver};
+/// use nalgebra::Vector1;
+///
+/// let f = |_t: f64, y: &Vector1<f64>| -y;
+/// let error = |h: f64| {
+///     let sol = Rk4::new(h)
+///         .integrate(&f, 0.0, Vector1::new(1.0), 1.0, &NoEvents, |_| {})
+///         .unwrap();
+///     assert_eq!(sol.stats.rhs_evaluations, 1 + 4 * sol.stats.accepted_steps);
+///     (sol.y[0] - (-1.0_f64).exp()).abs()
+/// };
+/// let (e1, e2) = (error(0.1), error(0.05));
+/// assert!(e1 < 1e-6);
+/// let ratio = e1 / e2;
+/// assert!((14.0..18.0).contains(&ratio), "{ratio}");
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Rk4 {
     step_s: f64,
