@@ -15,24 +15,11 @@ mod support;
 
 use edl_tumsim::TumSimCase;
 use proptest::prelude::*;
-use support::{files_of_type, mutate, mutations, parse, write};
-
-/// Parses `text` and writes it, then parses and writes that: the two texts, which must be
-/// equal.
-fn round_trip(text: &str) -> (String, String) {
-    let written = write(&parse::<TumSimCase>(text).expect("the file parses"));
-    let again = parse::<TumSimCase>(&written).unwrap_or_else(|e| panic!("{e}\n{written}"));
-    (written, write(&again))
-}
+use support::{assert_files_round_trip_as_text, mutated_files_round_trip_as_text, mutations};
 
 #[test]
 fn every_tumsim_file_round_trips() {
-    let files = files_of_type("TumSimCase");
-    assert!(files.len() >= 7, "{} files found", files.len());
-    for (path, text) in &files {
-        let (written, again) = round_trip(text);
-        assert_eq!(written, again, "{}", path.display());
-    }
+    assert_files_round_trip_as_text::<TumSimCase>("TumSimCase", 7);
 }
 
 proptest! {
@@ -40,11 +27,6 @@ proptest! {
 
     #[test]
     fn tumsim_files_with_random_numbers_round_trip(m in mutations()) {
-        for (path, text) in files_of_type("TumSimCase") {
-            let (scaled, replaced) = mutate(&round_trip(&text).0, m);
-            let mutated = if parse::<TumSimCase>(&replaced).is_ok() { replaced } else { scaled };
-            let (written, again) = round_trip(&mutated);
-            prop_assert_eq!(written, again, "{}", path.display());
-        }
+        mutated_files_round_trip_as_text::<TumSimCase>("TumSimCase", m)?;
     }
 }

@@ -135,6 +135,50 @@ pub fn mutate(text: &str, (scale, index, value): (f64, usize, f64)) -> (String, 
     (scaled, replaced)
 }
 
+/// Parses `text` as a `T` and writes it, then parses and writes that: the two texts, equal for a
+/// faithful round trip (the comparison for types without `PartialEq`; every `f64` is compared to
+/// the bit, since RON writes the shortest exact text).
+pub fn text_round_trip<T: Serialize + DeserializeOwned>(text: &str) -> (String, String) {
+    let written = write(&parse::<T>(text).expect("the file parses"));
+    let again = parse::<T>(&written).unwrap_or_else(|e| panic!("{e}\n{written}"));
+    (written, write(&again))
+}
+
+/// The texts to round-trip for one file and one mutation `m` of [`mutations`]: the file as
+/// written by [`write`], scaled, with the one value replaced, or only scaled where that value
+/// breaks an invariant checked while parsing `T` (a table axis no longer increasing).
+pub fn mutated<T: Serialize + DeserializeOwned>(text: &str, m: (f64, usize, f64)) -> String {
+    let (scaled, replaced) = mutate(&text_round_trip::<T>(text).0, m);
+    if parse::<T>(&replaced).is_ok() {
+        replaced
+    } else {
+        scaled
+    }
+}
+
+/// Every file of type `name` (at least `min` of them) round-trips as text
+/// ([`text_round_trip`]).
+pub fn assert_files_round_trip_as_text<T: Serialize + DeserializeOwned>(name: &str, min: usize) {
+    let files = files_of_type(name);
+    assert!(files.len() >= min, "{} {name} files found", files.len());
+    for (path, text) in &files {
+        let (written, again) = text_round_trip::<T>(text);
+        assert_eq!(written, again, "{}", path.display());
+    }
+}
+
+/// Every file of type `name`, mutated by `m` ([`mutated`]), round-trips as text.
+pub fn mutated_files_round_trip_as_text<T: Serialize + DeserializeOwned>(
+    name: &str,
+    m: (f64, usize, f64),
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    for (path, text) in files_of_type(name) {
+        let (written, again) = text_round_trip::<T>(&mutated::<T>(&text, m));
+        proptest::prop_assert_eq!(written, again, "{}", path.display());
+    }
+    Ok(())
+}
+
 #[test]
 fn map_floats_skips_identifiers_strings_comments_and_integers() {
     let text = "A(area_m2: 0.2, n: 3, f: \"x1.5.csv\", // 2.5\n v: -1e-3, w: [1.0, 2.])";
