@@ -30,6 +30,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
+use edl_validation::data_set;
 use rayon::prelude::*;
 
 use crate::model::{CaseResult, Plot, Section};
@@ -105,13 +106,13 @@ fn run(args: &[String]) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     };
     let root = util::workspace_root();
-    let us76_dir = util::data_dir("EDL_US76_DIR");
-    let nesc_dir = util::data_dir("EDL_NESC_DIR");
+    let us76_dir = data_set::locate(data_set::US76_VAR).ok();
+    let nesc_dir = data_set::locate(data_set::NESC_VAR).ok();
     let references = reference::References::load(&root.join("validation/reference"))?;
     let manifest = manifest::Manifest::load(&root.join("validation/cases/manifest.ron"))?;
 
     let mut tasks = vec![Task::Us76];
-    tasks.extend((0..nesc::CASES.len()).map(Task::Nesc));
+    tasks.extend((0..edl_validation::nesc::CASES.len()).map(Task::Nesc));
     tasks.extend((0..manifest.cases.len()).map(Task::Case));
     tasks.push(Task::ParSimAgainstTumSim);
 
@@ -144,7 +145,7 @@ fn run(args: &[String]) -> Result<ExitCode> {
             ("EDL_US76_DIR".to_string(), us76_dir.is_some()),
             ("EDL_NESC_DIR".to_string(), nesc_dir.is_some()),
         ];
-        let md = report::markdown(&sections, &data_sets, util::ci());
+        let md = report::markdown(&sections, &data_sets, data_set::ci());
         let dir = root.join("validation/report");
         if args.check {
             let stale = stale_files(&dir, &md, &plots)?;

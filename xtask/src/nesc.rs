@@ -16,354 +16,36 @@
 //! TumSim's, altitude within 5 mm of SIM 5, and adds the position (east and north, in metres,
 //! below) at the same 5 mm.
 //!
-//! Derived quantities, computed the same way for edl and for NASA's data:
-//! - east position: the ECEF y coordinate of the geodetic (latitude, longitude, altitude) on
-//!   WGS-84 (the start is at latitude 0, longitude 0, so y is the eastward displacement);
-//! - north position (ParSim's cases 6 and 7): a(1 − e²)·φ, the meridian arc of the latitude
-//!   as for case 10's downrange (a sphere dropped on the equator stays on it by symmetry, so
-//!   the row checks that nothing moves it north or south);
-//! - downrange (case 9, eastward): a·λ, the arc along the equator (a = 6 378 137 m);
-//! - downrange (case 10, northward): a(1 − e²)·φ, the meridian arc with the radius of curvature
-//!   at the equator (over the 0.1° flown the difference to the exact arc is far below 1 µm in
-//!   a difference of two trajectories).
+//! The cases, their gates, NASA's files, the derived quantities (east and north position,
+//! downrange, the attitude's rotation angle) and the comparison grid are edl-validation's
+//! ([`edl_validation::nesc`]), which the NESC tests of edl-tumsim and edl-parsim assert too;
+//! this module runs the cases, builds the report's rows and draws the plots.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Result, bail};
-use edl_core::geodesy::{Ellipsoid, Geodetic};
-use edl_core::rotation::{Euler321, quaternion_ned_from_body, rotation_angle_between};
+use edl_validation::nesc::{
+    CASES, Case, GRID_POINTS, Grid, Quantity, Sample, Simulator, difference_series, max_difference,
+    on_grid, read_sim,
+};
 
 use crate::manifest::{Engine, run_file};
 use crate::model::{CaseResult, Check, Plot, Section, num};
 use crate::plot::{Panel, Series, render, thin};
-use crate::util::{NumericCsv, read_csv_numeric};
-
-const FT: f64 = 0.3048;
-
-/// A compared quantity.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Quantity {
-    Altitude,
-    East,
-    DownrangeEast,
-    DownrangeNorth,
-    North,
-    Attitude,
-    P,
-    Q,
-    R,
-    Latitude,
-    Longitude,
-}
-
-impl Quantity {
-    fn name(self) -> &'static str {
-        match self {
-            Quantity::Altitude => "altitude",
-            Quantity::East => "east position",
-            Quantity::DownrangeEast => "downrange (east)",
-            Quantity::DownrangeNorth => "downrange (north)",
-            Quantity::North => "north position",
-            Quantity::Attitude => "attitude (rotation angle)",
-            Quantity::P => "body rate p",
-            Quantity::Q => "body rate q",
-            Quantity::R => "body rate r",
-            Quantity::Latitude => "latitude",
-            Quantity::Longitude => "longitude",
-        }
-    }
-    fn unit(self) -> &'static str {
-        match self {
-            Quantity::Altitude
-            | Quantity::East
-            | Quantity::DownrangeEast
-            | Quantity::DownrangeNorth
-            | Quantity::North => "m",
-            Quantity::Attitude | Quantity::Latitude | Quantity::Longitude => "deg",
-            Quantity::P | Quantity::Q | Quantity::R => "deg/s",
-        }
-    }
-}
-
-/// How a quantity is gated in a case: (quantity, tolerance, gated against SIM 4, SIM 5).
-type Gate = (Quantity, Option<f64>, bool, bool);
-
-/// One check-case flown by one simulator.
-#[derive(Debug)]
-pub struct NescCase {
-    /// Case number.
-    pub number: u32,
-    /// The simulator: its case file is `validation/cases/nesc_NN.ron` (TumSim) or
-    /// `nesc_NN_parsim.ron` (ParSim).
-    engine: Engine,
-    title: &'static str,
-    gates: &'static [Gate],
-}
-
-impl NescCase {
-    /// The case file, relative to the workspace root.
-    fn file(&self) -> String {
-        match self.engine {
-            Engine::TumSim => format!("validation/cases/nesc_{:02}.ron", self.number),
-            Engine::ParSim => format!("validation/cases/nesc_{:02}_parsim.ron", self.number),
-        }
-    }
-
-    /// The section id (also the prefix of its plot).
-    fn id(&self) -> String {
-        match self.engine {
-            Engine::TumSim => format!("nesc_{:02}", self.number),
-            Engine::ParSim => format!("nesc_{:02}_parsim", self.number),
-        }
-    }
-}
-
-/// Position gates of ParSim's cases 6 and 7 (issue 13): altitude, east and north within 5 mm
-/// of SIM 5.
-const PARSIM_POSITION: &[Gate] = &[
-    (Quantity::Altitude, Some(5e-3), false, true),
-    (Quantity::East, Some(5e-3), false, true),
-    (Quantity::North, Some(5e-3), false, true),
-];
-
-/// The six cases of the data set flown by TumSim, and cases 6 and 7 flown by ParSim.
-pub const CASES: [NescCase; 8] = [
-    NescCase {
-        number: 1,
-        engine: Engine::TumSim,
-        title: "dragless sphere",
-        gates: &[
-            (Quantity::Altitude, Some(1e-3), true, true),
-            (Quantity::East, Some(1e-3), true, true),
-        ],
-    },
-    NescCase {
-        number: 2,
-        engine: Engine::TumSim,
-        title: "tumbling brick, no aerodynamics",
-        gates: &[
-            (Quantity::Attitude, Some(0.01), true, true),
-            (Quantity::P, Some(0.005), true, true),
-            (Quantity::Q, Some(0.005), true, true),
-            (Quantity::R, Some(0.005), true, true),
-            (Quantity::Altitude, None, false, false),
-            (Quantity::Latitude, None, false, false),
-            (Quantity::Longitude, None, false, false),
-        ],
-    },
-    NescCase {
-        number: 6,
-        engine: Engine::TumSim,
-        title: "sphere with drag",
-        gates: &[(Quantity::Altitude, Some(5e-3), false, true)],
-    },
-    NescCase {
-        number: 7,
-        engine: Engine::TumSim,
-        title: "sphere with drag, steady wind",
-        gates: &[(Quantity::Altitude, Some(5e-3), false, true)],
-    },
-    NescCase {
-        number: 9,
-        engine: Engine::TumSim,
-        title: "eastward cannonball",
-        gates: &[
-            (Quantity::Altitude, Some(1e-2), false, true),
-            (Quantity::DownrangeEast, Some(1e-2), false, true),
-        ],
-    },
-    NescCase {
-        number: 10,
-        engine: Engine::TumSim,
-        title: "northward cannonball",
-        gates: &[
-            (Quantity::Altitude, Some(1e-2), false, true),
-            (Quantity::DownrangeNorth, Some(1e-2), false, true),
-        ],
-    },
-    NescCase {
-        number: 6,
-        engine: Engine::ParSim,
-        title: "sphere with drag",
-        gates: PARSIM_POSITION,
-    },
-    NescCase {
-        number: 7,
-        engine: Engine::ParSim,
-        title: "sphere with drag, steady wind",
-        gates: PARSIM_POSITION,
-    },
-];
-
-/// One sample of a trajectory, SI except angles in degrees.
-#[derive(Clone, Copy, Debug)]
-struct Sample {
-    t: f64,
-    lat_deg: f64,
-    lon_deg: f64,
-    alt_m: f64,
-    euler_deg: [f64; 3], // yaw, pitch, roll
-    rates_deg_s: [f64; 3],
-}
-
-impl Sample {
-    fn value(&self, q: Quantity) -> f64 {
-        let wgs = Ellipsoid::WGS84;
-        match q {
-            Quantity::Altitude => self.alt_m,
-            Quantity::East => {
-                let g = Geodetic {
-                    latitude_rad: self.lat_deg.to_radians(),
-                    longitude_rad: self.lon_deg.to_radians(),
-                    height_m: self.alt_m,
-                };
-                wgs.geodetic_to_ecef(&g)[1]
-            }
-            Quantity::DownrangeEast => wgs.semi_major_axis_m * self.lon_deg.to_radians(),
-            Quantity::DownrangeNorth | Quantity::North => {
-                let e2 = wgs.flattening * (2.0 - wgs.flattening);
-                wgs.semi_major_axis_m * (1.0 - e2) * self.lat_deg.to_radians()
-            }
-            Quantity::P => self.rates_deg_s[0],
-            Quantity::Q => self.rates_deg_s[1],
-            Quantity::R => self.rates_deg_s[2],
-            Quantity::Latitude => self.lat_deg,
-            Quantity::Longitude => self.lon_deg,
-            Quantity::Attitude => 0.0,
-        }
-    }
-}
-
-/// |a − b| for quantity q (the rotation angle for the attitude).
-fn difference(q: Quantity, a: &Sample, b: &Sample) -> f64 {
-    match q {
-        Quantity::Attitude => {
-            let qa = quaternion_ned_from_body(&euler(a));
-            let qb = quaternion_ned_from_body(&euler(b));
-            rotation_angle_between(&qa, &qb).to_degrees()
-        }
-        _ => (a.value(q) - b.value(q)).abs(),
-    }
-}
-
-fn euler(s: &Sample) -> Euler321 {
-    let [y, p, r] = s.euler_deg;
-    Euler321 {
-        yaw_rad: y.to_radians(),
-        pitch_rad: p.to_radians(),
-        roll_rad: r.to_radians(),
-    }
-}
-
-/// Samples keyed by time in milliseconds, only on the 0.1 s grid from 0 to 30 s.
-type Grid = BTreeMap<i64, Sample>;
-
-fn on_grid(samples: impl IntoIterator<Item = Sample>) -> Grid {
-    let mut g = Grid::new();
-    for s in samples {
-        let ms = (s.t * 1000.0).round() as i64;
-        if (0..=30_000).contains(&ms) && ms % 100 == 0 && ((ms as f64) / 1000.0 - s.t).abs() < 5e-4
-        {
-            g.entry(ms).or_insert(s);
-        }
-    }
-    g
-}
-
-fn nasa_samples(csv: &NumericCsv) -> Result<Vec<Sample>> {
-    let t = csv.column("time")?;
-    let lat = csv.column("latitude_deg")?;
-    let lon = csv.column("longitude_deg")?;
-    let alt = csv.column("altitudeMsl_ft")?;
-    let yaw = csv.column("eulerAngle_deg_Yaw")?;
-    let pitch = csv.column("eulerAngle_deg_Pitch")?;
-    let roll = csv.column("eulerAngle_deg_Roll")?;
-    let p = csv.column("bodyAngularRateWrtEi_deg_s_Roll")?;
-    let q = csv.column("bodyAngularRateWrtEi_deg_s_Pitch")?;
-    let r = csv.column("bodyAngularRateWrtEi_deg_s_Yaw")?;
-    Ok((0..csv.len())
-        .map(|i| Sample {
-            t: t[i],
-            lat_deg: lat[i],
-            lon_deg: lon[i],
-            alt_m: alt[i] * FT,
-            euler_deg: [yaw[i], pitch[i], roll[i]],
-            rates_deg_s: [p[i], q[i], r[i]],
-        })
-        .collect())
-}
 
 /// edl's samples of the case file: latitude, longitude and altitude from either simulator;
 /// attitude and body rates from TumSim (ParSim's point mass has none: NaN, never gated).
-fn edl_samples(engine: Engine, case_path: &Path) -> Result<Vec<Sample>> {
+fn edl_samples(simulator: Simulator, case_path: &Path) -> Result<Vec<Sample>> {
+    let engine = match simulator {
+        Simulator::TumSim => Engine::TumSim,
+        Simulator::ParSim => Engine::ParSim,
+    };
     let run = run_file(engine, case_path, &[])?;
-    let t = run.column("time_s")?;
-    let col = |name: &str| -> Result<&[f64]> {
-        let c = run.column(name)?;
-        if c.len() != t.len() {
-            bail!("edl output column `{name}` differs in length from `time_s`");
-        }
-        Ok(c)
-    };
-    let attitude = |name: &str| -> Result<Option<&[f64]>> {
-        match engine {
-            Engine::TumSim => col(name).map(Some),
-            Engine::ParSim => Ok(None),
-        }
-    };
-    let (lat, lon, alt) = (
-        col("latitude_deg")?,
-        col("longitude_deg")?,
-        col("altitude_m")?,
-    );
-    let angles = [
-        attitude("yaw_deg")?,
-        attitude("pitch_deg")?,
-        attitude("roll_deg")?,
-    ];
-    let rates = [
-        attitude("p_deg_s")?,
-        attitude("q_deg_s")?,
-        attitude("r_deg_s")?,
-    ];
-    let at = |c: Option<&[f64]>, i: usize| c.map_or(f64::NAN, |c| c[i]);
-    Ok((0..t.len())
-        .map(|i| Sample {
-            t: t[i],
-            lat_deg: lat[i],
-            lon_deg: lon[i],
-            alt_m: alt[i],
-            euler_deg: angles.map(|c| at(c, i)),
-            rates_deg_s: rates.map(|c| at(c, i)),
-        })
-        .collect())
-}
-
-/// Largest difference over the common grid points, with its time; None if nothing matched.
-fn max_difference(q: Quantity, a: &Grid, b: &Grid) -> Option<(f64, f64, usize)> {
-    let mut worst: Option<(f64, f64)> = None;
-    let mut n = 0;
-    for (ms, sa) in a {
-        if let Some(sb) = b.get(ms) {
-            n += 1;
-            let d = difference(q, sa, sb);
-            let d = if d.is_nan() { f64::INFINITY } else { d };
-            if worst.is_none_or(|(w, _)| d > w) {
-                worst = Some((d, *ms as f64 / 1000.0));
-            }
-        }
-    }
-    worst.map(|(d, t)| (d, t, n))
-}
-
-fn difference_series(q: Quantity, a: &Grid, b: &Grid) -> Vec<(f64, f64)> {
-    a.iter()
-        .filter_map(|(ms, sa)| {
-            b.get(ms)
-                .map(|sb| (*ms as f64 / 1000.0, difference(q, sa, sb)))
-        })
-        .collect()
+    let samples = edl_validation::nesc::edl_samples(
+        |name| run.column(name).ok(),
+        simulator == Simulator::TumSim,
+    )?;
+    Ok(samples)
 }
 
 /// Runs entry `index` of [`CASES`].
@@ -373,13 +55,13 @@ pub fn run(index: usize, root: &Path, nesc_dir: Option<&Path>) -> CaseResult {
     };
     let number = case.number;
     let file = case.file();
-    let (title, short, simulator) = match case.engine {
-        Engine::TumSim => (
+    let (title, short, simulator) = match case.simulator {
+        Simulator::TumSim => (
             format!("NESC check-case {number}: {}", case.title),
             format!("NESC case {number}"),
             String::new(),
         ),
-        Engine::ParSim => (
+        Simulator::ParSim => (
             format!("NESC check-case {number}: {} (ParSim)", case.title),
             format!("NESC case {number} (ParSim)"),
             " ParSim's 3DOF point mass flies the check-case (the sphere's only aerodynamic force \
@@ -413,13 +95,14 @@ pub fn run(index: usize, root: &Path, nesc_dir: Option<&Path>) -> CaseResult {
         ..Section::default()
     };
     let Some(dir) = nesc_dir else {
-        let ci = crate::util::ci();
+        let ci = edl_validation::data_set::ci();
         let reason = "set EDL_NESC_DIR to the folder of the NESC check-case CSVs";
-        for (q, tol, _, _) in case.gates {
-            let tolerance = match tol {
-                Some(t) => crate::model::Tolerance::Max(*t),
+        for gate in case.gates {
+            let tolerance = match gate.tolerance {
+                Some(t) => crate::model::Tolerance::Max(t),
                 None => crate::model::Tolerance::None,
             };
+            let q = gate.quantity;
             section
                 .checks
                 .push(Check::skipped(q.name(), &tolerance, q.unit(), reason, ci));
@@ -447,25 +130,15 @@ pub fn run(index: usize, root: &Path, nesc_dir: Option<&Path>) -> CaseResult {
     }
 }
 
-fn compare(
-    case: &NescCase,
-    case_path: &Path,
-    dir: &Path,
-    section: &mut Section,
-) -> Result<Vec<Plot>> {
+fn compare(case: &Case, case_path: &Path, dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
     let n = case.number;
-    let sim = |s: u32| -> Result<Grid> {
-        let path = dir.join(format!("case_{n:02}/Atmos_{n:02}_sim_{s:02}.csv"));
-        Ok(on_grid(nasa_samples(&read_csv_numeric(&path)?)?))
-    };
-    let sim4 = sim(4)?;
-    let sim5 = sim(5)?;
+    let sim4 = read_sim(dir, n, 4)?;
+    let sim5 = read_sim(dir, n, 5)?;
     if !case_path.is_file() {
         bail!("case file {} is missing", case_path.display());
     }
-    let edl_all = edl_samples(case.engine, case_path)?;
-    let edl = on_grid(edl_all.iter().copied());
-    if edl.len() != 301 {
+    let edl = on_grid(edl_samples(case.simulator, case_path)?);
+    if edl.len() != GRID_POINTS {
         section.checks.push(Check::failed_run(
             "comparison times covered",
             &format!(
@@ -474,7 +147,8 @@ fn compare(
             ),
         ));
     }
-    for (q, tol, g4, g5) in case.gates {
+    for gate in case.gates {
+        let (q, tol, g4, g5) = (&gate.quantity, &gate.tolerance, &gate.sim4, &gate.sim5);
         let nasa = max_difference(*q, &sim4, &sim5);
         let nasa_note = nasa.map_or(String::new(), |(d, _, _)| {
             format!("SIM 4 vs SIM 5: {} {}", num(d), q.unit())
@@ -503,7 +177,7 @@ fn compare(
     let not_gated = case
         .gates
         .iter()
-        .any(|(_, tol, g4, g5)| tol.is_none() || !g4 || !g5);
+        .any(|g| g.tolerance.is_none() || !g.sim4 || !g.sim5);
     if not_gated {
         section.notes.push(
             "Rows without a tolerance are shown for context: issue 5 gates only the quantities \
@@ -515,7 +189,7 @@ fn compare(
 }
 
 fn plots(
-    case: &NescCase,
+    case: &Case,
     edl: &Grid,
     sim4: &Grid,
     sim5: &Grid,
@@ -634,11 +308,7 @@ fn plots(
             section.plots.push((file.to_string(), caption.to_string()));
         }
     } else {
-        let panels: Vec<Panel> = case
-            .gates
-            .iter()
-            .map(|(q, _, _, _)| diff_panel(*q))
-            .collect();
+        let panels: Vec<Panel> = case.gates.iter().map(|g| diff_panel(g.quantity)).collect();
         let file = format!("{}_difference.svg", case.id().replace('_', ""));
         out.push(Plot {
             file: file.clone(),
@@ -648,7 +318,7 @@ fn plots(
             file,
             format!(
                 "NESC case {n}{}: differences of the compared quantities, log scale",
-                if case.engine == Engine::ParSim {
+                if case.simulator == Simulator::ParSim {
                     " (ParSim)"
                 } else {
                     ""

@@ -6,37 +6,22 @@
 //! Tolerances are those of issue 2: against the reference table pressure and density within
 //! 1e-5 relative below 86 km and 0.2 % from 86 to 1000 km, temperature within 0.01 K; against
 //! the published levels 1e-4 relative below 86 km and 0.2 % above. As in the issue's wording,
-//! 86 km itself belongs to the upper band ("from 86 to 1000 km").
+//! 86 km itself belongs to the upper band ("from 86 to 1000 km"). The files, the bands, the error
+//! measures and the gates are edl-validation's ([`edl_validation::us76`],
+//! [`edl_validation::gates`]), which edl-atmos's reference tests assert too.
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use edl_atmos::{Atmosphere, Us76};
+use edl_atmos::Us76;
+use edl_validation::gates::US76_TABLE_TEMPERATURE_K;
+use edl_validation::us76::{
+    Band, PUBLISHED_LEVELS, PUBLISHED_QUANTITIES, REFERENCE_TABLE, Worst, evaluate,
+    published_errors, read_published_levels, read_reference_table, table_errors,
+};
 
 use crate::model::{CaseResult, Check, Plot, Section, Tolerance, num};
 use crate::plot::{Panel, Series, render};
-use crate::util::read_csv_numeric;
-
-const LOWER_TOP_M: f64 = 86_000.0;
-
-#[derive(Clone, Copy, Debug, Default)]
-struct Worst {
-    error: f64,
-    altitude_m: f64,
-    count: usize,
-}
-
-impl Worst {
-    fn add(&mut self, error: f64, altitude_m: f64) {
-        self.count += 1;
-        // A NaN error counts as infinitely bad.
-        let e = if error.is_nan() { f64::INFINITY } else { error };
-        if e > self.error || self.count == 1 {
-            self.error = e;
-            self.altitude_m = altitude_m;
-        }
-    }
-}
 
 /// Runs the US76 comparison. `dir` is `EDL_US76_DIR` (None when unset).
 pub fn run(dir: Option<&Path>) -> CaseResult {
@@ -58,7 +43,7 @@ pub fn run(dir: Option<&Path>) -> CaseResult {
         ..Section::default()
     };
     let Some(dir) = dir else {
-        let ci = crate::util::ci();
+        let ci = edl_validation::data_set::ci();
         let reason =
             "set EDL_US76_DIR to the folder with reference_table.csv and published_levels.csv";
         for q in [
@@ -97,19 +82,9 @@ pub fn run(dir: Option<&Path>) -> CaseResult {
     }
 }
 
-fn rel(a: f64, b: f64) -> f64 {
-    ((a - b) / b).abs()
-}
-
 fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
     let atmosphere = Us76::new();
-    let table = read_csv_numeric(&dir.join("reference_table.csv"))?;
-    let z = table.column("altitude_m")?;
-    let t = table.column("temperature_K")?;
-    let p = table.column("pressure_Pa")?;
-    let rho = table.column("density_kg_m3")?;
-    let m = table.column("molar_mass_kg_mol")?;
-    let a = table.column("speed_of_sound_m_s")?;
+    let table = read_reference_table(dir)?;
 
     // [band][quantity]: T (K abs), p rel, rho rel, a rel, M rel.
     let mut worst = [[Worst::default(); 5]; 2];
@@ -117,29 +92,23 @@ fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
     let mut curve_p = Vec::new();
     let mut curve_rho = Vec::new();
     let mut failures = 0usize;
-    for i in 0..z.len() {
-        let band = usize::from(z[i] >= LOWER_TOP_M);
-        match atmosphere.state(z[i]) {
-            Ok(s) => {
-                let e = [
-                    (s.temperature_k - t[i]).abs(),
-                    rel(s.pressure_pa, p[i]),
-                    rel(s.density_kg_m3, rho[i]),
-                    rel(s.speed_of_sound_m_s, a[i]),
-                    rel(s.molar_mass_kg_mol, m[i]),
-                ];
+    for row in &table {
+        let band = Band::of(row.altitude_m).index();
+        match evaluate(&atmosphere, row.altitude_m) {
+            Some(s) => {
+                let e = table_errors(&s, &row.values);
                 for (k, ek) in e.iter().enumerate() {
-                    worst[band][k].add(*ek, z[i]);
+                    worst[band][k].add(*ek, row.altitude_m);
                 }
-                let km = z[i] / 1000.0;
-                curve_t.push((km, e[0] / t[i]));
+                let km = row.altitude_km;
+                curve_t.push((km, e[0] / row.values.temperature_k));
                 curve_p.push((km, e[1]));
                 curve_rho.push((km, e[2]));
             }
-            Err(_) => {
+            None => {
                 failures += 1;
                 for w in &mut worst[band] {
-                    w.add(f64::INFINITY, z[i]);
+                    w.add(f64::INFINITY, row.altitude_m);
                 }
             }
         }
@@ -151,16 +120,16 @@ fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
             w.count
         )
     };
-    let label = "reference_table.csv";
-    let bands = [("below 86 km", 1e-5), ("86–1000 km", 2e-3)];
-    for (b, (name, tol)) in bands.iter().enumerate() {
+    let label = REFERENCE_TABLE;
+    for band in [Band::Lower, Band::Upper] {
+        let (b, name, tol) = (band.index(), band.name(), band.table_tolerance());
         let w = &worst[b];
         section.checks.push(Check::metric(
             &format!("table: temperature |ΔT|, {name}"),
             "K",
             Some(w[0].error),
             label,
-            Some(0.01),
+            Some(US76_TABLE_TEMPERATURE_K),
             &where_(&w[0]),
         ));
         section.checks.push(Check::metric(
@@ -168,7 +137,7 @@ fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
             "",
             Some(w[1].error),
             label,
-            Some(*tol),
+            Some(tol),
             &where_(&w[1]),
         ));
         section.checks.push(Check::metric(
@@ -176,7 +145,7 @@ fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
             "",
             Some(w[2].error),
             label,
-            Some(*tol),
+            Some(tol),
             &where_(&w[2]),
         ));
         let a_note = if b == 0 {
@@ -212,49 +181,29 @@ fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
     }
 
     // Published levels.
-    let levels = read_csv_numeric(&dir.join("published_levels.csv"))?;
-    let lz = levels.column("altitude_km")?;
-    let cols = [
-        ("temperature_K", "temperature |ΔT/T|"),
-        ("pressure_Pa", "pressure |Δp/p|"),
-        ("density_kg_m3", "density |Δρ/ρ|"),
-        ("speed_of_sound_m_s", "speed of sound |Δa/a|"),
-    ];
+    let levels = read_published_levels(dir)?;
     let mut level_points: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
     let mut lworst = [[Worst::default(); 4]; 2];
-    for (i, z_km) in lz.iter().enumerate() {
-        let zm = z_km * 1000.0;
-        let band = usize::from(zm >= LOWER_TOP_M);
-        let state = atmosphere.state(zm).ok();
-        for (k, (col, _)) in cols.iter().enumerate() {
-            let v = levels.column(col)?[i];
-            if v.is_nan() {
+    for row in &levels {
+        let band = Band::of(row.altitude_m).index();
+        let state = evaluate(&atmosphere, row.altitude_m);
+        let errors = published_errors(state.as_ref(), &row.values);
+        for (k, e) in errors.iter().enumerate() {
+            let Some(e) = *e else {
                 continue; // empty = not checked
-            }
-            let e = match &state {
-                Some(s) => {
-                    let mine = [
-                        s.temperature_k,
-                        s.pressure_pa,
-                        s.density_kg_m3,
-                        s.speed_of_sound_m_s,
-                    ][k];
-                    rel(mine, v)
-                }
-                None => f64::INFINITY,
             };
-            lworst[band][k].add(e, zm);
+            lworst[band][k].add(e, row.altitude_m);
             if k == 1 {
-                level_points[0].push((*z_km, e));
+                level_points[0].push((row.altitude_km, e));
             } else if k == 2 {
-                level_points[1].push((*z_km, e));
+                level_points[1].push((row.altitude_km, e));
             }
         }
     }
-    let label = "published_levels.csv";
-    let bands = [("below 86 km", 1e-4), ("86–1000 km", 2e-3)];
-    for (b, (name, tol)) in bands.iter().enumerate() {
-        for (k, (_, q)) in cols.iter().enumerate() {
+    let label = PUBLISHED_LEVELS;
+    for band in [Band::Lower, Band::Upper] {
+        let (b, name, tol) = (band.index(), band.name(), band.published_tolerance());
+        for (k, q) in PUBLISHED_QUANTITIES.iter().enumerate() {
             let w = &lworst[b][k];
             if w.count == 0 {
                 continue;
@@ -264,7 +213,7 @@ fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
                 "",
                 Some(w.error),
                 label,
-                Some(*tol),
+                Some(tol),
                 &format!(
                     "worst at {} km, {} levels",
                     num(w.altitude_m / 1000.0),
@@ -275,10 +224,10 @@ fn compare(dir: &Path, section: &mut Section) -> Result<Vec<Plot>> {
     }
 
     for c in &mut section.checks {
-        let band = if c.quantity.ends_with("below 86 km") {
-            "below 86 km"
+        let band = if c.quantity.ends_with(Band::Lower.name()) {
+            Band::Lower.name()
         } else {
-            "86–1000 km"
+            Band::Upper.name()
         };
         if c.quantity.starts_with("table: ") {
             c.group = Some(format!("reference table, {band}: |ΔT|, |Δp/p|, |Δρ/ρ|"));

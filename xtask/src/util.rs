@@ -12,90 +12,6 @@ pub fn workspace_root() -> PathBuf {
         .map_or_else(|| here.to_path_buf(), Path::to_path_buf)
 }
 
-/// The folder named by an environment variable, if set, non-empty and existing.
-pub fn data_dir(var: &str) -> Option<PathBuf> {
-    let v = std::env::var_os(var)?;
-    if v.is_empty() {
-        return None;
-    }
-    let p = PathBuf::from(v);
-    p.is_dir().then_some(p)
-}
-
-/// True when the `CI` environment variable is set to anything but "", "0" or "false": a
-/// missing reference data set is then a failure, never a skip.
-pub fn ci() -> bool {
-    std::env::var("CI").is_ok_and(|v| is_ci_value(&v))
-}
-
-fn is_ci_value(v: &str) -> bool {
-    let v = v.trim();
-    !(v.is_empty() || v == "0" || v.eq_ignore_ascii_case("false"))
-}
-
-/// A numeric CSV file: header names and columns of f64 (empty cells are NaN).
-#[derive(Debug)]
-pub struct NumericCsv {
-    headers: Vec<String>,
-    columns: Vec<Vec<f64>>,
-}
-
-impl NumericCsv {
-    /// The column with this header (its first occurrence: NESC SIM 5 repeats one).
-    pub fn column(&self, name: &str) -> Result<&[f64]> {
-        let i = self
-            .headers
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("no column `{name}`"))?;
-        Ok(&self.columns[i])
-    }
-
-    /// Number of rows.
-    pub fn len(&self) -> usize {
-        self.columns.first().map_or(0, Vec::len)
-    }
-}
-
-/// Reads a CSV file of numbers with one header row; lines starting with `#` are comments.
-pub fn read_csv_numeric(path: &Path) -> Result<NumericCsv> {
-    let mut reader = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .flexible(false)
-        .from_path(path)
-        .with_context(|| format!("opening {}", path.display()))?;
-    let headers: Vec<String> = reader
-        .headers()
-        .with_context(|| format!("reading the header of {}", path.display()))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let mut columns = vec![Vec::new(); headers.len()];
-    for (line, record) in reader.records().enumerate() {
-        let record = record.with_context(|| format!("{}: row {}", path.display(), line + 1))?;
-        for (i, cell) in record.iter().enumerate() {
-            let v = if cell.is_empty() {
-                f64::NAN
-            } else {
-                cell.parse::<f64>().with_context(|| {
-                    format!(
-                        "{}: row {}, column {}: `{cell}`",
-                        path.display(),
-                        line + 1,
-                        i + 1
-                    )
-                })?
-            };
-            columns[i].push(v);
-        }
-    }
-    if columns.first().is_none_or(Vec::is_empty) {
-        bail!("{} has no data rows", path.display());
-    }
-    Ok(NumericCsv { headers, columns })
-}
-
 /// One step of a path like `stages[0].deploy.time_s`.
 #[derive(Debug, PartialEq)]
 enum Step<'a> {
@@ -215,15 +131,6 @@ mod tests {
         let mut w = v.clone();
         json_set(&mut w, "stages[0].deploy.time_s", serde_json::json!(4.0)).unwrap_or(());
         assert_eq!(json_f64(&w, "stages[0].deploy.time_s"), Some(4.0));
-    }
-
-    #[test]
-    fn ci_values() {
-        assert!(is_ci_value("1"));
-        assert!(is_ci_value("true"));
-        assert!(!is_ci_value(""));
-        assert!(!is_ci_value("0"));
-        assert!(!is_ci_value("FALSE"));
     }
 
     #[test]

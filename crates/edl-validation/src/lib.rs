@@ -11,9 +11,11 @@
 //!   differences, the 0.1 s comparison grid and the cases flown with their gates;
 //! - [`gates`]: every tolerance, as a named constant with its source.
 //!
-//! The crate depends on edl-core only (geodesy and rotations for the derived quantities): the
-//! simulators and the atmosphere are run by the callers, so that the tests of edl-atmos,
-//! edl-parsim and edl-tumsim can use it without a dependency cycle. It is not published
+//! The crate depends on edl-core (geodesy and rotations for the derived quantities) and
+//! edl-atmos (the [`Atmosphere`](edl_atmos::Atmosphere) trait the US76 comparison evaluates);
+//! the simulators are run by the callers, so that the tests of edl-parsim and edl-tumsim use
+//! it without a cycle. edl-atmos's integration tests use it as a dev-dependency (a cycle
+//! Cargo allows for integration tests, which link the one edl-atmos library). It is not published
 //! (`publish = false`): the data sets it reads are never shipped with edl.
 //!
 //! ```

@@ -15,6 +15,8 @@
 
 use std::path::Path;
 
+use edl_atmos::{Atmosphere, AtmosphereState};
+
 use crate::gates::{US76_PUBLISHED_LOWER_REL, US76_TABLE_LOWER_REL, US76_UPPER_REL};
 use crate::{NumericCsv, ValidationError, read_numeric_csv};
 
@@ -94,6 +96,23 @@ pub struct Values {
     pub molar_mass_kg_mol: f64,
 }
 
+impl From<&AtmosphereState> for Values {
+    fn from(s: &AtmosphereState) -> Values {
+        Values {
+            temperature_k: s.temperature_k,
+            pressure_pa: s.pressure_pa,
+            density_kg_m3: s.density_kg_m3,
+            speed_of_sound_m_s: s.speed_of_sound_m_s,
+            molar_mass_kg_mol: s.molar_mass_kg_mol,
+        }
+    }
+}
+
+/// The model's values at a geometric altitude [m]; `None` where the model fails there.
+pub fn evaluate(model: &impl Atmosphere, altitude_m: f64) -> Option<Values> {
+    model.state(altitude_m).ok().map(|s| Values::from(&s))
+}
+
 /// One row of a reference file: geometric altitude [m] and the reference values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {
@@ -131,15 +150,25 @@ pub const PUBLISHED_QUANTITIES: [&str; 4] = [
 ];
 
 /// Relative errors of a model against a published level: T, p, ρ, a; `None` where the level
-/// does not give the quantity.
-pub fn published_errors(model: &Values, reference: &Values) -> [Option<f64>; 4] {
-    let pairs = [
-        (model.temperature_k, reference.temperature_k),
-        (model.pressure_pa, reference.pressure_pa),
-        (model.density_kg_m3, reference.density_kg_m3),
-        (model.speed_of_sound_m_s, reference.speed_of_sound_m_s),
-    ];
-    pairs.map(|(m, r)| (!r.is_nan()).then(|| relative_error(m, r)))
+/// does not give the quantity. A model that failed at this altitude (`None`) is infinitely
+/// wrong wherever the level gives a value.
+pub fn published_errors(model: Option<&Values>, reference: &Values) -> [Option<f64>; 4] {
+    let pick = |v: &Values| {
+        [
+            v.temperature_k,
+            v.pressure_pa,
+            v.density_kg_m3,
+            v.speed_of_sound_m_s,
+        ]
+    };
+    let mine = model.map(pick);
+    let mut out = [None; 4];
+    for (k, r) in pick(reference).into_iter().enumerate() {
+        if !r.is_nan() {
+            out[k] = Some(mine.map_or(f64::INFINITY, |m| relative_error(m[k], r)));
+        }
+    }
+    out
 }
 
 /// The largest error seen in a band, where it occurs, and how many rows were compared.
