@@ -42,7 +42,7 @@ fn edl_samples(simulator: Simulator, case_path: &Path) -> Result<Vec<Sample>> {
     };
     let run = run_file(engine, case_path, &[])?;
     let samples = edl_validation::nesc::edl_samples(
-        |name| run.column(name).ok(),
+        |name| run.column(name).ok().map(<[f64]>::to_vec),
         simulator == Simulator::TumSim,
     )?;
     Ok(samples)

@@ -4,6 +4,11 @@
 //! them; a gate is changed here or nowhere. Issue numbers refer to the project's issue tracker,
 //! where each gate was set.
 
+/// Whether `error` is within `tolerance` (`error ≤ tolerance`; a NaN error never is).
+pub fn within(error: f64, tolerance: f64) -> bool {
+    error <= tolerance
+}
+
 /// US76 against the reference table, below 86 km: pressure and density within 1e-5 relative
 /// (issue 2; the table is an independent computation of the standard's closed-form layers, so
 /// only rounding separates them).

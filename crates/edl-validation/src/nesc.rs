@@ -28,7 +28,7 @@ use edl_core::rotation::{Euler321, quaternion_ned_from_body, rotation_angle_betw
 
 use crate::gates::{
     NESC_BRICK_ATTITUDE_DEG, NESC_BRICK_RATE_DEG_S, NESC_CANNONBALL_M, NESC_DRAG_SPHERE_M,
-    NESC_DRAGLESS_POSITION_M,
+    NESC_DRAGLESS_POSITION_M, within,
 };
 use crate::{NumericCsv, ValidationError, read_numeric_csv};
 
@@ -138,8 +138,8 @@ impl Gate {
         }
     }
 
-    /// Whether the difference `error` to simulator `sim` (4 or 5) passes this gate; `None`
-    /// when the gate does not apply to that simulator.
+    /// Whether the difference `error` to simulator `sim` (4 or 5) passes this gate (a NaN
+    /// never does); `None` when the gate does not apply to that simulator.
     pub fn passes(&self, sim: u32, error: f64) -> Option<bool> {
         let gated = match sim {
             4 => self.sim4,
@@ -147,7 +147,7 @@ impl Gate {
             _ => false,
         };
         let tolerance = self.tolerance.filter(|_| gated)?;
-        Some(error <= tolerance)
+        Some(within(error, tolerance))
     }
 }
 
@@ -393,9 +393,9 @@ pub fn read_sim(dir: &Path, case: u32, sim: u32) -> Result<Grid, ValidationError
 /// edl's samples from its trajectory columns (`time_s`, `latitude_deg`, `longitude_deg`,
 /// `altitude_m`; with `attitude`, also `yaw_deg`, `pitch_deg`, `roll_deg`, `p_deg_s`,
 /// `q_deg_s`, `r_deg_s`, which a point mass lacks: NaN then). `column` returns a column by
-/// name; a missing or shorter column is an error naming it.
-pub fn edl_samples<'a>(
-    column: impl Fn(&str) -> Option<&'a [f64]>,
+/// name (the simulators' `series`); a missing or shorter column is an error naming it.
+pub fn edl_samples(
+    column: impl Fn(&str) -> Option<Vec<f64>>,
     attitude: bool,
 ) -> Result<Vec<Sample>, ValidationError> {
     let missing = |name: &str| ValidationError::MissingColumn {
@@ -403,12 +403,12 @@ pub fn edl_samples<'a>(
         column: name.to_string(),
     };
     let t = column("time_s").ok_or_else(|| missing("time_s"))?;
-    let col = |name: &str| -> Result<&'a [f64], ValidationError> {
+    let col = |name: &str| -> Result<Vec<f64>, ValidationError> {
         column(name)
             .filter(|c| c.len() == t.len())
             .ok_or_else(|| missing(name))
     };
-    let optional = |name: &str| -> Result<Option<&'a [f64]>, ValidationError> {
+    let optional = |name: &str| -> Result<Option<Vec<f64>>, ValidationError> {
         if attitude {
             col(name).map(Some)
         } else {
@@ -430,17 +430,48 @@ pub fn edl_samples<'a>(
         optional("q_deg_s")?,
         optional("r_deg_s")?,
     ];
-    let at = |c: Option<&[f64]>, i: usize| c.map_or(f64::NAN, |c| c[i]);
+    let at = |c: &Option<Vec<f64>>, i: usize| c.as_ref().map_or(f64::NAN, |c| c[i]);
     Ok((0..t.len())
         .map(|i| Sample {
             t: t[i],
             lat_deg: lat[i],
             lon_deg: lon[i],
             alt_m: alt[i],
-            euler_deg: angles.map(|c| at(c, i)),
-            rates_deg_s: rates.map(|c| at(c, i)),
+            euler_deg: [0, 1, 2].map(|k| at(&angles[k], i)),
+            rates_deg_s: [0, 1, 2].map(|k| at(&rates[k], i)),
         })
         .collect())
+}
+
+/// The worst difference of every gated quantity of `case` against NASA's SIM 4 and SIM 5:
+/// one [`Outcome`] per gate and simulator, in the order of `case.gates`.
+pub fn compare(case: &Case, edl: &Grid, sim4: &Grid, sim5: &Grid) -> Vec<Outcome> {
+    let mut out = Vec::new();
+    for gate in case.gates {
+        for (sim, grid) in [(4, sim4), (5, sim5)] {
+            let worst = max_difference(gate.quantity, edl, grid);
+            out.push(Outcome {
+                gate: *gate,
+                sim,
+                worst,
+                pass: gate.passes(sim, worst.map_or(f64::INFINITY, |w| w.0)),
+            });
+        }
+    }
+    out
+}
+
+/// One gate against one of NASA's simulators.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// The gate.
+    pub gate: Gate,
+    /// NASA's simulator (4 or 5).
+    pub sim: u32,
+    /// [`max_difference`] (None: no common time).
+    pub worst: Option<(f64, f64, usize)>,
+    /// Whether the gate passes (None: not gated against this simulator).
+    pub pass: Option<bool>,
 }
 
 /// The largest difference of `q` over the times common to `a` and `b` (a NaN difference

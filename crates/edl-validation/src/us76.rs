@@ -279,14 +279,13 @@ mod tests {
         assert_eq!(e[0], 0.5);
         assert!((e[1] - 0.01).abs() < 1e-15 && (e[2] - 0.05).abs() < 1e-15);
         assert_eq!(e[3], 0.0);
-        let p = published_errors(
-            &m,
-            &Values {
-                pressure_pa: f64::NAN,
-                ..r
-            },
-        );
+        let partial = Values {
+            pressure_pa: f64::NAN,
+            ..r
+        };
+        let p = published_errors(Some(&m), &partial);
         assert_eq!(p[0], Some(0.0025));
         assert_eq!(p[1], None);
+        assert_eq!(published_errors(None, &partial)[2], Some(f64::INFINITY));
     }
 }
