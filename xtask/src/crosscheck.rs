@@ -173,7 +173,7 @@ fn segment(
 
 /// A number of ParSim's summary by dotted path (`stages[1].deploy.time_s`).
 fn number(v: &Value, path: &str) -> Result<f64> {
-    crate::util::json_f64(v, path)
+    crate::util::number_at(v, path)
         .with_context(|| format!("ParSim's summary has no number `{path}`"))
 }
 

@@ -1,8 +1,8 @@
-//! Small helpers: workspace paths, data-set variables, numeric CSV files, JSON paths.
+//! Small helpers: the workspace root, numbers of a JSON value by parameter path, interpolation.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use edl_study::path::ParamPath;
 use serde_json::Value;
 
 /// The workspace root (the parent of xtask/).
@@ -12,90 +12,10 @@ pub fn workspace_root() -> PathBuf {
         .map_or_else(|| here.to_path_buf(), Path::to_path_buf)
 }
 
-/// One step of a path like `stages[0].deploy.time_s`.
-#[derive(Debug, PartialEq)]
-enum Step<'a> {
-    Key(&'a str),
-    Index(usize),
-}
-
-fn parse_path(path: &str) -> Result<Vec<Step<'_>>> {
-    let mut steps = Vec::new();
-    for part in path.split('.') {
-        let (key, mut rest) = match part.find('[') {
-            Some(i) => (&part[..i], &part[i..]),
-            None => (part, ""),
-        };
-        if !key.is_empty() {
-            steps.push(Step::Key(key));
-        }
-        while let Some(r) = rest.strip_prefix('[') {
-            let Some(end) = r.find(']') else {
-                bail!("unclosed `[` in path `{path}`");
-            };
-            let index: usize = r[..end]
-                .parse()
-                .with_context(|| format!("bad index in path `{path}`"))?;
-            steps.push(Step::Index(index));
-            rest = &r[end + 1..];
-        }
-        if !rest.is_empty() {
-            bail!("bad path `{path}`");
-        }
-    }
-    Ok(steps)
-}
-
-/// The value at `path` in a JSON document, if present.
-pub fn json_get<'a>(value: &'a Value, path: &str) -> Option<&'a Value> {
-    let steps = parse_path(path).ok()?;
-    let mut v = value;
-    for s in steps {
-        v = match s {
-            Step::Key(k) => v.get(k)?,
-            Step::Index(i) => v.get(i)?,
-        };
-    }
-    Some(v)
-}
-
-/// The number at `path`, if present and numeric.
-pub fn json_f64(value: &Value, path: &str) -> Option<f64> {
-    json_get(value, path).and_then(Value::as_f64)
-}
-
-/// Replaces (or inserts, for an object key) the value at `path`.
-pub fn json_set(value: &mut Value, path: &str, new: Value) -> Result<()> {
-    let steps = parse_path(path)?;
-    let Some((last, init)) = steps.split_last() else {
-        bail!("empty path");
-    };
-    let mut v = value;
-    for s in init {
-        v = match s {
-            Step::Key(k) => v
-                .get_mut(*k)
-                .with_context(|| format!("path `{path}`: no key `{k}`"))?,
-            Step::Index(i) => v
-                .get_mut(*i)
-                .with_context(|| format!("path `{path}`: no index {i}"))?,
-        };
-    }
-    match last {
-        Step::Key(k) => {
-            let obj = v
-                .as_object_mut()
-                .with_context(|| format!("path `{path}`: not an object before `{k}`"))?;
-            obj.insert((*k).to_string(), new);
-        }
-        Step::Index(i) => {
-            let slot = v
-                .get_mut(*i)
-                .with_context(|| format!("path `{path}`: no index {i}"))?;
-            *slot = new;
-        }
-    }
-    Ok(())
+/// The number at an edl-study parameter path (`stages[0].deploy.time_s`) of a JSON value
+/// (a summary, a case), if there is one.
+pub fn number_at(value: &Value, path: &str) -> Option<f64> {
+    ParamPath::parse(path).ok()?.get(value).ok()
 }
 
 /// Linear interpolation of a sampled series at `t` (clamped at the ends).
@@ -123,14 +43,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn json_paths() {
+    fn numbers_by_path() {
         let v: Value = serde_json::json!({"stages": [{"deploy": {"time_s": 3.5}}], "a": 1.0});
-        assert_eq!(json_f64(&v, "stages[0].deploy.time_s"), Some(3.5));
-        assert_eq!(json_f64(&v, "a"), Some(1.0));
-        assert_eq!(json_f64(&v, "stages[1].deploy.time_s"), None);
-        let mut w = v.clone();
-        json_set(&mut w, "stages[0].deploy.time_s", serde_json::json!(4.0)).unwrap_or(());
-        assert_eq!(json_f64(&w, "stages[0].deploy.time_s"), Some(4.0));
+        assert_eq!(number_at(&v, "stages[0].deploy.time_s"), Some(3.5));
+        assert_eq!(number_at(&v, "a"), Some(1.0));
+        assert_eq!(number_at(&v, "stages[1].deploy.time_s"), None);
+        assert_eq!(number_at(&v, "stages[0].deploy"), None);
     }
 
     #[test]

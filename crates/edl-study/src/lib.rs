@@ -40,6 +40,7 @@ pub mod load;
 pub mod map_features;
 pub mod metrics;
 pub mod output;
+pub mod override_value;
 pub mod path;
 pub mod plots;
 pub mod provenance;

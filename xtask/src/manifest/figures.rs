@@ -1,0 +1,238 @@
+//! The plots a case asks for ([`PlotSpec`]): trajectory (altitude, speed, forces), the load
+//! around a deployment, attitude, and ParSim against TumSim; drawn with [`crate::plot`].
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+use super::run::{Run, run_file};
+use super::schema::{CaseSpec, Engine, PlotSpec};
+use crate::model::{Plot, num};
+use crate::plot::{Panel, Series, render, thin};
+use crate::reference::References;
+
+fn pairs(run: &Run, column: &str, scale: f64) -> Result<Vec<(f64, f64)>> {
+    let t = run.time()?;
+    let y = run.column(column)?;
+    Ok(thin(
+        t.iter().zip(y).map(|(t, y)| (*t, y * scale)).collect(),
+        2000,
+    ))
+}
+
+/// Force columns: every `*_N` column, body drag first, total last.
+fn force_columns(run: &Run) -> Vec<String> {
+    let mut cols: Vec<String> = run
+        .columns
+        .iter()
+        .filter(|c| c.ends_with("_N") && run.series.contains_key(*c))
+        .cloned()
+        .collect();
+    cols.sort_by_key(|c| match c.as_str() {
+        "body_drag_N" => 0,
+        "total_force_N" => 2,
+        _ => 1,
+    });
+    cols
+}
+
+/// Draws plot `p` of case `spec`: the plot and its caption.
+pub fn draw(
+    spec: &CaseSpec,
+    p: &PlotSpec,
+    run: &Run,
+    root: &Path,
+    refs: &References,
+) -> Result<(Plot, String)> {
+    match p {
+        PlotSpec::Trajectory { speed_points } => {
+            let mut markers = Vec::new();
+            for (t_id, v_id) in speed_points {
+                markers.push((refs.get(t_id)?.value, refs.get(v_id)?.value));
+            }
+            let mut speed = vec![Series::line("edl", pairs(run, "speed_m_s", 1.0)?)];
+            if !markers.is_empty() {
+                speed.push(Series::markers("paper (section V text)", markers));
+            }
+            let forces: Vec<Series> = force_columns(run)
+                .iter()
+                .map(|c| Ok(Series::line(c, pairs(run, c, 1e-3)?)))
+                .collect::<Result<_>>()?;
+            let panels = vec![
+                Panel {
+                    title: format!("{}: altitude", spec.title),
+                    x_label: "time [s]".into(),
+                    y_label: "altitude [km]".into(),
+                    log_y: false,
+                    series: vec![Series::line("edl", pairs(run, "altitude_m", 1e-3)?)],
+                },
+                Panel {
+                    title: format!("{}: speed", spec.title),
+                    x_label: "time [s]".into(),
+                    y_label: "speed [m/s]".into(),
+                    log_y: false,
+                    series: speed,
+                },
+                Panel {
+                    title: format!("{}: forces", spec.title),
+                    x_label: "time [s]".into(),
+                    y_label: "force [kN]".into(),
+                    log_y: false,
+                    series: forces,
+                },
+            ];
+            let file = format!("{}_trajectory.svg", spec.id);
+            Ok((
+                Plot {
+                    file,
+                    svg: render(&panels, 1000, 340)?,
+                },
+                format!("{}: altitude, speed and forces over time", spec.title),
+            ))
+        }
+        PlotSpec::Load {
+            stage,
+            before_s,
+            after_s,
+            peak_figure,
+        } => {
+            let t0 = run
+                .summary_number(&format!("stages[{stage}].deploy.time_s"))
+                .context("no deployment time")?;
+            let t_peak = run.summary_number(&format!("stages[{stage}].peak_force.time_s"));
+            let ts = run.time()?;
+            let window = |c: &str| -> Result<Vec<(f64, f64)>> {
+                let y = run.column(c)?;
+                Ok(ts
+                    .iter()
+                    .zip(y)
+                    .filter(|(t, _)| **t >= t0 - before_s && **t <= t0 + after_s)
+                    .map(|(t, y)| (*t, y * 1e-3))
+                    .collect())
+            };
+            let mut series: Vec<Series> = force_columns(run)
+                .iter()
+                .map(|c| Ok(Series::line(c, window(c)?)))
+                .collect::<Result<_>>()?;
+            if let (Some(id), Some(tp)) = (peak_figure, t_peak) {
+                let f = refs.get(id)?;
+                series.push(Series::markers(
+                    &format!("{} ({})", f.kind.label(), num(f.value)),
+                    vec![(tp, f.value)],
+                ));
+                if let Some(pv) = f.parsim {
+                    series.push(Series::markers(
+                        &format!("paper ParSim ({})", num(pv)),
+                        vec![(tp, pv)],
+                    ));
+                }
+            }
+            let panel = Panel {
+                title: format!("{}: deployment and inflation load", spec.title),
+                x_label: "time [s]".into(),
+                y_label: "force [kN]".into(),
+                log_y: false,
+                series,
+            };
+            let file = format!("{}_load_stage{stage}.svg", spec.id);
+            Ok((
+                Plot {
+                    file,
+                    svg: render(&[panel], 1000, 420)?,
+                },
+                format!(
+                    "{}: forces around the deployment of stage {stage} ({}){}",
+                    spec.title,
+                    run.summary_text(&format!("stages[{stage}].name"))
+                        .unwrap_or("unnamed"),
+                    if peak_figure.is_some() {
+                        "; the reference markers are drawn at edl's peak time"
+                    } else {
+                        ""
+                    }
+                ),
+            ))
+        }
+        PlotSpec::Attitude() => {
+            let panel = |title: &str, unit: &str, cols: &[(&str, &str)]| -> Result<Panel> {
+                Ok(Panel {
+                    title: format!("{}: {title}", spec.title),
+                    x_label: "time [s]".into(),
+                    y_label: unit.into(),
+                    log_y: false,
+                    series: cols
+                        .iter()
+                        .map(|(c, label)| Ok(Series::line(label, pairs(run, c, 1.0)?)))
+                        .collect::<Result<_>>()?,
+                })
+            };
+            let panels = vec![
+                panel(
+                    "Euler angles (3-2-1, relative to local NED; like Fig. 19)",
+                    "[deg]",
+                    &[
+                        ("pitch_deg", "pitch θ"),
+                        ("yaw_deg", "yaw ψ"),
+                        ("roll_deg", "roll φ"),
+                    ],
+                )?,
+                panel(
+                    "body rates (like Fig. 20)",
+                    "[deg/s]",
+                    &[("p_deg_s", "p"), ("q_deg_s", "q"), ("r_deg_s", "r")],
+                )?,
+                panel(
+                    "total angle of attack",
+                    "[deg]",
+                    &[("alpha_total_deg", "α_t")],
+                )?,
+            ];
+            let file = format!("{}_attitude.svg", spec.id);
+            Ok((
+                Plot {
+                    file,
+                    svg: render(&panels, 1000, 340)?,
+                },
+                format!(
+                    "{}: attitude, body rates and total angle of attack",
+                    spec.title
+                ),
+            ))
+        }
+        PlotSpec::AgainstTumSim { path } => {
+            let tum = run_file(Engine::TumSim, &root.join(path), &[])?;
+            let panels = vec![
+                Panel {
+                    title: "Stratos III: speed, ParSim (α = 0) against TumSim (like Fig. 21)"
+                        .into(),
+                    x_label: "time [s]".into(),
+                    y_label: "speed [m/s]".into(),
+                    log_y: false,
+                    series: vec![
+                        Series::line("edl ParSim", pairs(run, "speed_m_s", 1.0)?),
+                        Series::line("edl TumSim", pairs(&tum, "speed_m_s", 1.0)?),
+                    ],
+                },
+                Panel {
+                    title: "Stratos III: altitude, ParSim (α = 0) against TumSim (like Fig. 22)"
+                        .into(),
+                    x_label: "time [s]".into(),
+                    y_label: "altitude [km]".into(),
+                    log_y: false,
+                    series: vec![
+                        Series::line("edl ParSim", pairs(run, "altitude_m", 1e-3)?),
+                        Series::line("edl TumSim", pairs(&tum, "altitude_m", 1e-3)?),
+                    ],
+                },
+            ];
+            let file = format!("{}_vs_tumsim.svg", spec.id);
+            Ok((
+                Plot {
+                    file,
+                    svg: render(&panels, 1000, 360)?,
+                },
+                format!("{}: ParSim against TumSim ({path})", spec.title),
+            ))
+        }
+    }
+}
