@@ -20,7 +20,7 @@ mod common;
 use edl_validation::data_set::{NESC_VAR, for_test};
 use edl_validation::gates::{NESC_PARSIM_INTEGRATION_M, within};
 use edl_validation::nesc::{
-    GRID_POINTS, Grid, Simulator, compare, edl_samples, max_difference, on_grid, read_sim,
+    GRID_POINTS, Grid, Outcome, Simulator, compare, edl_samples, max_difference, on_grid, read_sim,
 };
 
 /// ParSim's rows on the 0.1 s grid of 0–30 s.
@@ -45,23 +45,11 @@ fn check(number: u32, test: &str) {
         "case {number}: a row every 0.1 s over 0–30 s"
     );
     let read = |sim| read_sim(&dir, number, sim).unwrap_or_else(|e| panic!("{e}"));
-    let mut failures = Vec::new();
-    for o in compare(nesc, &edl, &read(4), &read(5)) {
-        let q = o.gate.quantity;
-        let (d, _, n) = o.worst.unwrap_or((f64::INFINITY, f64::NAN, 0));
-        println!(
-            "NESC case {number} (ParSim) vs SIM {} ({n} times): {} {d:.3e} {}",
-            o.sim,
-            q.name(),
-            q.unit()
-        );
-        if n != GRID_POINTS {
-            failures.push(format!("SIM {}: {n} common times", o.sim));
-        }
-        if o.pass == Some(false) {
-            failures.push(format!("SIM {}: {} {d} {}", o.sim, q.name(), q.unit()));
-        }
+    let outcomes = compare(nesc, &edl, &read(4), &read(5));
+    for o in &outcomes {
+        println!("NESC case {number} (ParSim) vs {o}");
     }
+    let failures: Vec<String> = outcomes.iter().filter_map(Outcome::failure).collect();
     assert!(failures.is_empty(), "case {number}: {failures:?}");
 
     // The integration error: the file's tolerances against ten times looser ones.

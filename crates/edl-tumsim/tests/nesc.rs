@@ -36,28 +36,10 @@ fn assert_gates(
     );
     let read = |sim| read_sim(dir, number, sim).unwrap_or_else(|e| panic!("{e}"));
     let outcomes = compare(case, &edl, &read(4), &read(5));
-    let mut failures = Vec::new();
     for o in &outcomes {
-        let q = o.gate.quantity;
-        let (d, t, n) = o.worst.unwrap_or((f64::INFINITY, f64::NAN, 0));
-        println!(
-            "NESC case {number}{label} vs SIM {}: {} {d:.3e} {} (worst at {t} s, {n} times){}",
-            o.sim,
-            q.name(),
-            q.unit(),
-            match o.pass {
-                Some(true) => ", within the gate",
-                Some(false) => ", OUT OF the gate",
-                None => "",
-            }
-        );
-        if n != GRID_POINTS {
-            failures.push(format!("SIM {}: {n} common times", o.sim));
-        }
-        if o.pass == Some(false) {
-            failures.push(format!("SIM {}: {} {d} {}", o.sim, q.name(), q.unit()));
-        }
+        println!("NESC case {number}{label} vs {o}");
     }
+    let failures: Vec<String> = outcomes.iter().filter_map(Outcome::failure).collect();
     assert!(failures.is_empty(), "case {number}{label}: {failures:?}");
     outcomes
 }

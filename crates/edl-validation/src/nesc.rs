@@ -463,6 +463,7 @@ pub fn compare(case: &Case, edl: &Grid, sim4: &Grid, sim5: &Grid) -> Vec<Outcome
 
 /// One gate against one of NASA's simulators.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[must_use]
 pub struct Outcome {
     /// The gate.
     pub gate: Gate,
@@ -472,6 +473,42 @@ pub struct Outcome {
     pub worst: Option<(f64, f64, usize)>,
     /// Whether the gate passes (None: not gated against this simulator).
     pub pass: Option<bool>,
+}
+
+impl Outcome {
+    /// Why this outcome fails a test: the gate fails, or not every comparison time was
+    /// compared; `None` when it passes (or is shown for context only).
+    pub fn failure(&self) -> Option<String> {
+        let q = self.gate.quantity;
+        let (d, _, n) = self.worst.unwrap_or((f64::INFINITY, f64::NAN, 0));
+        if n != GRID_POINTS {
+            Some(format!("SIM {}: {n} common times", self.sim))
+        } else if self.pass == Some(false) {
+            Some(format!("SIM {}: {} {d} {}", self.sim, q.name(), q.unit()))
+        } else {
+            None
+        }
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    /// `SIM 5: altitude 1.234e-3 m (worst at 12.3 s, 301 times), within the gate`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let q = self.gate.quantity;
+        let (d, t, n) = self.worst.unwrap_or((f64::INFINITY, f64::NAN, 0));
+        write!(
+            f,
+            "SIM {}: {} {d:.3e} {} (worst at {t} s, {n} times){}",
+            self.sim,
+            q.name(),
+            q.unit(),
+            match self.pass {
+                Some(true) => ", within the gate",
+                Some(false) => ", OUT OF the gate",
+                None => "",
+            }
+        )
+    }
 }
 
 /// The largest difference of `q` over the times common to `a` and `b` (a NaN difference
