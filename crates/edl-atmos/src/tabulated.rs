@@ -32,9 +32,13 @@
 //! so the state is always self-consistent. On US76 levels 1 km apart this reproduces the
 //! standard between the levels to about 5e-6. The speed of sound is
 //! (γ·R*·T/M)^½ and the viscosity Sutherland's law of US76 (meant for air below ~86 km).
-//! Outside the table: an error or the end values, as the [`OutOfRange`] policy says.
+//! Outside the table: an error or the end values, as the [`OutOfRange`] policy says. The
+//! segment search and the linear formula are [`edl_core::interpolation`]'s; at a level the
+//! level's values are returned exactly.
 
 use std::path::Path;
+
+use edl_core::interpolation::{Extrapolation, segment};
 
 use crate::us76::constants::{GAMMA, GAS_CONSTANT, M0};
 use crate::us76::sutherland_viscosity;
@@ -332,10 +336,10 @@ impl Atmosphere for Tabulated {
                 value: altitude_m,
             });
         }
-        let n = self.altitude_m.len();
-        if n == 0 {
+        // The policy is applied below: `Clamp` finds the end levels for an outside altitude.
+        let Some(seg) = segment(&self.altitude_m, altitude_m, Extrapolation::Clamp) else {
             return Err(sounding_error(&self.source, 0, "the table is empty"));
-        }
+        };
         let (min_m, max_m) = self.altitude_range_m();
         if (altitude_m < min_m || altitude_m > max_m) && self.policy == OutOfRange::Error {
             return Err(AtmosError::OutsideTable {
@@ -344,29 +348,22 @@ impl Atmosphere for Tabulated {
                 max_m,
             });
         }
-        let z = altitude_m.clamp(min_m, max_m);
-        let (t, ln_p, m) = if n == 1 {
-            (
-                self.temperature_k[0],
-                self.ln_pressure[0],
-                self.molar_mass[0],
-            )
+        let j = seg.index;
+        let t = seg.value(&self.temperature_k);
+        let ln_p = if seg.t == 0.0 {
+            self.ln_pressure[j]
         } else {
-            let j = self.altitude_m.partition_point(|&a| a <= z).clamp(1, n - 1) - 1;
-            let w = (z - self.altitude_m[j]) / (self.altitude_m[j + 1] - self.altitude_m[j]);
-            let lerp = |v: &[f64]| v[j] + w * (v[j + 1] - v[j]);
-            let t = lerp(&self.temperature_k);
             let (t0, t1) = (self.temperature_k[j], self.temperature_k[j + 1]);
-            let ln_p = if (t1 / t0 - 1.0).abs() > 1e-9 {
+            if (t1 / t0 - 1.0).abs() > 1e-9 {
                 // P = P_j·(T/T_j)^k, k = ln(P_j+1/P_j) / ln(T_j+1/T_j): the hydrostatic
                 // solution of a layer with linear temperature, through both levels.
                 let k = (self.ln_pressure[j + 1] - self.ln_pressure[j]) / (t1 / t0).ln();
                 self.ln_pressure[j] + k * (t / t0).ln()
             } else {
-                lerp(&self.ln_pressure)
-            };
-            (t, ln_p, lerp(&self.molar_mass))
+                seg.value(&self.ln_pressure)
+            }
         };
+        let m = seg.value(&self.molar_mass);
         let p = ln_p.exp();
         let rt_over_m = GAS_CONSTANT * t / m;
         Ok(AtmosphereState {

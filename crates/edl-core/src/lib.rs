@@ -55,6 +55,7 @@ pub mod finite;
 pub mod geodesy;
 pub mod gravity;
 pub mod heating;
+pub mod interpolation;
 pub mod limits;
 pub mod planet;
 pub mod rotation;

@@ -2,14 +2,16 @@
 //!
 //! # Interpolation
 //! Between breakpoints x_i ≤ x ≤ x_{i+1}:
-//! `y(x) = y_i + (y_{i+1} − y_i) (x − x_i) / (x_{i+1} − x_i)`; in 2-D the same along x in
-//! both bracketing rows, then along y (bilinear on the cell). At a breakpoint the tabulated
-//! value is returned exactly.
+//! `y(x) = y_i + (y_{i+1} − y_i) (x − x_i) / (x_{i+1} − x_i)`; in 2-D the same along y in
+//! both bracketing rows, then along x (bilinear on the cell). At a breakpoint the tabulated
+//! value is returned exactly. The segment search and the formula are
+//! [`crate::interpolation`]'s.
 //!
 //! # Policy outside the breakpoints: clamped
-//! Outside [x_0, x_{n−1}] the end value is held (no extrapolation), on each axis of a 2-D table
-//! separately; ±∞ arguments clamp the same way. A table of one point is a constant (along that
-//! axis). A NaN argument gives NaN (it is never silently mapped to a value).
+//! Outside [x_0, x_{n−1}] the end value is held ([`Extrapolation::Clamp`]: no extrapolation),
+//! on each axis of a 2-D table separately; ±∞ arguments clamp the same way. A table of one
+//! point is a constant (along that axis). A NaN argument gives NaN (it is never silently
+//! mapped to a value).
 //!
 //! # Validation
 //! Tables are checked when built ([`Table1D::new`], [`Table2D::new`]) and when deserialized
@@ -29,6 +31,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::interpolation::{Extrapolation, Segment, lerp, segment};
 use crate::limits::format_number;
 
 /// Why a table was rejected. Axis names are `"x"`, `"y"`, `"z"` as in the file format.
@@ -120,61 +123,6 @@ fn check_len(axis: &'static str, expected: usize, found: usize) -> Result<(), Ta
     }
 }
 
-/// Bracketing cell of `q` on a valid axis: (i, t) with the value `(1 − t)·v_i + t·v_{i+1}`,
-/// t ∈ [0, 1) (clamped outside). For one breakpoint or clamped arguments t = 0 and i is the
-/// end index. `None` for NaN.
-#[inline]
-fn locate(x: &[f64], q: f64) -> Option<(usize, f64)> {
-    let n = x.len();
-    if q.is_nan() {
-        return None;
-    }
-    if q <= x[0] || n == 1 {
-        return Some((0, 0.0));
-    }
-    if q >= x[n - 1] {
-        return Some((n - 1, 0.0));
-    }
-    // First index with x[k] > q; x[0] <= q < x[n-1] so 1 <= k <= n-1.
-    let k = x.partition_point(|&xi| xi <= q);
-    let i = k - 1;
-    Some((i, (q - x[i]) / (x[i + 1] - x[i])))
-}
-
-/// The cell i with `x[i] <= q < x[i + 1]` of a strictly increasing axis `x` (at least two
-/// breakpoints) for `x[0] < q < x[n − 1]`, found from `hint`, the cell of the previous call
-/// (updated): along a trajectory the next argument lies in the same cell or a neighbour, so
-/// the usual call needs no search; otherwise a binary search. The cell is unique, so the
-/// result is the binary search's whatever the hint.
-#[inline]
-pub fn cell_near(x: &[f64], q: f64, hint: &std::cell::Cell<usize>) -> usize {
-    let last = x.len() - 2;
-    let i = hint.get().min(last);
-    let j = if q < x[i] {
-        if i > 0 && q >= x[i - 1] {
-            i - 1
-        } else {
-            x.partition_point(|&xi| xi <= q) - 1
-        }
-    } else if q >= x[i + 1] {
-        if i < last && q < x[i + 2] {
-            i + 1
-        } else {
-            x.partition_point(|&xi| xi <= q) - 1
-        }
-    } else {
-        i
-    };
-    hint.set(j);
-    j
-}
-
-/// Linear blend between a value and the next one (t = 0 returns `v[i]` exactly).
-#[inline]
-fn lerp(v0: f64, v1: f64, t: f64) -> f64 {
-    if t == 0.0 { v0 } else { v0 + (v1 - v0) * t }
-}
-
 /// 1-D table y(x), linear interpolation, CLAMPED (end values held) outside the breakpoints.
 /// Validated on construction: ≥ 1 point (1 point = constant), strictly increasing x, finite,
 /// same lengths. serde: `(x: [..], y: [..])`, validated on deserialize (serde try_from).
@@ -221,16 +169,7 @@ impl Table1D {
     /// y(x) by linear interpolation, end values held outside the breakpoints; NaN for NaN.
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        match locate(&self.x, x) {
-            Some((i, t)) => {
-                if t == 0.0 {
-                    self.y[i]
-                } else {
-                    lerp(self.y[i], self.y[i + 1], t)
-                }
-            }
-            None => f64::NAN,
-        }
+        segment(&self.x, x, Extrapolation::Clamp).map_or(f64::NAN, |s| s.value(&self.y))
     }
 
     /// The breakpoints.
@@ -293,7 +232,10 @@ impl Table2D {
     /// z(x, y) by bilinear interpolation, clamped on each axis; NaN if either argument is NaN.
     #[inline]
     pub fn eval(&self, x: f64, y: f64) -> f64 {
-        let (Some((i, tx)), Some((j, ty))) = (locate(&self.x, x), locate(&self.y, y)) else {
+        let (Some(Segment { index: i, t: tx }), Some(Segment { index: j, t: ty })) = (
+            segment(&self.x, x, Extrapolation::Clamp),
+            segment(&self.y, y, Extrapolation::Clamp),
+        ) else {
             return f64::NAN;
         };
         let ny = self.y.len();

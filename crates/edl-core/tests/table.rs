@@ -240,7 +240,7 @@ fn cell_near_is_the_binary_search_from_any_hint() {
         let expected = x.partition_point(|&xi| xi <= q) - 1;
         for start in 0..x.len() + 2 {
             let hint = std::cell::Cell::new(start);
-            let cell = edl_core::table::cell_near(&x, q, &hint);
+            let cell = edl_core::interpolation::cell_near(&x, q, &hint);
             assert_eq!(cell, expected, "q = {q}, hint {start}");
             assert!(x[cell] <= q && q < x[cell + 1]);
             assert_eq!(hint.get(), cell);

@@ -18,6 +18,7 @@
 use std::cell::Cell;
 
 use edl_atmos::{Atmosphere, LoadedAtmosphere, LoadedWind};
+use edl_core::interpolation::{Extrapolation, segment_near};
 use edl_core::table::{Table1D, Table2D};
 use nalgebra::{SVector, Vector3};
 
@@ -110,8 +111,9 @@ impl Air {
 }
 
 /// A 1-D table prepared for repeated evaluation along a trajectory: linear interpolation,
-/// clamped (exactly as [`Table1D::eval`]), with a cached cell index so that the usual call,
-/// near the previous argument, needs no search.
+/// clamped (as [`Table1D::eval`], but the first value for a NaN argument), with the segment
+/// searched from the previous call's ([`segment_near`]) so that the usual call, near the
+/// previous argument, needs no search.
 #[derive(Debug)]
 pub(crate) struct FastTable<'a> {
     x: &'a [f64],
@@ -128,23 +130,11 @@ impl<'a> FastTable<'a> {
         }
     }
 
+    /// The table's value at `q` (its first value for a NaN `q`).
     #[inline]
     pub(crate) fn eval(&self, q: f64) -> f64 {
-        let (x, y) = (self.x, self.y);
-        let n = x.len();
-        if n == 1 || q <= x[0] || q.is_nan() {
-            return y[0];
-        }
-        if q >= x[n - 1] {
-            return y[n - 1];
-        }
-        let i = edl_core::table::cell_near(x, q, &self.hint);
-        let t = (q - x[i]) / (x[i + 1] - x[i]);
-        if t == 0.0 {
-            y[i]
-        } else {
-            y[i] + (y[i + 1] - y[i]) * t
-        }
+        segment_near(self.x, q, Extrapolation::Clamp, &self.hint)
+            .map_or(self.y[0], |s| s.value(self.y))
     }
 }
 

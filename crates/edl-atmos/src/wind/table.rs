@@ -5,11 +5,14 @@
 //! 0° (and its speed dips to cos 10° of the levels' at the middle), as the vector mean of the
 //! two levels. Above the highest level the highest level's wind is held; below the lowest the
 //! lowest level's, scaled by the surface layer where there is one ([`super::surface`]).
-//! Evaluation is a binary search over the levels: no allocation.
+//! Evaluation is [`edl_core::interpolation`]'s, clamped ([`Extrapolation::Clamp`]), with a
+//! binary search over the levels or a search from the previous call's interval: no allocation.
 
 use std::cell::Cell;
 
 use nalgebra::Vector3;
+
+use edl_core::interpolation::{Extrapolation, Segment, segment, segment_near};
 
 use super::surface::{ResolvedSurface, SurfaceLayer};
 
@@ -78,7 +81,7 @@ impl WindTable {
     /// (north, east, 0) at `altitude_m`; a NaN altitude gets the lowest level's wind.
     #[inline]
     pub fn wind_ned(&self, altitude_m: f64) -> Vector3<f64> {
-        self.eval(altitude_m, |z| z.partition_point(|&a| a <= altitude_m) - 1)
+        self.eval(altitude_m, |z| segment(z, altitude_m, Extrapolation::Clamp))
     }
 
     /// [`WindTable::wind_ned`], the same value bit for bit, with the level interval found
@@ -87,41 +90,25 @@ impl WindTable {
     #[inline]
     pub fn wind_ned_near(&self, altitude_m: f64, hint: &Cell<usize>) -> Vector3<f64> {
         self.eval(altitude_m, |z| {
-            edl_core::table::cell_near(z, altitude_m, hint)
+            segment_near(z, altitude_m, Extrapolation::Clamp, hint)
         })
     }
 
-    /// The wind at `altitude_m`, `interval` giving the j with z\[j\] <= altitude_m <
-    /// z\[j + 1\] of an altitude strictly inside the table.
+    /// The wind at `altitude_m`, `find` giving its [`Segment`] on the levels, clamped.
     #[inline(always)]
-    fn eval(&self, altitude_m: f64, interval: impl FnOnce(&[f64]) -> usize) -> Vector3<f64> {
-        let z = &self.altitude_m;
+    fn eval(&self, altitude_m: f64, find: impl FnOnce(&[f64]) -> Option<Segment>) -> Vector3<f64> {
         let (n_s, e_s) = (&self.north_m_s, &self.east_m_s);
-        let n = z.len();
-        if n == 0 {
+        let Some(&lowest) = self.altitude_m.first() else {
             return Vector3::zeros();
-        }
-        if altitude_m.is_nan() {
-            return Vector3::new(n_s[0], e_s[0], 0.0);
-        }
-        if altitude_m <= z[0] {
-            let k = if altitude_m < z[0] {
-                self.surface.factor(altitude_m)
-            } else {
-                1.0
-            };
+        };
+        if altitude_m < lowest {
+            let k = self.surface.factor(altitude_m);
             return Vector3::new(k * n_s[0], k * e_s[0], 0.0);
         }
-        if altitude_m >= z[n - 1] {
-            return Vector3::new(n_s[n - 1], e_s[n - 1], 0.0);
+        match find(&self.altitude_m) {
+            Some(s) => Vector3::new(s.value(n_s), s.value(e_s), 0.0),
+            None => Vector3::new(n_s[0], e_s[0], 0.0),
         }
-        let j = interval(z);
-        let w = (altitude_m - z[j]) / (z[j + 1] - z[j]);
-        Vector3::new(
-            n_s[j] + w * (n_s[j + 1] - n_s[j]),
-            e_s[j] + w * (e_s[j + 1] - e_s[j]),
-            0.0,
-        )
     }
 }
 
