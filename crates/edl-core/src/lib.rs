@@ -49,6 +49,7 @@
 
 pub mod aero;
 pub mod budget;
+pub mod case_error;
 pub mod constants;
 pub mod error;
 pub mod finite;

@@ -4,11 +4,11 @@
 
 use std::path::Path;
 
-use edl_core::source_location::{field_path_at, locate_field};
+use edl_core::case_error::{case_from_path, case_from_ron};
 use edl_core::table::{Table1D, Table2D};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{CaseError, Location};
+use crate::error::CaseError;
 
 /// Default spherical-Earth radius \[m\] (issue 4; the paper's "homogeneous spherical earth").
 pub const DEFAULT_EARTH_RADIUS_M: f64 = 6_371_000.0;
@@ -570,35 +570,7 @@ impl ParSimCase {
     /// `Option` fields may be written bare (`area_m2: 0.2`) or as `Some(0.2)`. Errors carry the
     /// file, line, column and field path (also for validation errors, located in the text).
     pub fn from_ron_str(text: &str, file_name: &str) -> Result<Self, CaseError> {
-        let options = ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-        let case: ParSimCase = options.from_str(text).map_err(|e| {
-            let (line, column) = (e.span.start.line, e.span.start.col);
-            let mut field = field_path_at(text, line, column);
-            match &e.code {
-                ron::Error::NoSuchStructField { found, .. } => {
-                    field = join_path(&field, found);
-                }
-                ron::Error::MissingStructField { field: f, .. } => {
-                    field = join_path(&field, f);
-                }
-                _ => {}
-            }
-            if field.is_empty() {
-                field = "<top level>".to_string();
-            }
-            CaseError::Parse {
-                location: Box::new(Location {
-                    file: file_name.to_string(),
-                    line: Some(line),
-                    column: Some(column),
-                }),
-                field,
-                message: e.code.to_string(),
-            }
-        })?;
-        case.validate().map_err(|e| located(e, text, file_name))?;
-        Ok(case)
+        case_from_ron(text, file_name, Self::validate)
     }
 
     /// [`ParSimCase::from_ron_str`], then the files the case names are read relative to
@@ -609,20 +581,13 @@ impl ParSimCase {
         file_name: &str,
         base_dir: Option<&Path>,
     ) -> Result<Self, CaseError> {
-        let case = Self::from_ron_str(text, file_name)?;
-        crate::validate::files(&case, base_dir).map_err(|e| located(e, text, file_name))?;
-        Ok(case)
+        case_from_ron(text, file_name, |case: &Self| case.validate_in(base_dir))
     }
 
     /// Reads, parses and validates a case file, with its files relative to its folder (see
     /// [`ParSimCase::from_ron_str_in`]).
     pub fn from_path(path: &Path) -> Result<Self, CaseError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        Self::from_ron_str_in(&text, &file, path.parent())
+        case_from_path(path, |case: &Self, base_dir| case.validate_in(base_dir))
     }
 
     /// The case as RON text (pretty), which [`ParSimCase::from_ron_str`] reads back.
@@ -645,41 +610,5 @@ impl ParSimCase {
     pub fn validate_in(&self, base_dir: Option<&Path>) -> Result<(), CaseError> {
         self.validate()?;
         crate::validate::files(self, base_dir)
-    }
-}
-
-/// A validation error without a place gets the file, line and column of its field in `text`;
-/// one with a place (a sounding file's line) keeps it.
-fn located(e: CaseError, text: &str, file_name: &str) -> CaseError {
-    match e {
-        CaseError::Invalid {
-            location,
-            field,
-            value,
-            reason,
-        } if location.line.is_none() && location.file == "<case>" => {
-            let pos = locate_field(text, &field);
-            CaseError::Invalid {
-                location: Box::new(Location {
-                    file: file_name.to_string(),
-                    line: pos.map(|p| p.0),
-                    column: pos.map(|p| p.1),
-                }),
-                field,
-                value,
-                reason,
-            }
-        }
-        other => other,
-    }
-}
-
-fn join_path(base: &str, leaf: &str) -> String {
-    if base.is_empty() {
-        leaf.to_string()
-    } else if base.ends_with(leaf) {
-        base.to_string()
-    } else {
-        format!("{base}.{leaf}")
     }
 }

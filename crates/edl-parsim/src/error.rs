@@ -1,5 +1,5 @@
-//! The crate's error types: [`CaseError`] for bad case files, [`SimError`] for runs that cannot
-//! finish.
+//! The crate's error types: [`CaseError`] for bad case files (edl-core's
+//! [`edl_core::case_error`], shared with TumSim), [`SimError`] for runs that cannot finish.
 
 use std::fmt;
 
@@ -7,120 +7,10 @@ use std::fmt;
 /// is `<case>` for a case built in code.
 pub use edl_core::source_location::SourceLocation as Location;
 
-/// A case file that cannot be read, parsed or accepted.
-#[derive(Debug, thiserror::Error)]
-pub enum CaseError {
-    /// The file could not be read.
-    #[error("{file}: cannot read the case file: {message}")]
-    Io {
-        /// The path.
-        file: String,
-        /// The operating system's message.
-        message: String,
-    },
-    /// The text is not a valid `ParSimCase` (syntax, unknown or missing field, wrong type, a
-    /// table that fails its own validation).
-    #[error("{location}: {message} (field `{field}`)")]
-    Parse {
-        /// File, line and column of the error.
-        location: Box<Location>,
-        /// The field path at the error (`stages[1].trigger`), or `<top level>`.
-        field: String,
-        /// The parser's message.
-        message: String,
-    },
-    /// A field holds a value the simulator rejects (negative mass, a trigger that can never
-    /// fire, ...).
-    #[error("{location}: field `{field}` = {value}: {reason}")]
-    Invalid {
-        /// File, line and column of the field (line/column known when parsed from text).
-        location: Box<Location>,
-        /// The field path, e.g. `stages[0].area_m2`.
-        field: String,
-        /// The offending value as text.
-        value: String,
-        /// Why it is rejected.
-        reason: String,
-    },
-}
-
-impl CaseError {
-    /// The field path the error names.
-    pub fn field(&self) -> Option<&str> {
-        match self {
-            CaseError::Io { .. } => None,
-            CaseError::Parse { field, .. } | CaseError::Invalid { field, .. } => Some(field),
-        }
-    }
-
-    /// The location (file, line, column), if any.
-    pub fn location(&self) -> Option<&Location> {
-        match self {
-            CaseError::Io { .. } => None,
-            CaseError::Parse { location, .. } | CaseError::Invalid { location, .. } => {
-                Some(location)
-            }
-        }
-    }
-
-    /// A validation error of `field` (no location yet: [`crate::ParSimCase::from_ron_str`]
-    /// adds it). The value is printed with [`edl_core::limits::format_number`] for numbers.
-    pub(crate) fn invalid(field: impl Into<String>, value: impl ValueText, reason: &str) -> Self {
-        CaseError::Invalid {
-            location: Box::new(Location {
-                file: "<case>".to_string(),
-                line: None,
-                column: None,
-            }),
-            field: field.into(),
-            value: value.value_text(),
-            reason: reason.to_string(),
-        }
-    }
-}
-
-/// How a rejected value is printed in a [`CaseError::Invalid`]: numbers with at most 6
-/// significant digits (never a 300-digit decimal), text as given.
-pub(crate) trait ValueText {
-    /// The value as message text.
-    fn value_text(&self) -> String;
-}
-
-impl ValueText for f64 {
-    fn value_text(&self) -> String {
-        edl_core::limits::format_number(*self)
-    }
-}
-
-impl ValueText for &f64 {
-    fn value_text(&self) -> String {
-        edl_core::limits::format_number(**self)
-    }
-}
-
-impl ValueText for bool {
-    fn value_text(&self) -> String {
-        self.to_string()
-    }
-}
-
-impl ValueText for &str {
-    fn value_text(&self) -> String {
-        (*self).to_string()
-    }
-}
-
-impl ValueText for String {
-    fn value_text(&self) -> String {
-        self.clone()
-    }
-}
-
-impl ValueText for &String {
-    fn value_text(&self) -> String {
-        (*self).clone()
-    }
-}
+/// A case file that cannot be read, parsed or accepted: edl-core's, shared with TumSim.
+pub use edl_core::case_error::CaseError;
+/// How a rejected value is printed in a [`CaseError::Invalid`].
+pub(crate) use edl_core::case_error::ValueText;
 
 /// The state reached when a run stopped, for error reports.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]

@@ -124,7 +124,8 @@ impl CaseProblem {
         }
     }
 
-    fn parsim(e: &edl_parsim::CaseError, file: &str) -> Self {
+    /// The problem of a case file either simulator rejected (one [`edl_core::case_error`] type).
+    fn case(e: &edl_core::case_error::CaseError, file: &str) -> Self {
         let text = e.to_string();
         let field = e.field().map(str::to_string);
         match e.location() {
@@ -141,10 +142,6 @@ impl CaseProblem {
             }
             None => Self::from_message(text, file, field),
         }
-    }
-
-    fn tumsim(e: &edl_tumsim::CaseError, file: &str) -> Self {
-        Self::from_message(e.to_string(), file, e.field().map(str::to_string))
     }
 
     /// The problem of a study error that is about the input (None for a failed run, an
@@ -341,11 +338,11 @@ impl MemoryCase {
         let case = match kind {
             CaseKind::ParSim => TypedCase::ParSim(Box::new(
                 edl_parsim::ParSimCase::from_ron_str_in(&text, &file, dir)
-                    .map_err(|e| Box::new(CaseProblem::parsim(&e, &file)))?,
+                    .map_err(|e| Box::new(CaseProblem::case(&e, &file)))?,
             )),
             CaseKind::TumSim => TypedCase::TumSim(Box::new(
                 edl_tumsim::TumSimCase::from_ron_str_in(&text, &file, dir)
-                    .map_err(|e| Box::new(CaseProblem::tumsim(&e, &file)))?,
+                    .map_err(|e| Box::new(CaseProblem::case(&e, &file)))?,
             )),
         };
         let value = case_value(&case, &file)?;

@@ -50,10 +50,8 @@ impl Coef {
     /// Checks the coefficient (the error names `field`) and builds it.
     fn build(field: &str, c: &Coefficient) -> Result<Coef, CaseError> {
         validate_coefficient(field, c)?;
-        let err = |e: edl_core::table::TableError| CaseError::Invalid {
-            field: field.to_string(),
-            value: format!("{c:?}"),
-            reason: e.to_string(),
+        let err = |e: edl_core::table::TableError| {
+            CaseError::invalid(field.to_string(), format!("{c:?}"), e.to_string())
         };
         Ok(match c {
             Coefficient::Constant(v) if *v == 0.0 => Coef::Zero,

@@ -35,6 +35,7 @@ use nalgebra::{Matrix3, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
 use crate::error::CaseError;
+use edl_core::case_error::{case_from_path, case_from_ron};
 
 /// A complete TumSim case.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -479,27 +480,7 @@ impl TumSimCase {
     /// Parses a RON case (starting `TumSimCase(`) and validates it. `file_name` is only used in
     /// error messages. Errors carry the file, line, column and field.
     pub fn from_ron_str(text: &str, file_name: &str) -> Result<Self, CaseError> {
-        let options = ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
-        let case: TumSimCase = options.from_str(text).map_err(|e| {
-            let field = match &e.code {
-                ron::Error::NoSuchStructField { found, .. } => Some(found.clone()),
-                ron::Error::MissingStructField { field, .. } => Some((*field).to_string()),
-                ron::Error::DuplicateStructField { field, .. } => Some((*field).to_string()),
-                ron::Error::NoSuchEnumVariant { found, .. } => Some(found.clone()),
-                _ => None,
-            };
-            CaseError::Parse {
-                file: file_name.to_string(),
-                line: e.span.start.line,
-                column: e.span.start.col,
-                field,
-                message: e.code.to_string(),
-            }
-        })?;
-        case.validate()
-            .map_err(|err| err.located(file_name, text))?;
-        Ok(case)
+        case_from_ron(text, file_name, Self::validate)
     }
 
     /// [`TumSimCase::from_ron_str`], then the files the case names are read relative to
@@ -510,20 +491,13 @@ impl TumSimCase {
         file_name: &str,
         base_dir: Option<&Path>,
     ) -> Result<Self, CaseError> {
-        let case = Self::from_ron_str(text, file_name)?;
-        case.validate_in(base_dir)
-            .map_err(|err| err.located(file_name, text))?;
-        Ok(case)
+        case_from_ron(text, file_name, |case: &Self| case.validate_in(base_dir))
     }
 
     /// Reads, parses and validates a case file, with its files relative to its folder (see
     /// [`TumSimCase::from_ron_str_in`]).
     pub fn from_path(path: &Path) -> Result<Self, CaseError> {
-        let text = std::fs::read_to_string(path).map_err(|e| CaseError::Io {
-            file: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        Self::from_ron_str_in(&text, &path.display().to_string(), path.parent())
+        case_from_path(path, |case: &Self, base_dir| case.validate_in(base_dir))
     }
 
     /// Serialises the case as RON (pretty), starting `TumSimCase(`.
@@ -574,11 +548,11 @@ impl TumSimCase {
             AtmosphereModel::Table { path } | AtmosphereModel::Sounding { path, .. }
                 if path.trim().is_empty() =>
             {
-                return Err(CaseError::Invalid {
-                    field: "atmosphere.path".into(),
-                    value: format!("{path:?}"),
-                    reason: "is empty".into(),
-                });
+                return Err(CaseError::invalid(
+                    "atmosphere.path",
+                    format!("{path:?}"),
+                    "is empty",
+                ));
             }
             AtmosphereModel::Table { .. } => {}
             AtmosphereModel::Sounding {
@@ -627,20 +601,20 @@ impl TumSimCase {
             + i.velocity_down_m_s.powi(2))
         .sqrt();
         if speed > SPEED_MAX_M_S {
-            return Err(CaseError::Invalid {
-                field: "initial".into(),
-                value: format!(
+            return Err(CaseError::invalid(
+                "initial",
+                format!(
                     "(velocity_north_m_s: {}, velocity_east_m_s: {}, velocity_down_m_s: {})",
                     format_number(i.velocity_north_m_s),
                     format_number(i.velocity_east_m_s),
                     format_number(i.velocity_down_m_s)
                 ),
-                reason: format!(
+                format!(
                     "gives the initial speed {} m/s: it must not exceed {} m/s",
                     format_number(speed),
                     format_number(SPEED_MAX_M_S)
                 ),
-            });
+            ));
         }
         let s = &self.stop;
         within("stop.end_time_s", s.end_time_s, END_TIME)?;
@@ -780,11 +754,11 @@ impl TumSimCase {
                 ));
             }
             if !crate::output::COLUMNS.contains(&w.column.as_str()) {
-                return Err(CaseError::Invalid {
-                    field: format!("output.oscillation_windows[{k}].column"),
-                    value: w.column.clone(),
-                    reason: "is not a trajectory column".into(),
-                });
+                return Err(CaseError::invalid(
+                    format!("output.oscillation_windows[{k}].column"),
+                    w.column.clone(),
+                    "is not a trajectory column",
+                ));
             }
         }
         for (k, h) in o.report_altitudes_m.iter().enumerate() {
@@ -809,10 +783,8 @@ impl TumSimCase {
             let loaded = self
                 .atmosphere
                 .load_with(base_dir, &mut files)
-                .map_err(|e| CaseError::Invalid {
-                    field: "atmosphere.path".into(),
-                    value: format!("{path:?}"),
-                    reason: e.to_string(),
+                .map_err(|e| {
+                    CaseError::invalid("atmosphere.path", format!("{path:?}"), e.to_string())
                 })?;
             if let edl_atmos::LoadedAtmosphere::Sounding(a) = &loaded {
                 let (bottom, _) = a.sounding_range_m();
@@ -832,11 +804,7 @@ impl TumSimCase {
         if let Some(path) = self.wind.sounding_path() {
             self.wind
                 .load_with(base_dir, &self.wind_perturbation, &mut files)
-                .map_err(|e| CaseError::Invalid {
-                    field: "wind.path".into(),
-                    value: format!("{path:?}"),
-                    reason: e.to_string(),
-                })?;
+                .map_err(|e| CaseError::invalid("wind.path", format!("{path:?}"), e.to_string()))?;
         }
         Ok(())
     }
@@ -918,11 +886,7 @@ pub mod limits {
 }
 
 fn invalid(field: &str, value: f64, reason: &str) -> CaseError {
-    CaseError::Invalid {
-        field: field.to_string(),
-        value: format_number(value),
-        reason: reason.to_string(),
-    }
+    CaseError::invalid(field, value, reason)
 }
 
 /// `v` must lie in `bounds`; the error states the range.
@@ -933,16 +897,10 @@ fn within(field: &str, v: f64, bounds: Bounds) -> Result<(), CaseError> {
 /// An edl-atmos validation error as a case error under `prefix` (`atmosphere`, `wind`).
 fn atmos_error(prefix: &str, whole: &str, e: &edl_atmos::AtmosError) -> CaseError {
     match e.parameter() {
-        Some((field, value, reason)) => CaseError::Invalid {
-            field: format!("{prefix}.{field}"),
-            value,
-            reason,
-        },
-        None => CaseError::Invalid {
-            field: prefix.to_string(),
-            value: whole.to_string(),
-            reason: e.to_string(),
-        },
+        Some((field, value, reason)) => {
+            CaseError::invalid(format!("{prefix}.{field}"), value, reason)
+        }
+        None => CaseError::invalid(prefix.to_string(), whole.to_string(), e.to_string()),
     }
 }
 
@@ -982,35 +940,35 @@ fn validate_inertia(i: &Inertia) -> Result<(), CaseError> {
     let largest = a.max(b).max(c);
     let smallest = a.min(b).min(c);
     if smallest <= 0.0 {
-        return Err(CaseError::Invalid {
-            field: "body.inertia_kg_m2".into(),
-            value: value(),
-            reason: format!("is not positive definite ({})", moments()),
-        });
+        return Err(CaseError::invalid(
+            "body.inertia_kg_m2",
+            value(),
+            format!("is not positive definite ({})", moments()),
+        ));
     }
     // Triangle inequality of the principal moments (a real mass distribution).
     let slack = 1e-9 * largest;
     if a > b + c + slack || b > a + c + slack || c > a + b + slack {
-        return Err(CaseError::Invalid {
-            field: "body.inertia_kg_m2".into(),
-            value: value(),
-            reason: format!(
+        return Err(CaseError::invalid(
+            "body.inertia_kg_m2",
+            value(),
+            format!(
                 "violates the triangle inequality ({}): no mass distribution has it",
                 moments()
             ),
-        });
+        ));
     }
     if largest / smallest > MAX_INERTIA_CONDITION {
-        return Err(CaseError::Invalid {
-            field: "body.inertia_kg_m2".into(),
-            value: value(),
-            reason: format!(
+        return Err(CaseError::invalid(
+            "body.inertia_kg_m2",
+            value(),
+            format!(
                 "has a largest-to-smallest principal moment ratio of {}, above {} ({})",
                 format_number(largest / smallest),
                 format_number(MAX_INERTIA_CONDITION),
                 moments()
             ),
-        });
+        ));
     }
     Ok(())
 }
@@ -1075,11 +1033,11 @@ fn validate_point(p: &BodyPoint) -> Result<(), CaseError> {
 
 fn strictly_increasing(field: &str, x: &[f64], bounds: Bounds) -> Result<(), CaseError> {
     if x.is_empty() {
-        return Err(CaseError::Invalid {
-            field: field.into(),
-            value: "[]".into(),
-            reason: "needs at least one breakpoint".into(),
-        });
+        return Err(CaseError::invalid(
+            field,
+            "[]",
+            "needs at least one breakpoint",
+        ));
     }
     for (k, v) in x.iter().enumerate() {
         within(&format!("{field}[{k}]"), *v, bounds)?;
@@ -1116,14 +1074,14 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                 ALPHA_TOTAL,
             )?;
             if values.len() != mach.len() * alpha_total_deg.len() {
-                return Err(CaseError::Invalid {
-                    field: format!("{field}.values"),
-                    value: format!("{} values", values.len()),
-                    reason: format!(
+                return Err(CaseError::invalid(
+                    format!("{field}.values"),
+                    format!("{} values", values.len()),
+                    format!(
                         "needs mach.len() × alpha_total_deg.len() = {} values",
                         mach.len() * alpha_total_deg.len()
                     ),
-                });
+                ));
             }
             for (k, v) in values.iter().enumerate() {
                 within(&format!("{field}.values[{k}]"), *v, COEFFICIENT)?;
@@ -1137,11 +1095,11 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                     continue;
                 }
                 if terms.len() != mach.len() {
-                    return Err(CaseError::Invalid {
-                        field: format!("{field}.{name}"),
-                        value: format!("{} values", terms.len()),
-                        reason: format!("needs one value per Mach breakpoint ({})", mach.len()),
-                    });
+                    return Err(CaseError::invalid(
+                        format!("{field}.{name}"),
+                        format!("{} values", terms.len()),
+                        format!("needs one value per Mach breakpoint ({})", mach.len()),
+                    ));
                 }
                 for (k, v) in terms.iter().enumerate() {
                     within(&format!("{field}.{name}[{k}]"), *v, COEFFICIENT)?;

@@ -1,94 +1,10 @@
-//! Errors of edl-tumsim: [`CaseError`] for bad input, [`SimError`] for a run that fails.
+//! Errors of edl-tumsim: [`CaseError`] for bad input (edl-core's [`edl_core::case_error`],
+//! shared with ParSim), [`SimError`] for a run that fails.
 
 use edl_core::limits::format_number as num;
 
-/// A case file that cannot be read, parsed or validated.
-#[derive(Debug, thiserror::Error)]
-pub enum CaseError {
-    /// The file could not be read.
-    #[error("cannot read case file {file}: {message}")]
-    Io {
-        /// File name.
-        file: String,
-        /// The operating system's message.
-        message: String,
-    },
-    /// RON syntax or type error.
-    #[error("{file}:{line}:{column}: {message}{}", field.as_ref().map(|f| format!(" (field `{f}`)")).unwrap_or_default())]
-    Parse {
-        /// File name.
-        file: String,
-        /// Line (1-based).
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// The field concerned, when known.
-        field: Option<String>,
-        /// The parser's message.
-        message: String,
-    },
-    /// A value that parses but is impossible (found by `validate`).
-    #[error("field `{field}` = {value}: {reason}")]
-    Invalid {
-        /// Path of the field, e.g. `body.inertia_kg_m2.izz`.
-        field: String,
-        /// The offending value.
-        value: String,
-        /// Why it is rejected.
-        reason: String,
-    },
-    /// A validation error located in its file.
-    #[error("{file}:{line}:{column}: field `{field}` = {value}: {reason}")]
-    InvalidAt {
-        /// File name.
-        file: String,
-        /// Line (1-based) of the field's key in the file (or of its nearest written parent).
-        line: usize,
-        /// Column (1-based).
-        column: usize,
-        /// Path of the field.
-        field: String,
-        /// The offending value.
-        value: String,
-        /// Why it is rejected.
-        reason: String,
-    },
-}
-
-impl CaseError {
-    /// The field path the error is about, when known.
-    pub fn field(&self) -> Option<&str> {
-        match self {
-            CaseError::Io { .. } => None,
-            CaseError::Parse { field, .. } => field.as_deref(),
-            CaseError::Invalid { field, .. } | CaseError::InvalidAt { field, .. } => Some(field),
-        }
-    }
-
-    /// Attaches file, line and column to a validation error: those of the field's key in the
-    /// source text, or of its nearest written parent for a defaulted field (1:1 if none).
-    pub(crate) fn located(self, file: &str, text: &str) -> CaseError {
-        match self {
-            CaseError::Invalid {
-                field,
-                value,
-                reason,
-            } => {
-                let (line, column) =
-                    edl_core::source_location::locate_field(text, &field).unwrap_or((1, 1));
-                CaseError::InvalidAt {
-                    file: file.to_string(),
-                    line,
-                    column,
-                    field,
-                    value,
-                    reason,
-                }
-            }
-            other => other,
-        }
-    }
-}
+/// A case file that cannot be read, parsed or accepted: edl-core's, shared with ParSim.
+pub use edl_core::case_error::CaseError;
 
 /// A run that could not be completed.
 #[derive(Debug, thiserror::Error)]

@@ -129,11 +129,11 @@ impl Model {
         };
         let inertia = case.body.inertia_kg_m2.tensor();
         let inertia_inv = inertia.try_inverse().ok_or_else(|| {
-            SimError::Case(CaseError::Invalid {
-                field: "body.inertia_kg_m2".into(),
-                value: format!("{:?}", case.body.inertia_kg_m2),
-                reason: "is singular".into(),
-            })
+            SimError::Case(CaseError::invalid(
+                "body.inertia_kg_m2",
+                format!("{:?}", case.body.inertia_kg_m2),
+                "is singular",
+            ))
         })?;
         Ok(Model {
             frame,

@@ -91,16 +91,12 @@ fn unknown_field_names_file_line_column_and_field() {
     );
     match TumSimCase::from_ron_str(&text, "bad.ron") {
         Err(CaseError::Parse {
-            file,
-            line,
-            column,
-            field,
-            ..
+            location, field, ..
         }) => {
-            assert_eq!(file, "bad.ron");
-            assert_eq!(line, 4);
-            assert!(column > 20, "column {column}");
-            assert_eq!(field.as_deref(), Some("end_tme_s"));
+            assert_eq!(location.file, "bad.ron");
+            assert_eq!(location.line, Some(4));
+            assert!(location.column > Some(20), "column {:?}", location.column);
+            assert_eq!(field, "stop.end_tme_s");
         }
         other => panic!("expected a parse error, got {other:?}"),
     }
@@ -133,11 +129,11 @@ fn invalid_values_are_rejected_with_field_and_location() {
     for (from, to, field, line) in cases {
         let text = MINIMAL.replace(from, to);
         match TumSimCase::from_ron_str(&text, "v.ron") {
-            Err(CaseError::InvalidAt {
-                field: f, line: l, ..
+            Err(CaseError::Invalid {
+                field: f, location, ..
             }) => {
                 assert_eq!(f, field, "{to}");
-                assert_eq!(l, line, "{to}");
+                assert_eq!(location.line, Some(line), "{to}");
             }
             other => panic!("{to}: expected a validation error, got {other:?}"),
         }

@@ -33,14 +33,13 @@ fn rejected(text: &str, field: &str, value: &str, reason: &str) -> String {
     let err = TumSimCase::from_ron_str(text, "case.ron").expect_err("must be rejected");
     let message = err.to_string();
     match &err {
-        CaseError::InvalidAt {
-            file,
+        CaseError::Invalid {
+            location,
             field: f,
             value: v,
             reason: r,
-            ..
         } => {
-            assert_eq!(file, "case.ron");
+            assert_eq!(location.file, "case.ron");
             assert_eq!(f, field, "{message}");
             assert_eq!(v, value, "{message}");
             assert!(r.contains(reason), "{message}");
@@ -290,13 +289,14 @@ fn unknown_fields_inside_variants_are_parse_errors_with_line_and_column() {
     let err = TumSimCase::from_ron_str(&text, "case.ron").expect_err("typo");
     match &err {
         CaseError::Parse {
-            line,
-            column,
-            field,
-            ..
+            location, field, ..
         } => {
-            assert_eq!((*line, *column), (143, 48), "{err}");
-            assert_eq!(field.as_deref(), Some("max_stepp_s"));
+            assert_eq!(
+                (location.line, location.column),
+                (Some(143), Some(48)),
+                "{err}"
+            );
+            assert_eq!(field, "integrator.max_stepp_s");
         }
         other => panic!("expected a parse error, got {other}"),
     }
@@ -308,16 +308,19 @@ fn unknown_fields_inside_variants_are_parse_errors_with_line_and_column() {
         "span_m: 0.101599, spam_m: 1.0,",
     );
     let err = TumSimCase::from_ron_str(&text, "nesc_02.ron").expect_err("extra field");
-    let CaseError::Parse { field, line, .. } = &err else {
+    let CaseError::Parse {
+        field, location, ..
+    } = &err
+    else {
         panic!("expected a parse error, got {err}");
     };
-    assert_eq!(field.as_deref(), Some("spam_m"));
-    assert_eq!(*line, 26, "{err}");
+    assert_eq!(field, "aero.spam_m");
+    assert_eq!(location.line, Some(26), "{err}");
     // Inside a coefficient's Table(..) variant.
     let text = text_of(STRATOS).replacen("cx: Table(", "cx: Table(extra: 1, ", 1);
     let err = TumSimCase::from_ron_str(&text, "case.ron").expect_err("extra field");
     assert!(
-        matches!(&err, CaseError::Parse { field: Some(f), .. } if f == "extra"),
+        matches!(&err, CaseError::Parse { field, .. } if field == "aero.cx.extra"),
         "{err}"
     );
 }
