@@ -110,6 +110,13 @@ pub fn warn(line: &str) {
 fn fail(error: &StudyError) -> ExitCode {
     let report = miette::miette!("{error}");
     warn(&format!("{report:?}"));
+    // The place in the file, after the one-line message that stays first.
+    if let Some(snippet) = edl_study::in_memory::CaseProblem::from_study_error(error)
+        .as_ref()
+        .and_then(crate::diagnostic::snippet)
+    {
+        warn(&format!("{snippet:?}"));
+    }
     ExitCode::from(if error.is_input_error() { 2 } else { 1 })
 }
 

@@ -16,11 +16,15 @@
 //!   distance from the launch site at p50/p95/p99 and its maximum).
 //! - `edl study merge SHARD_DIR... --out DIR`: join shards into the study's full outputs.
 //!
+//! A rejected case or study file is reported on one line `file:line:column: message`, then
+//! with its source snippet and a label under the offending value ([`diagnostic`]).
+//!
 //! Outputs are staged beside `--out` and moved into place when complete; Ctrl-C removes the
 //! staging directory and leaves `--out` as it was (edl_study::staging).
 
 mod atmosphere;
 mod cases;
+mod diagnostic;
 
 use std::process::ExitCode;
 

@@ -84,11 +84,7 @@ impl CaseError {
 
     /// A validation error of `field`, not yet placed (file [`IN_CODE`]: [`CaseError::located`]
     /// places it). Numbers are printed with [`format_number`] (at most 6 significant digits).
-    pub fn invalid(
-        field: impl Into<String>,
-        value: impl ValueText,
-        reason: impl Into<String>,
-    ) -> Self {
+    pub fn invalid(field: impl Into<String>, value: impl ValueText, reason: &str) -> Self {
         CaseError::Invalid {
             location: Box::new(SourceLocation {
                 file: IN_CODE.to_string(),
@@ -97,7 +93,7 @@ impl CaseError {
             }),
             field: field.into(),
             value: value.value_text(),
-            reason: reason.into(),
+            reason: reason.to_string(),
         }
     }
 

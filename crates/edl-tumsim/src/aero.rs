@@ -51,7 +51,7 @@ impl Coef {
     fn build(field: &str, c: &Coefficient) -> Result<Coef, CaseError> {
         validate_coefficient(field, c)?;
         let err = |e: edl_core::table::TableError| {
-            CaseError::invalid(field.to_string(), format!("{c:?}"), e.to_string())
+            CaseError::invalid(field, format!("{c:?}"), &e.to_string())
         };
         Ok(match c {
             Coefficient::Constant(v) if *v == 0.0 => Coef::Zero,

@@ -609,7 +609,7 @@ impl TumSimCase {
                     format_number(i.velocity_east_m_s),
                     format_number(i.velocity_down_m_s)
                 ),
-                format!(
+                &format!(
                     "gives the initial speed {} m/s: it must not exceed {} m/s",
                     format_number(speed),
                     format_number(SPEED_MAX_M_S)
@@ -784,7 +784,7 @@ impl TumSimCase {
                 .atmosphere
                 .load_with(base_dir, &mut files)
                 .map_err(|e| {
-                    CaseError::invalid("atmosphere.path", format!("{path:?}"), e.to_string())
+                    CaseError::invalid("atmosphere.path", format!("{path:?}"), &e.to_string())
                 })?;
             if let edl_atmos::LoadedAtmosphere::Sounding(a) = &loaded {
                 let (bottom, _) = a.sounding_range_m();
@@ -804,7 +804,9 @@ impl TumSimCase {
         if let Some(path) = self.wind.sounding_path() {
             self.wind
                 .load_with(base_dir, &self.wind_perturbation, &mut files)
-                .map_err(|e| CaseError::invalid("wind.path", format!("{path:?}"), e.to_string()))?;
+                .map_err(|e| {
+                    CaseError::invalid("wind.path", format!("{path:?}"), &e.to_string())
+                })?;
         }
         Ok(())
     }
@@ -898,9 +900,9 @@ fn within(field: &str, v: f64, bounds: Bounds) -> Result<(), CaseError> {
 fn atmos_error(prefix: &str, whole: &str, e: &edl_atmos::AtmosError) -> CaseError {
     match e.parameter() {
         Some((field, value, reason)) => {
-            CaseError::invalid(format!("{prefix}.{field}"), value, reason)
+            CaseError::invalid(format!("{prefix}.{field}"), value, &reason)
         }
-        None => CaseError::invalid(prefix.to_string(), whole.to_string(), e.to_string()),
+        None => CaseError::invalid(prefix.to_string(), whole.to_string(), &e.to_string()),
     }
 }
 
@@ -943,7 +945,7 @@ fn validate_inertia(i: &Inertia) -> Result<(), CaseError> {
         return Err(CaseError::invalid(
             "body.inertia_kg_m2",
             value(),
-            format!("is not positive definite ({})", moments()),
+            &format!("is not positive definite ({})", moments()),
         ));
     }
     // Triangle inequality of the principal moments (a real mass distribution).
@@ -952,7 +954,7 @@ fn validate_inertia(i: &Inertia) -> Result<(), CaseError> {
         return Err(CaseError::invalid(
             "body.inertia_kg_m2",
             value(),
-            format!(
+            &format!(
                 "violates the triangle inequality ({}): no mass distribution has it",
                 moments()
             ),
@@ -962,7 +964,7 @@ fn validate_inertia(i: &Inertia) -> Result<(), CaseError> {
         return Err(CaseError::invalid(
             "body.inertia_kg_m2",
             value(),
-            format!(
+            &format!(
                 "has a largest-to-smallest principal moment ratio of {}, above {} ({})",
                 format_number(largest / smallest),
                 format_number(MAX_INERTIA_CONDITION),
@@ -1077,7 +1079,7 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                 return Err(CaseError::invalid(
                     format!("{field}.values"),
                     format!("{} values", values.len()),
-                    format!(
+                    &format!(
                         "needs mach.len() × alpha_total_deg.len() = {} values",
                         mach.len() * alpha_total_deg.len()
                     ),
@@ -1098,7 +1100,7 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                     return Err(CaseError::invalid(
                         format!("{field}.{name}"),
                         format!("{} values", terms.len()),
-                        format!("needs one value per Mach breakpoint ({})", mach.len()),
+                        &format!("needs one value per Mach breakpoint ({})", mach.len()),
                     ));
                 }
                 for (k, v) in terms.iter().enumerate() {
