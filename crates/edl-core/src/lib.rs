@@ -49,12 +49,14 @@
 
 pub mod aero;
 pub mod budget;
+pub mod case_error;
 pub mod constants;
 pub mod error;
 pub mod finite;
 pub mod geodesy;
 pub mod gravity;
 pub mod heating;
+pub mod interpolation;
 pub mod limits;
 pub mod planet;
 pub mod rotation;
