@@ -40,6 +40,9 @@ pub struct RunArgs {
     /// Output directory (created if needed).
     #[arg(long)]
     pub out: PathBuf,
+    /// Do not write report.html.
+    #[arg(long)]
+    pub no_report: bool,
     #[command(flatten)]
     pub budget: BudgetArgs,
 }
@@ -71,6 +74,9 @@ pub struct StudyArgs {
     /// Compute only runs A..B (B exclusive) and write a shard for `edl study merge`.
     #[arg(long, value_name = "A..B")]
     pub runs: Option<String>,
+    /// Leave report.html out of the outputs.
+    #[arg(long)]
+    pub no_report: bool,
     #[command(flatten)]
     pub budget: BudgetArgs,
 }
@@ -127,7 +133,12 @@ fn print_warnings(file: &std::path::Path, warnings: &[edl_core::warning::Warning
 
 /// `edl run`.
 pub fn run(args: &RunArgs) -> ExitCode {
-    match edl_study::run_case(&args.case, &args.out, &args.budget.overrides()) {
+    match edl_study::single::run_case_with(
+        &args.case,
+        &args.out,
+        &args.budget.overrides(),
+        !args.no_report,
+    ) {
         Ok(run) => {
             say(&run.report);
             let maps = if args.out.join("trajectory.geojson").is_file() {
@@ -233,6 +244,10 @@ pub fn study(args: &StudyArgs) -> ExitCode {
         }
     };
     let result = edl_study::run_study(&study, out, &options, Some(&tick));
+    if args.no_report && result.is_ok() {
+        // report.html is part of the full outputs (a merge writes it too): taken out again.
+        let _ = std::fs::remove_file(out.join("report.html"));
+    }
     if let Some(b) = &bar {
         b.finish_and_clear();
     }

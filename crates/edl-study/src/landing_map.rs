@@ -3,7 +3,7 @@
 //! Two panels, an overview (launch site, nominal ground track, zones, the cloud of at most
 //! [`OVERVIEW_POINTS`] landing points, the widest ellipse) and the landing area (the rest
 //! below), each a plan view in metres, east on x and north on y at equal scales
-//! ([`crate::plots::equal_scale`]), about the launch site (or, without one, the mean landing
+//! ([`crate::plot::equal_scale`]), about the launch site (or, without one, the mean landing
 //! point): every position (landing points, ellipse outlines, zone rings, the nominal landing)
 //! is mapped from its latitude and longitude into the azimuthal equidistant plane about that
 //! origin ([`edl_core::tangent_plane::TangentPlane`]), so the picture is one consistent
@@ -18,7 +18,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::plots::equal_scale;
+use crate::plot::equal_scale;
 
 /// Most landing points drawn in the overview panel (every k-th of them).
 pub const OVERVIEW_POINTS: usize = 2000;

@@ -31,7 +31,9 @@ use serde::de::DeserializeOwned;
 use crate::error::StudyError;
 use crate::load::{CaseKind, Overrides, detect_case_kind};
 use crate::output::write_atomic;
+use crate::plot::Marker;
 use crate::provenance::Provenance;
+use crate::run_plots::{NamedPlot, event_label, parsim_plots, tumsim_plots};
 use crate::staging::Staging;
 
 /// What `edl check` found in a case file.
@@ -123,19 +125,29 @@ pub fn check_case(path: &Path, overrides: &Overrides) -> Result<CaseCheck, Study
     Ok(CaseCheck { kind, warnings })
 }
 
-/// Runs a case file and writes its outputs into `dir`; returns the simulator's short report
-/// and the run's warnings.
+/// Runs a case file and writes its outputs into `dir`, report.html included; returns the
+/// simulator's short report and the run's warnings.
 pub fn run_case(path: &Path, dir: &Path, overrides: &Overrides) -> Result<CaseRun, StudyError> {
+    run_case_with(path, dir, overrides, true)
+}
+
+/// [`run_case`], writing `report.html` ([`crate::report_html`]) only when `html_report`.
+pub fn run_case_with(
+    path: &Path,
+    dir: &Path,
+    overrides: &Overrides,
+    html_report: bool,
+) -> Result<CaseRun, StudyError> {
     let (text, file) = read_text(path)?;
     let provenance = Provenance::new(text.as_bytes(), 0, path.parent());
     match detect_case_kind(&text, &file)? {
         CaseKind::ParSim => {
             let case = parsim_case(&text, &file, path.parent(), overrides)?;
-            run_parsim(&case, path.parent(), dir, &provenance)
+            run_parsim(&case, path.parent(), dir, &provenance, html_report)
         }
         CaseKind::TumSim => {
             let case = tumsim_case(&text, &file, path.parent(), overrides)?;
-            run_tumsim(&case, path.parent(), dir, &provenance)
+            run_tumsim(&case, path.parent(), dir, &provenance, html_report)
         }
     }
 }
@@ -167,14 +179,26 @@ fn track_exports(
     ])
 }
 
+/// What a run writes besides its CSVs.
+struct RunFiles<'a> {
+    /// The case's name and the simulator's, for titles.
+    name: &'a str,
+    simulator: &'a str,
+    /// The plots ([`crate::run_plots`]).
+    plots: Vec<NamedPlot>,
+    /// trajectory.geojson and trajectory.kml.
+    maps: Vec<(String, String)>,
+    /// The events (label, time \[s\]) for report.html; None: no report.
+    report: Option<Vec<Marker>>,
+}
+
 fn write_outputs<W1, W2>(
     out: &Path,
     provenance: &Provenance,
     summary: serde_json::Value,
     trajectory: W1,
     events: W2,
-    plots: Vec<(String, Result<String, String>)>,
-    maps: Vec<(String, String)>,
+    files: RunFiles<'_>,
 ) -> Result<(), StudyError>
 where
     W1: FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
@@ -199,15 +223,26 @@ where
         StudyError::NonFinite(format!("{}: {e}", out.join("summary.json").display()))
     })?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
-    for (name, svg) in plots {
+    for (name, svg) in files.plots {
         let svg = svg.map_err(|e| StudyError::io(out.join(&name), std::io::Error::other(e)))?;
         write_atomic(
             &dir.join(&name),
-            crate::plots::stamp(svg, &provenance.line()).as_bytes(),
+            crate::plot::stamp(svg, &provenance.line()).as_bytes(),
         )?;
     }
-    for (name, text) in maps {
+    for (name, text) in files.maps {
         write_atomic(&dir.join(&name), text.as_bytes())?;
+    }
+    if let Some(events) = files.report {
+        let html = crate::report_html::run_report(
+            dir,
+            files.name,
+            files.simulator,
+            &summary,
+            &events,
+            provenance,
+        );
+        crate::report_html::write(dir, &html)?;
     }
     staging.commit()
 }
@@ -222,64 +257,12 @@ fn summary_value<S: Serialize>(summary: &S, out: &Path) -> Result<serde_json::Va
     })
 }
 
-fn series_plot(
-    series: &dyn Fn(&str) -> Option<Vec<f64>>,
-    name: &str,
-    title: &str,
-    y_label: &str,
-    columns: &[&str],
-) -> Option<(String, Result<String, String>)> {
-    let t = series("time_s")?;
-    let ys: Vec<(String, Vec<f64>)> = columns
-        .iter()
-        .filter_map(|c| series(c).map(|v| ((*c).to_string(), v)))
-        .collect();
-    if ys.is_empty() {
-        return None;
-    }
-    Some((
-        name.to_string(),
-        crate::plots::line_plot(title, "time [s]", y_label, &t, &ys),
-    ))
-}
-
-/// The ground-track plot of a run whose trajectory has `east_m` and `north_m` (None
-/// otherwise), marked with the deployments and the landing found in `summary`.
-fn ground_track_plot(
-    series: &dyn Fn(&str) -> Option<Vec<f64>>,
-    summary: &serde_json::Value,
-) -> Option<(String, Result<String, String>)> {
-    let (east, north) = (series("east_m")?, series("north_m")?);
-    let point =
-        |v: &serde_json::Value| Some((v.get("east_m")?.as_f64()?, v.get("north_m")?.as_f64()?));
-    let mut marks: Vec<crate::plots::GroundMark> = summary
-        .get("stages")
-        .and_then(serde_json::Value::as_array)
-        .into_iter()
-        .flatten()
-        .filter_map(|stage| {
-            let (e, n) = point(stage.get("deploy")?)?;
-            let name = stage
-                .get("name")
-                .and_then(serde_json::Value::as_str)
-                .unwrap_or("stage");
-            Some((format!("{name} deploys"), e, n))
-        })
-        .collect();
-    if let Some((e, n)) = summary.get("landing").and_then(point) {
-        marks.push(("landing".to_string(), e, n));
-    }
-    Some((
-        "ground_track.svg".to_string(),
-        crate::plots::ground_plot("Ground track", Some((&east, &north)), &[], &marks),
-    ))
-}
-
 fn run_parsim(
     case: &edl_parsim::ParSimCase,
     case_dir: Option<&Path>,
     dir: &Path,
     provenance: &Provenance,
+    html_report: bool,
 ) -> Result<CaseRun, StudyError> {
     let out = edl_parsim::run_in(case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
     let summary = summary_value(out.summary(), dir)?;
@@ -291,37 +274,28 @@ fn run_parsim(
         .filter(|c| c.ends_with("_N"))
         .collect();
     let force_refs: Vec<&str> = force_columns.iter().map(String::as_str).collect();
-    let plots: Vec<_> = [
-        series_plot(
-            &series,
-            "altitude.svg",
-            "Altitude",
-            "altitude [m]",
-            &["altitude_m"],
-        ),
-        series_plot(
-            &series,
-            "speed.svg",
-            "Speed",
-            "speed [m/s]",
-            &["speed_m_s", "horizontal_speed_m_s", "vertical_speed_m_s"],
-        ),
-        series_plot(&series, "forces.svg", "Forces", "force [N]", &force_refs),
-        ground_track_plot(&series, &summary),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    let events: Vec<Marker> = out
+        .events()
+        .iter()
+        .map(|e| (event_label(&e.kind, &e.stage), e.time_s))
+        .collect();
+    let plots = parsim_plots(&case.name, &series, &force_refs, &events, &summary);
     let site = crate::study_geo::parsim_surface_and_site(case).1;
     let maps = track_exports(&series, Some(site), &case.name, provenance, dir)?;
+    let files = RunFiles {
+        name: &case.name,
+        simulator: "ParSim",
+        plots,
+        maps,
+        report: html_report.then_some(events),
+    };
     write_outputs(
         dir,
         provenance,
         summary,
         |w| out.write_trajectory_csv(w),
         |w| out.write_events_csv(w),
-        plots,
-        maps,
+        files,
     )?;
     Ok(CaseRun {
         report: out.print_report(),
@@ -334,47 +308,33 @@ fn run_tumsim(
     case_dir: Option<&Path>,
     dir: &Path,
     provenance: &Provenance,
+    html_report: bool,
 ) -> Result<CaseRun, StudyError> {
     let out = edl_tumsim::run_in(case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
     let summary = summary_value(out.summary(), dir)?;
     let warnings = out.summary().warnings.clone();
     let series = |c: &str| out.series(c);
-    let plots: Vec<_> = [
-        series_plot(
-            &series,
-            "altitude.svg",
-            "Altitude",
-            "altitude [m]",
-            &["altitude_m"],
-        ),
-        series_plot(&series, "speed.svg", "Speed", "speed [m/s]", &["speed_m_s"]),
-        series_plot(
-            &series,
-            "euler_angles.svg",
-            "Euler angles (3-2-1, relative to NED)",
-            "angle [deg]",
-            &["yaw_deg", "pitch_deg", "roll_deg"],
-        ),
-        series_plot(
-            &series,
-            "body_rates.svg",
-            "Body rates",
-            "rate [deg/s]",
-            &["p_deg_s", "q_deg_s", "r_deg_s"],
-        ),
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    let events: Vec<Marker> = out
+        .events()
+        .iter()
+        .map(|e| (event_label(&e.kind.label(), ""), e.sample.time_s()))
+        .collect();
+    let plots = tumsim_plots(&case.name, &series, &events);
     let maps = track_exports(&series, None, "edl TumSim run", provenance, dir)?;
+    let files = RunFiles {
+        name: &case.name,
+        simulator: "TumSim",
+        plots,
+        maps,
+        report: html_report.then_some(events),
+    };
     write_outputs(
         dir,
         provenance,
         summary,
         |w| out.write_trajectory_csv(w),
         |w| out.write_events_csv(w),
-        plots,
-        maps,
+        files,
     )?;
     Ok(CaseRun {
         report: out.print_report(),

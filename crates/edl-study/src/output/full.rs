@@ -1,6 +1,7 @@
 //! The complete outputs of a study (what a single machine writes, and what a merge of shards
 //! writes byte for byte): the CSVs, statistics.csv, violations.csv, sensitivity.csv,
-//! feasible.csv of a grid, the plots, the landing outputs and summary.md.
+//! feasible.csv of a grid, the plots, the landing outputs, summary.md and report.html
+//! ([`crate::report_html`]).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -104,9 +105,10 @@ pub fn write_full(
         write_atomic(&path, &bytes)?;
     }
     let mut analysis = analysis;
-    let (mut plots, skipped) =
+    let written =
         crate::plots::write_plots(dir, ctx, table, &key_metrics(ctx.spec, table), &analysis)?;
-    analysis.notes.extend(skipped);
+    let mut plots = written.plots;
+    analysis.notes.extend(written.notes);
     let (landing_files, landing_notes) = crate::landing_outputs::write(dir, ctx, table, &analysis)?;
     analysis.notes.extend(landing_notes);
     plots.extend(landing_files);
@@ -114,6 +116,15 @@ pub fn write_full(
         &dir.join("summary.md"),
         report(ctx, table, &analysis, &plots).as_bytes(),
     )?;
+    let html = crate::report_html::study_report(
+        dir,
+        ctx.spec,
+        ctx.simulator,
+        table,
+        &analysis,
+        ctx.provenance,
+    );
+    crate::report_html::write(dir, &html)?;
     write_atomic(&dir.join("study.ron"), ctx.text.as_bytes())?;
     Ok(analysis)
 }
