@@ -17,12 +17,10 @@ use std::path::Path;
 
 use crate::error::StudyError;
 use crate::labels::with_unit;
-use crate::load::StudyOutcome;
 use crate::output::{Analysis, fmt_sig, key_metrics, landing_spread, write_atomic};
 use crate::provenance::Provenance;
 use crate::spec::{Method, StudyFile};
 use crate::stats::wilson_interval;
-use crate::study::Study;
 use crate::table::ResultTable;
 
 /// The page's style sheet (screen and print).

@@ -4,13 +4,10 @@
 //! - `trajectory.csv` and `events.csv` (the simulator's own writers),
 //! - `summary.json`: the simulator's summary plus a `provenance` object (edl version, git
 //!   revision, FNV-1a hash of the case file),
-//! - SVG plots: ParSim: `altitude.svg`, `speed.svg`, `forces.svg` (altitude, speed and the
-//!   body, stage and total forces over time, like the paper's Figs. 11–13), and
-//!   `ground_track.svg` when the trajectory has `east_m` and `north_m` columns (a 3-D run):
-//!   the track from the launch site at equal scales, each deployed stage's deployment point
-//!   (`stages[..].deploy.east_m`/`north_m` of summary.json) and the landing point
-//!   (`landing.east_m`/`north_m`) marked and labelled ([`crate::plots::ground_plot`]); TumSim:
-//!   `altitude.svg`, `speed.svg`, `euler_angles.svg`, `body_rates.svg` (Figs. 17–20).
+//! - SVG plots ([`crate::run_plots`]): ParSim: `altitude.svg`, `speed.svg`, `forces.svg`,
+//!   `opening_<stage>.svg` per deployed stage and `ground_track.svg` for a 3-D run; TumSim:
+//!   `altitude.svg`, `speed.svg`, `attitude.svg`, `euler_angles.svg`, `body_rates.svg`;
+//! - `report.html` ([`crate::report_html`]; [`run_case_with`] can leave it out),
 //! - `trajectory.geojson` (RFC 7946) and `trajectory.kml` (KML 2.2, the track with
 //!   `altitudeMode` absolute): the trajectory (thinned to at most
 //!   [`crate::study_geo::MAX_TRACK_POINTS`] rows, the last kept) as a LineString with the
