@@ -481,9 +481,19 @@ impl Distribution {
     }
 }
 
-/// Cholesky factor L (lower triangular, row-major n×n) of a symmetric positive-definite matrix.
+/// Smallest pivot d_i = C_ii − Σ_{k<i} L_ik² of [`cholesky_correlation`]: a correlation matrix
+/// whose pivot is at most this is singular to working precision and rejected.
+const MIN_PIVOT: f64 = 1e-12;
+
+/// Cholesky factor L (lower triangular, row-major n×n, zeros above the diagonal) of a symmetric
+/// positive-definite matrix, by nalgebra's [`nalgebra::linalg::Cholesky`].
 /// Errors if the matrix is not symmetric, has a non-unit diagonal (for correlations), or is not
-/// positive definite.
+/// positive definite (a pivot at most 10⁻¹²).
+///
+/// nalgebra subtracts the products L_ik L_jk from C_ij one at a time (column by column); for
+/// the 2×2 matrices of the examples this is the same arithmetic as Σ first, then C_ij − Σ, so
+/// their factors (and the studies' samples) are those of the hand-written factorisation this
+/// replaced, bit for bit.
 pub fn cholesky_correlation(matrix: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String> {
     use edl_core::limits::format_number as fmt;
     let n = matrix.len();
@@ -514,22 +524,21 @@ pub fn cholesky_correlation(matrix: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, String
             }
         }
     }
-    let mut l = vec![vec![0.0; n]; n];
+    let c = nalgebra::DMatrix::from_fn(n, n, |i, j| matrix[i][j]);
+    // A pivot that is zero or negative is replaced by the substitute, so the factorisation
+    // always finishes and the first small pivot is found below (with its true value).
+    let l = nalgebra::linalg::Cholesky::new_with_substitute(c, f64::MIN_POSITIVE)
+        .ok_or_else(|| "not positive definite".to_string())?
+        .unpack();
     for i in 0..n {
-        for j in 0..=i {
-            let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
-            if i == j {
-                let d = matrix[i][i] - s;
-                if d <= 1e-12 {
-                    return Err(format!("not positive definite (pivot {i} is {})", fmt(d)));
-                }
-                l[i][i] = d.sqrt();
-            } else {
-                l[i][j] = (matrix[i][j] - s) / l[j][j];
-            }
+        if l[(i, i)] * l[(i, i)] <= MIN_PIVOT {
+            let d = matrix[i][i] - (0..i).map(|k| l[(i, k)] * l[(i, k)]).sum::<f64>();
+            return Err(format!("not positive definite (pivot {i} is {})", fmt(d)));
         }
     }
-    Ok(l)
+    Ok((0..n)
+        .map(|i| (0..n).map(|j| l[(i, j)]).collect())
+        .collect())
 }
 
 /// A uniform variate in (0, 1) from the top 52 random bits k: (2k + 1) / 2⁵³, exact in f64,
@@ -660,7 +669,27 @@ mod tests {
         let l = cholesky_correlation(&[vec![1.0, 0.6], vec![0.6, 1.0]]).unwrap();
         assert_relative_eq!(l[1][0], 0.6, epsilon = 1e-15);
         assert_relative_eq!(l[1][1], 0.8, epsilon = 1e-15);
-        assert!(cholesky_correlation(&[vec![1.0, 1.0], vec![1.0, 1.0]]).is_err());
+        assert_eq!(
+            cholesky_correlation(&[vec![1.0, 1.0], vec![1.0, 1.0]]).unwrap_err(),
+            "not positive definite (pivot 1 is 0)"
+        );
+        // Equicorrelation 0.5: L = [[1, 0, 0], [1/2, √3/2, 0], [1/2, 1/(2√3), √(2/3)]].
+        let c = [
+            vec![1.0, 0.5, 0.5],
+            vec![0.5, 1.0, 0.5],
+            vec![0.5, 0.5, 1.0],
+        ];
+        let l = cholesky_correlation(&c).unwrap();
+        let expected = [
+            [1.0, 0.0, 0.0],
+            [0.5, 0.75f64.sqrt(), 0.0],
+            [0.5, 0.5 / 3f64.sqrt(), (2.0f64 / 3.0).sqrt()],
+        ];
+        for i in 0..3 {
+            for j in 0..3 {
+                assert_relative_eq!(l[i][j], expected[i][j], epsilon = 1e-15);
+            }
+        }
         // A short last row is reported, not read past its end.
         let ragged = [vec![1.0, 0.5, 0.2], vec![0.5, 1.0, 0.1], vec![0.2]];
         assert_eq!(
