@@ -441,6 +441,43 @@ fn non_finite_row(r: &Row, loads: &[f64], columns: &[String]) -> std::io::Result
     Ok(())
 }
 
+/// The header of events.csv.
+const EVENT_COLUMNS: [&str; 23] = [
+    "event",
+    "stage",
+    "time_s",
+    "altitude_m",
+    "range_m",
+    "speed_m_s",
+    "horizontal_speed_m_s",
+    "vertical_speed_m_s",
+    "flight_path_angle_deg",
+    "mach",
+    "dynamic_pressure_Pa",
+    "density_kg_m3",
+    "airspeed_m_s",
+    "latitude_deg",
+    "longitude_deg",
+    "north_m",
+    "east_m",
+    "x_m",
+    "y_m",
+    "z_m",
+    "vx_m_s",
+    "vy_m_s",
+    "vz_m_s",
+];
+
+/// One number as a field of the current record, in `Display` notation (the shortest string
+/// that reads back to the same `f64`, never an exponent), through the reused buffer `cell`.
+fn write_number<W: Write>(w: &mut csv::Writer<W>, cell: &mut String, v: f64) -> csv::Result<()> {
+    use std::fmt::Write as _;
+    cell.clear();
+    // Writing into a String cannot fail.
+    let _ = write!(cell, "{v}");
+    w.write_field(cell.as_bytes())
+}
+
 impl RunOutput {
     /// Rows and stage loads (`stage_names.len()` per row), derived on first use.
     fn table(&self) -> (&[Row], &[f64]) {
@@ -521,7 +558,9 @@ impl RunOutput {
             .collect()
     }
 
-    /// Writes the trajectory CSV (header + one row per sample and event).
+    /// Writes the trajectory CSV (header + one row per sample and event) with the csv crate:
+    /// numbers in Rust's shortest round-trip notation (`Display` of `f64`), a column name or
+    /// phase label with a comma, quote or line break quoted (RFC 4180).
     pub fn write_trajectory_csv<W: Write>(&self, w: W) -> std::io::Result<()> {
         let columns = self.trajectory_columns();
         let n = self.stage_names.len();
@@ -530,41 +569,33 @@ impl RunOutput {
         for (i, r) in rows.iter().enumerate() {
             non_finite_row(r, &loads[i * n..(i + 1) * n], &columns)?;
         }
-        let mut w = std::io::BufWriter::new(w);
-        writeln!(w, "{}", columns.join(","))?;
+        let mut w = csv::Writer::from_writer(w);
+        let mut cell = String::new();
+        w.write_record(&columns)?;
         for (i, r) in rows.iter().enumerate() {
-            let mut first = true;
-            for v in r.head() {
-                if !first {
-                    w.write_all(b",")?;
-                }
-                first = false;
-                write!(w, "{v}")?;
+            let values = r
+                .head()
+                .into_iter()
+                .chain(loads[i * n..(i + 1) * n].iter().copied())
+                .chain(r.tail())
+                .chain(r.place());
+            for v in values {
+                write_number(&mut w, &mut cell, v)?;
             }
-            for k in 0..n {
-                write!(w, ",{}", loads[i * n + k])?;
-            }
-            for v in r.tail().into_iter().chain(r.place()) {
-                write!(w, ",{v}")?;
-            }
-            writeln!(w, ",{}", self.phases[r.phase as usize])?;
+            w.write_record([&self.phases[r.phase as usize]])?;
         }
         w.flush()
     }
 
-    /// Writes the events CSV: kind, stage, then the state.
+    /// Writes the events CSV: kind, stage, then the state (as [`Self::write_trajectory_csv`]).
     pub fn write_events_csv<W: Write>(&self, w: W) -> std::io::Result<()> {
-        let mut w = std::io::BufWriter::new(w);
-        writeln!(
-            w,
-            "event,stage,time_s,altitude_m,range_m,speed_m_s,horizontal_speed_m_s,vertical_speed_m_s,flight_path_angle_deg,mach,dynamic_pressure_Pa,density_kg_m3,airspeed_m_s,latitude_deg,longitude_deg,north_m,east_m,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s"
-        )?;
+        let mut w = csv::Writer::from_writer(w);
+        let mut cell = String::new();
+        w.write_record(EVENT_COLUMNS)?;
         for e in &self.events {
-            writeln!(
-                w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                e.kind,
-                e.stage,
+            w.write_field(&e.kind)?;
+            w.write_field(&e.stage)?;
+            let state = [
                 e.time_s,
                 e.altitude_m,
                 e.range_m,
@@ -580,13 +611,11 @@ impl RunOutput {
                 e.longitude_deg,
                 e.north_m,
                 e.east_m,
-                e.state[0],
-                e.state[1],
-                e.state[2],
-                e.state[3],
-                e.state[4],
-                e.state[5]
-            )?;
+            ];
+            for v in state.into_iter().chain(e.state) {
+                write_number(&mut w, &mut cell, v)?;
+            }
+            w.write_record(None::<&[u8]>)?;
         }
         w.flush()
     }

@@ -647,13 +647,6 @@ fn stages(case: &ParSimCase) -> R {
                 "must not be empty",
             ));
         }
-        if s.name.contains(',') || s.name.contains('"') || s.name.contains('\n') {
-            return Err(CaseError::invalid(
-                format!("{p}.name"),
-                &s.name,
-                "must not contain commas, quotes or line breaks (it names CSV columns)",
-            ));
-        }
         for (j, u) in case.stages.iter().enumerate().take(k) {
             if u.name == s.name {
                 return Err(CaseError::invalid(
