@@ -12,9 +12,20 @@
 //! ```
 //! use edl_atmos::{Atmosphere, Us76};
 //!
+//! // The standard's Table I (NOAA-S/T 76-1562) at four geometric altitudes: T [K], p [Pa],
+//! // ρ [kg/m³], to the 5 printed digits (0.2 % above 86 km, where the crate's accuracy is
+//! // stated below).
 //! let us76 = Us76::new();
-//! for altitude_km in [0.0, 11.0, 86.0, 120.0, 1000.0] {
+//! for (altitude_km, t_k, p_pa, rho_kg_m3, tolerance) in [
+//!     (0.0, 288.15, 101_325.0, 1.225, 1e-4),
+//!     (11.0, 216.774, 22_700.0, 0.3648, 1e-4),
+//!     (86.0, 186.87, 0.37338, 6.958e-6, 1e-4),
+//!     (1000.0, 1000.0, 7.5138e-9, 3.561e-15, 2e-3),
+//! ] {
 //!     let s = us76.state(altitude_km * 1e3)?;
+//!     assert!((s.temperature_k - t_k).abs() < 0.01, "T at {altitude_km} km");
+//!     assert!((s.pressure_pa / p_pa - 1.0).abs() < tolerance, "p at {altitude_km} km");
+//!     assert!((s.density_kg_m3 / rho_kg_m3 - 1.0).abs() < tolerance, "ρ at {altitude_km} km");
 //!     println!(
 //!         "{altitude_km:6} km  T = {:8.3} K  p = {:.5e} Pa  rho = {:.5e} kg/m3  a = {:.2} m/s",
 //!         s.temperature_k, s.pressure_pa, s.density_kg_m3, s.speed_of_sound_m_s

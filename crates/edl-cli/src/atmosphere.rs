@@ -1,8 +1,8 @@
 //! `edl atmosphere`: prints the US Standard Atmosphere 1976 as CSV.
 //!
 //! One row per altitude `from + i·step` (computed without accumulation) up to `to`, inclusive
-//! when it falls on the grid (within 1e-9 of a step). Columns: geometric altitude [m],
-//! temperature [K], pressure [Pa], density [kg/m³], speed of sound [m/s], dynamic viscosity
+//! when it falls on the grid (within 1e-9 of a step). Columns: geometric altitude \[m\],
+//! temperature \[K\], pressure \[Pa\], density \[kg/m³\], speed of sound \[m/s\], dynamic viscosity
 //! [Pa·s] (empty above 86 km, where the standard does not define it), mean molar mass
 //! [kg/mol]. Bad arguments give a one-line error on stderr and exit code 2.
 
@@ -27,7 +27,7 @@ sqrt(1.4 p / rho), a continuation outside the standard.\n\n\
 Example: edl atmosphere --from-km 0 --to-km 120 --step-km 1 > us76.csv"
 )]
 pub struct AtmosphereArgs {
-    /// Lowest geometric altitude [km], at least -5.
+    /// Lowest geometric altitude (km), at least -5.
     #[arg(
         long,
         default_value_t = 0.0,
@@ -35,7 +35,7 @@ pub struct AtmosphereArgs {
         value_name = "KM"
     )]
     pub from_km: f64,
-    /// Highest geometric altitude [km], at most 1000.
+    /// Highest geometric altitude (km), at most 1000.
     #[arg(
         long,
         default_value_t = 86.0,
@@ -43,7 +43,7 @@ pub struct AtmosphereArgs {
         value_name = "KM"
     )]
     pub to_km: f64,
-    /// Altitude step [km], positive.
+    /// Altitude step (km), positive.
     #[arg(
         long,
         default_value_t = 1.0,
@@ -53,7 +53,7 @@ pub struct AtmosphereArgs {
     pub step_km: f64,
 }
 
-/// The altitudes [m] to print, or the reason the arguments are impossible.
+/// The altitudes \[m\] to print, or the reason the arguments are impossible.
 fn altitudes_m(args: &AtmosphereArgs) -> Result<Vec<f64>, String> {
     let (from, to, step) = (args.from_km, args.to_km, args.step_km);
     for (name, value) in [("--from-km", from), ("--to-km", to), ("--step-km", step)] {

@@ -18,7 +18,7 @@ pub struct BudgetArgs {
     /// Step budget of each run: overrides the case's `budget.max_steps` (1 ... 1e9).
     #[arg(long, value_name = "N")]
     pub max_steps: Option<u64>,
-    /// Wall-clock budget of each run [s]: overrides `budget.max_wall_time_s` (0.001 ... 86400).
+    /// Wall-clock budget of each run (s): overrides `budget.max_wall_time_s` (0.001 ... 86400).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub max_wall_time_s: Option<f64>,
 }

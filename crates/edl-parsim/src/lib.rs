@@ -8,14 +8,38 @@
 //! stages with triggers, opening-load models and envelopes, stagnation heating, the paper's 10 %
 //! mass contingency as an option, and the landing point. One case is a RON file:
 //!
-//! ```no_run
-//! let case = edl_parsim::ParSimCase::from_path("examples/stratos3_alpha0.ron".as_ref())?;
-//! let out = edl_parsim::run(&case)?;
+//! ```
+//! use edl_parsim::{ParSimCase, run};
+//!
+//! // 4 kg under a canopy of C_D·S = 0.8 × 1.5 m², open from release, over a flat Earth in
+//! // uniform air: the descent settles at the terminal speed √(2 m g / (ρ Σ C_D·S)).
+//! let case = ParSimCase::from_ron_str(
+//!     r#"ParSimCase(
+//!         earth: (model: Flat, flat_g_m_s2: 9.80665),
+//!         atmosphere: Constant(density_kg_m3: 1.225, speed_of_sound_m_s: 340.294),
+//!         initial: (altitude_m: 1000.0, speed_m_s: 0.0, flight_path_angle_deg: -90.0),
+//!         body: (mass_kg: 4.0, diameter_m: 0.15, nose_radius_m: 0.05, drag: Constant(cd: 0.5)),
+//!         stages: [(name: "main", area_m2: 1.5, cd0: 0.8,
+//!                   trigger: TimeAfterRelease(time_s: 0.0), inflation: Instant)],
+//!     )"#,
+//!     "terminal.ron",
+//! )?;
+//! let out = run(&case)?;
+//! let drag_area_m2 = 0.8 * 1.5 + 0.5 * std::f64::consts::PI * 0.075 * 0.075;
+//! let terminal_m_s = (2.0 * 4.0 * 9.80665 / (1.225 * drag_area_m2)).sqrt(); // 7.279 m/s
+//! let landing = &out.summary().landing;
+//! assert!((landing.speed_m_s - terminal_m_s).abs() < 1e-6 * terminal_m_s);
 //! println!("{}", out.print_report());
-//! let landing = out.summary().landing.speed_m_s;
-//! out.write_trajectory_csv(std::fs::File::create("trajectory.csv")?)?;
+//! // the trajectory as CSV: a header line, then one row per output step and event
+//! let mut csv = Vec::new();
+//! out.write_trajectory_csv(&mut csv)?;
+//! assert!(csv.starts_with(b"time_s,altitude_m,range_m,"));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! A case file is read with [`ParSimCase::from_path`] (its relative file paths against its
+//! folder) and run with [`run_in`]; `edl run case.ron --out dir` writes the CSV files,
+//! summary.json and plots.
 //!
 //! ## Model
 //!
@@ -248,7 +272,7 @@
 //! ### Stage ([`Stage`])
 //! | field | unit | default | allowed | meaning |
 //! |---|---|---|---|---|
-//! | `name` | | required | non-empty, unique, no `,` `"` or line break | names the column `force_<name>_N` |
+//! | `name` | | required | non-empty, unique | names the column `force_<name>_N` (quoted in the CSV files where it needs to be) |
 //! | `area_m2` or `nominal_diameter_m` | m², m | one required | [1e-4, 1e4] m², [0.01, 200] m | S0 (S0 = π D0²/4) |
 //! | `cd0` | – | required | [0.001, 10] | C_D at M = 0 on S0 |
 //! | `cd_mach_factor` | table | none | Mach [0, 200], factor [0, 100] | C_D(M) = cd0·f(M) |

@@ -2,13 +2,13 @@
 //! 3.9, built with maturin (`pip install ./crates/edl-python`).
 //!
 //! A thin layer over the crates, with no second implementation of anything:
-//! - [`case`]: `load_case`, `case_from_dict`, `Case.to_dict`, `run` → `RunResult`
+//! - `case`: `load_case`, `case_from_dict`, `Case.to_dict`, `run` → `RunResult`
 //!   (edl_study::in_memory::MemoryCase, i.e. the simulators' own run functions);
-//! - [`study`]: `study` → `StudyResult` (edl_study's loader, run loop and analysis), Ctrl-C
+//! - `study`: `study` → `StudyResult` (edl_study's loader, run loop and analysis), Ctrl-C
 //!   interrupting it;
-//! - [`atmosphere`]: `us76` and `atmosphere` over numpy arrays (edl_atmos);
-//! - [`errors`]: `CaseError` and `RunError`; [`json`] and [`columns`]: the conversions.
-//! - [`timing`]: the Rust-side timing of a run, for the overhead benchmark.
+//! - `atmosphere`: `us76` and `atmosphere` over numpy arrays (edl_atmos);
+//! - `errors`: `CaseError` and `RunError`; `json` and `columns`: the conversions.
+//! - `timing`: the Rust-side timing of a run, for the overhead benchmark.
 //!
 //! The GIL is released during every run, study, case load and atmosphere evaluation. No
 //! input reaches a panic: every conversion returns a Python exception (PyO3 also turns a

@@ -23,6 +23,43 @@
 //! and sampler → for run i: override the parameters of the base value by path, deserialise and
 //! validate the typed case, run it, flatten its summary into metrics → rows in index order →
 //! runs.csv, statistics.csv, violations.csv, sensitivity.csv, summary.md, SVG plots.
+//!
+//! # Example
+//! A grid search over the mass of a payload under an open canopy (an inline ParSim base case:
+//! flat Earth, uniform air), run in memory: each landing speed is the terminal speed
+//! √(2 m g / (ρ Σ C_D·S)). [`load_study`] reads a study file and [`run_study`] writes what
+//! `edl study` writes.
+//! ```
+//! use edl_study::in_memory::run_study_in_memory;
+//! use edl_study::load::load_study_text;
+//! use edl_study::{Overrides, RunOptions};
+//!
+//! let text = r#"Study(
+//!     base: ParSim((
+//!         earth: (model: Flat, flat_g_m_s2: 9.80665),
+//!         atmosphere: Constant(density_kg_m3: 1.225, speed_of_sound_m_s: 340.294),
+//!         initial: (altitude_m: 1000.0, speed_m_s: 0.0, flight_path_angle_deg: -90.0),
+//!         body: (mass_kg: 4.0, diameter_m: 0.15, nose_radius_m: 0.05, drag: Constant(cd: 0.5)),
+//!         stages: [(name: "main", area_m2: 1.5, cd0: 0.8,
+//!                   trigger: TimeAfterRelease(time_s: 0.0), inflation: Instant)],
+//!     )),
+//!     method: Grid(axes: [(parameter: "body.mass_kg", values: List([2.0, 4.0, 8.0]))]),
+//! )"#;
+//! let here = std::path::Path::new(".");
+//! let study = load_study_text(text.into(), "mass.ron".into(), here, &Overrides::default())?;
+//! let results = run_study_in_memory(&study, &RunOptions::default(), None, None)?;
+//! let table = &results.table;
+//! let speed = table.metric_index("landing.speed_m_s").unwrap();
+//! let drag_area_m2 = 0.8 * 1.5 + 0.5 * std::f64::consts::PI * 0.075 * 0.075;
+//! for row in &table.rows {
+//!     let mass_kg = row.inputs[0];
+//!     let terminal_m_s = (2.0 * mass_kg * 9.80665 / (1.225 * drag_area_m2)).sqrt();
+//!     let landing_m_s = row.values[speed].unwrap();
+//!     assert!((landing_m_s - terminal_m_s).abs() < 1e-6 * terminal_m_s);
+//! }
+//! assert_eq!(table.rows.len(), 3);
+//! # Ok::<(), edl_study::StudyError>(())
+//! ```
 #![warn(missing_docs)]
 
 pub mod dispersion;

@@ -253,13 +253,13 @@ pub mod toy {
     #[derive(Clone, Debug, Serialize, Deserialize)]
     #[serde(deny_unknown_fields)]
     pub struct ToyCase {
-        /// Suspended mass [kg].
+        /// Suspended mass \[kg\].
         pub mass_kg: f64,
-        /// Canopy area [m²].
+        /// Canopy area \[m²\].
         pub area_m2: f64,
         /// Canopy drag coefficient.
         pub cd: f64,
-        /// Release altitude [m].
+        /// Release altitude \[m\].
         pub altitude_m: f64,
         /// Wind [m/s].
         pub wind_m_s: f64,
@@ -267,7 +267,7 @@ pub mod toy {
         pub opening_speed_m_s: f64,
         /// Envelope: maximum landing speed [m/s].
         pub max_speed_m_s: f64,
-        /// Runs with a mass below this fail [kg].
+        /// Runs with a mass below this fail \[kg\].
         pub fail_below_kg: f64,
     }
 

@@ -217,7 +217,7 @@ const CSV_ROWS_PER_BLOCK: usize = 256;
 
 /// Writes rows as CSV (header: index, parameters, metrics, warnings, status, error). A
 /// non-finite input or metric is refused with an error naming the run and the column (the
-/// first such run in row order). Blocks of [`CSV_ROWS_PER_BLOCK`] rows are formatted in
+/// first such run in row order). Blocks of `CSV_ROWS_PER_BLOCK` rows are formatted in
 /// parallel on the current rayon pool and joined in order.
 pub fn write_rows_csv(
     provenance_line: &str,

@@ -68,13 +68,36 @@
 //! | `budget` | `(max_steps:, max_wall_time_s:)` | 2 000 000, 120 s | [1, 1e9] steps, [0.001, 86 400] s |
 //!
 //! ## Use
-//! ```no_run
-//! let case = edl_tumsim::TumSimCase::from_path(std::path::Path::new("examples/stratos3_tumsim.ron"))?;
-//! let out = edl_tumsim::run(&case)?;
+//! ```
+//! use edl_tumsim::{TumSimCase, run};
+//!
+//! // A body spinning at 90°/s about its axis of symmetry, thrown north at 20 m/s from 1 km
+//! // over a flat Earth without air: it lands after √(2h/g) at √(v₀² + 2gh), still spinning.
+//! let case = TumSimCase::from_ron_str(
+//!     r#"TumSimCase(
+//!         earth: Flat(gravity_m_s2: 9.80665),
+//!         body: (mass_kg: 10.0, inertia_kg_m2: (ixx: 0.2, iyy: 1.0, izz: 1.0)),
+//!         aero: None,
+//!         initial: (latitude_deg: 52.0, longitude_deg: 4.4, altitude_m: 1000.0,
+//!                   velocity_north_m_s: 20.0, p_deg_s: 90.0),
+//!         stop: (end_time_s: 60.0),
+//!     )"#,
+//!     "throw.ron",
+//! )?;
+//! let out = run(&case)?;
+//! let end = &out.summary().end;
+//! assert_eq!(out.summary().end_reason, "ground_impact");
+//! let g = 9.80665;
+//! assert!((end.time_s - (2.0 * 1000.0 / g).sqrt()).abs() < 1e-6); // 14.2806 s
+//! assert!((end.speed_m_s - (20.0f64.powi(2) + 2.0 * g * 1000.0).sqrt()).abs() < 1e-6);
+//! assert!((end.body_rates_deg_s[0] - 90.0).abs() < 1e-9);
 //! println!("{}", out.print_report());
-//! out.write_trajectory_csv(std::fs::File::create("trajectory.csv")?)?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! A case file is read with [`TumSimCase::from_path`] and run with [`run_in`] (its relative
+//! file paths against its folder); `edl run case.ron --out dir` writes trajectory.csv,
+//! events.csv, summary.json and plots.
 #![warn(missing_docs)]
 
 mod aero;
