@@ -28,7 +28,7 @@
 //! let drag_area_m2 = 0.8 * 1.5 + 0.5 * std::f64::consts::PI * 0.075 * 0.075;
 //! let terminal_m_s = (2.0 * 4.0 * 9.80665 / (1.225 * drag_area_m2)).sqrt(); // 7.279 m/s
 //! let landing = &out.summary().landing;
-//! assert!((landing.speed_m_s - terminal_m_s).abs() < 1e-6 * terminal_m_s);
+//! assert!((landing.speed_m_s - terminal_m_s).abs() < 1e-5 * terminal_m_s); // default rtol 5e-5
 //! println!("{}", out.print_report());
 //! // the trajectory as CSV: a header line, then one row per output step and event
 //! let mut csv = Vec::new();

@@ -40,7 +40,7 @@
 //!         atmosphere: Constant(density_kg_m3: 1.225, speed_of_sound_m_s: 340.294),
 //!         initial: (altitude_m: 1000.0, speed_m_s: 0.0, flight_path_angle_deg: -90.0),
 //!         body: (mass_kg: 4.0, diameter_m: 0.15, nose_radius_m: 0.05, drag: Constant(cd: 0.5)),
-//!         stages: [(name: "main", area_m2: 1.5, cd0: 0.8,
+//!         stages: [(name: "main", area_m2: Some(1.5), cd0: 0.8,
 //!                   trigger: TimeAfterRelease(time_s: 0.0), inflation: Instant)],
 //!     )),
 //!     method: Grid(axes: [(parameter: "body.mass_kg", values: List([2.0, 4.0, 8.0]))]),
@@ -55,7 +55,7 @@
 //!     let mass_kg = row.inputs[0];
 //!     let terminal_m_s = (2.0 * mass_kg * 9.80665 / (1.225 * drag_area_m2)).sqrt();
 //!     let landing_m_s = row.values[speed].unwrap();
-//!     assert!((landing_m_s - terminal_m_s).abs() < 1e-6 * terminal_m_s);
+//!     assert!((landing_m_s - terminal_m_s).abs() < 1e-5 * terminal_m_s); // default rtol 5e-5
 //! }
 //! assert_eq!(table.rows.len(), 3);
 //! # Ok::<(), edl_study::StudyError>(())
