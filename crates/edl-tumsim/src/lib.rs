@@ -87,7 +87,7 @@
 //! let out = run(&case)?;
 //! let end = &out.summary().end;
 //! assert_eq!(out.summary().end_reason, "ground_impact");
-//! let g = 9.80665;
+//! let g: f64 = 9.80665;
 //! assert!((end.time_s - (2.0 * 1000.0 / g).sqrt()).abs() < 1e-6); // 14.2806 s
 //! assert!((end.speed_m_s - (20.0f64.powi(2) + 2.0 * g * 1000.0).sqrt()).abs() < 1e-6);
 //! assert!((end.body_rates_deg_s[0] - 90.0).abs() < 1e-9);
