@@ -41,27 +41,27 @@ pub const GRID_POINTS: usize = 301;
 /// A compared quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
-    /// Geodetic altitude [m].
+    /// Geodetic altitude \[m\].
     Altitude,
-    /// East position: ECEF y [m].
+    /// East position: ECEF y \[m\].
     East,
-    /// Downrange along the equator, a·λ [m].
+    /// Downrange along the equator, a·λ \[m\].
     DownrangeEast,
-    /// Downrange along the meridian, a(1 − e²)·φ [m].
+    /// Downrange along the meridian, a(1 − e²)·φ \[m\].
     DownrangeNorth,
-    /// North position, a(1 − e²)·φ [m].
+    /// North position, a(1 − e²)·φ \[m\].
     North,
-    /// Attitude: the rotation angle between two attitudes [deg].
+    /// Attitude: the rotation angle between two attitudes \[deg\].
     Attitude,
-    /// Inertial body rate p [deg/s].
+    /// Inertial body rate p \[deg/s\].
     P,
-    /// Inertial body rate q [deg/s].
+    /// Inertial body rate q \[deg/s\].
     Q,
-    /// Inertial body rate r [deg/s].
+    /// Inertial body rate r \[deg/s\].
     R,
-    /// Geodetic latitude [deg].
+    /// Geodetic latitude \[deg\].
     Latitude,
-    /// Longitude [deg].
+    /// Longitude \[deg\].
     Longitude,
 }
 
@@ -277,18 +277,18 @@ pub fn case(number: u32, simulator: Simulator) -> Option<&'static Case> {
 /// One sample of a trajectory, SI except angles in degrees.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// Geodetic latitude [deg].
+    /// Geodetic latitude \[deg\].
     pub lat_deg: f64,
-    /// Longitude [deg].
+    /// Longitude \[deg\].
     pub lon_deg: f64,
-    /// Geodetic altitude [m].
+    /// Geodetic altitude \[m\].
     pub alt_m: f64,
-    /// 3-2-1 Euler angles relative to local NED: yaw, pitch, roll [deg] (NaN for a point
+    /// 3-2-1 Euler angles relative to local NED: yaw, pitch, roll \[deg\] (NaN for a point
     /// mass).
     pub euler_deg: [f64; 3],
-    /// Inertial body rates p, q, r [deg/s] (NaN for a point mass).
+    /// Inertial body rates p, q, r \[deg/s\] (NaN for a point mass).
     pub rates_deg_s: [f64; 3],
 }
 
@@ -512,7 +512,7 @@ impl std::fmt::Display for Outcome {
 }
 
 /// The largest difference of `q` over the times common to `a` and `b` (a NaN difference
-/// counts as infinite): (difference, its time [s], number of common times); None if no time
+/// counts as infinite): (difference, its time \[s\], number of common times); None if no time
 /// is common.
 pub fn max_difference(q: Quantity, a: &Grid, b: &Grid) -> Option<(f64, f64, usize)> {
     let mut worst: Option<(f64, f64)> = None;
@@ -530,7 +530,7 @@ pub fn max_difference(q: Quantity, a: &Grid, b: &Grid) -> Option<(f64, f64, usiz
     worst.map(|(d, t)| (d, t, n))
 }
 
-/// The difference of `q` at each common time: (time [s], |a − b|).
+/// The difference of `q` at each common time: (time \[s\], |a − b|).
 pub fn difference_series(q: Quantity, a: &Grid, b: &Grid) -> Vec<(f64, f64)> {
     a.iter()
         .filter_map(|(ms, sa)| {

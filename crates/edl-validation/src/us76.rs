@@ -26,7 +26,7 @@ pub const REFERENCE_TABLE: &str = "reference_table.csv";
 /// The published levels' file name.
 pub const PUBLISHED_LEVELS: &str = "published_levels.csv";
 
-/// The top of the lower band (exclusive) [m].
+/// The top of the lower band (exclusive) \[m\].
 pub const LOWER_TOP_M: f64 = 86_000.0;
 
 /// The two altitude bands of the gates.
@@ -39,7 +39,7 @@ pub enum Band {
 }
 
 impl Band {
-    /// The band of a geometric altitude [m].
+    /// The band of a geometric altitude \[m\].
     pub fn of(altitude_m: f64) -> Band {
         if altitude_m >= LOWER_TOP_M {
             Band::Upper
@@ -84,15 +84,15 @@ impl Band {
 /// The quantities of one altitude, SI (a model's or a reference's).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Values {
-    /// Temperature [K].
+    /// Temperature \[K\].
     pub temperature_k: f64,
-    /// Pressure [Pa].
+    /// Pressure \[Pa\].
     pub pressure_pa: f64,
-    /// Density [kg/m³].
+    /// Density \[kg/m³\].
     pub density_kg_m3: f64,
-    /// Speed of sound [m/s].
+    /// Speed of sound \[m/s\].
     pub speed_of_sound_m_s: f64,
-    /// Mean molar mass [kg/mol] (NaN in the published levels, which do not give it).
+    /// Mean molar mass \[kg/mol\] (NaN in the published levels, which do not give it).
     pub molar_mass_kg_mol: f64,
 }
 
@@ -108,17 +108,17 @@ impl From<&AtmosphereState> for Values {
     }
 }
 
-/// The model's values at a geometric altitude [m]; `None` where the model fails there.
+/// The model's values at a geometric altitude \[m\]; `None` where the model fails there.
 pub fn evaluate(model: &impl Atmosphere, altitude_m: f64) -> Option<Values> {
     model.state(altitude_m).ok().map(|s| Values::from(&s))
 }
 
-/// One row of a reference file: geometric altitude [m] and the reference values.
+/// One row of a reference file: geometric altitude \[m\] and the reference values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {
-    /// Geometric altitude [m].
+    /// Geometric altitude \[m\].
     pub altitude_m: f64,
-    /// The same altitude [km] (the file's number for the published levels, which are in km).
+    /// The same altitude \[km\] (the file's number for the published levels, which are in km).
     pub altitude_km: f64,
     /// The reference values (NaN where not given).
     pub values: Values,
@@ -176,7 +176,7 @@ pub fn published_errors(model: Option<&Values>, reference: &Values) -> [Option<f
 pub struct Worst {
     /// The largest error (infinite when a comparison gave NaN or the model failed).
     pub error: f64,
-    /// Where it occurs [m].
+    /// Where it occurs \[m\].
     pub altitude_m: f64,
     /// Rows compared.
     pub count: usize,
