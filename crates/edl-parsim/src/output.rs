@@ -441,20 +441,10 @@ fn non_finite_row(r: &Row, loads: &[f64], columns: &[String]) -> std::io::Result
     Ok(())
 }
 
-/// The header of events.csv.
-const EVENT_COLUMNS: [&str; 23] = [
-    "event",
-    "stage",
-    "time_s",
-    "altitude_m",
-    "range_m",
-    "speed_m_s",
-    "horizontal_speed_m_s",
-    "vertical_speed_m_s",
-    "flight_path_angle_deg",
-    "mach",
-    "dynamic_pressure_Pa",
-    "density_kg_m3",
+/// The columns of events.csv after `event`, `stage` and the trajectory's first ten ([`HEAD`]
+/// up to `density_kg_m3`): the airspeed, the place, and the state vector (ECI position and
+/// velocity).
+const EVENT_TAIL: [&str; 11] = [
     "airspeed_m_s",
     "latitude_deg",
     "longitude_deg",
@@ -591,7 +581,11 @@ impl RunOutput {
     pub fn write_events_csv<W: Write>(&self, w: W) -> std::io::Result<()> {
         let mut w = csv::Writer::from_writer(w);
         let mut cell = String::new();
-        w.write_record(EVENT_COLUMNS)?;
+        let header = ["event", "stage"]
+            .into_iter()
+            .chain(HEAD[..10].iter().copied())
+            .chain(EVENT_TAIL);
+        w.write_record(header)?;
         for e in &self.events {
             w.write_field(&e.kind)?;
             w.write_field(&e.stage)?;
