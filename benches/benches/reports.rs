@@ -51,7 +51,7 @@ fn timed(what: &str, f: &dyn Fn()) {
     }
 }
 
-fn single_run(examples: &Path, out: &Path) -> impl Fn() {
+fn single_run(examples: &Path, out: &Path) -> impl Fn() + use<> {
     let file = examples.join("stratos3_wind.ron");
     let text = std::fs::read_to_string(&file).expect("examples/stratos3_wind.ron");
     let case = edl_parsim::ParSimCase::from_ron_str_in(&text, "stratos3_wind.ron", Some(examples))

@@ -92,6 +92,29 @@ pub fn unwrap_degrees(values: &[f64]) -> Vec<f64> {
     out
 }
 
+/// `altitude.svg` and `speed.svg` (total, horizontal and vertical speed where the trajectory
+/// has them) of either simulator.
+fn altitude_and_speed(series: Series<'_>, name: &str, events: &[Marker]) -> [Option<NamedPlot>; 2] {
+    [
+        time_plot(
+            series,
+            "altitude.svg",
+            &format!("{name}: altitude"),
+            "altitude [m]",
+            &["altitude_m"],
+            events,
+        ),
+        time_plot(
+            series,
+            "speed.svg",
+            &format!("{name}: speed"),
+            "speed [m/s]",
+            &["speed_m_s", "horizontal_speed_m_s", "vertical_speed_m_s"],
+            events,
+        ),
+    ]
+}
+
 /// A stage of a ParSim summary as the plots need it.
 struct Stage<'a> {
     name: &'a str,
@@ -136,23 +159,10 @@ pub fn parsim_plots(
     summary: &serde_json::Value,
 ) -> Vec<NamedPlot> {
     let title = |what: &str| format!("{name}: {what}");
+    let [altitude, speed] = altitude_and_speed(series, name, events);
     let mut plots: Vec<NamedPlot> = [
-        time_plot(
-            series,
-            "altitude.svg",
-            &title("altitude"),
-            "altitude [m]",
-            &["altitude_m"],
-            events,
-        ),
-        time_plot(
-            series,
-            "speed.svg",
-            &title("speed"),
-            "speed [m/s]",
-            &["speed_m_s", "horizontal_speed_m_s", "vertical_speed_m_s"],
-            events,
-        ),
+        altitude,
+        speed,
         time_plot(
             series,
             "forces.svg",
@@ -234,23 +244,10 @@ pub fn tumsim_plots(name: &str, series: Series<'_>, events: &[Marker]) -> Vec<Na
         })
     };
     let alpha = with_unit("alpha_total_deg");
+    let [altitude, speed] = altitude_and_speed(series, name, events);
     [
-        time_plot(
-            series,
-            "altitude.svg",
-            &title("altitude"),
-            "altitude [m]",
-            &["altitude_m"],
-            events,
-        ),
-        time_plot(
-            series,
-            "speed.svg",
-            &title("speed"),
-            "speed [m/s]",
-            &["speed_m_s"],
-            events,
-        ),
+        altitude,
+        speed,
         time_plot(
             series,
             "attitude.svg",
