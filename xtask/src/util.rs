@@ -1,4 +1,4 @@
-//! Small helpers: the workspace root, numbers of a JSON value by parameter path, interpolation.
+//! Small helpers: the workspace root, numbers of a JSON value by parameter path.
 
 use std::path::{Path, PathBuf};
 
@@ -18,26 +18,6 @@ pub fn number_at(value: &Value, path: &str) -> Option<f64> {
     ParamPath::parse(path).ok()?.get(value).ok()
 }
 
-/// Linear interpolation of a sampled series at `t` (clamped at the ends).
-pub fn interp(ts: &[f64], ys: &[f64], t: f64) -> Option<f64> {
-    if ts.is_empty() || ts.len() != ys.len() {
-        return None;
-    }
-    if t <= ts[0] {
-        return Some(ys[0]);
-    }
-    let last = ts.len() - 1;
-    if t >= ts[last] {
-        return Some(ys[last]);
-    }
-    let i = ts.partition_point(|&x| x <= t);
-    let (t0, t1, y0, y1) = (ts[i - 1], ts[i], ys[i - 1], ys[i]);
-    if t1 <= t0 {
-        return Some(y1);
-    }
-    Some(y0 + (y1 - y0) * (t - t0) / (t1 - t0))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -49,14 +29,5 @@ mod tests {
         assert_eq!(number_at(&v, "a"), Some(1.0));
         assert_eq!(number_at(&v, "stages[1].deploy.time_s"), None);
         assert_eq!(number_at(&v, "stages[0].deploy"), None);
-    }
-
-    #[test]
-    fn interpolation() {
-        let ts = [0.0, 1.0, 2.0];
-        let ys = [0.0, 10.0, 30.0];
-        assert_eq!(interp(&ts, &ys, 1.5), Some(20.0));
-        assert_eq!(interp(&ts, &ys, -1.0), Some(0.0));
-        assert_eq!(interp(&ts, &ys, 3.0), Some(30.0));
     }
 }

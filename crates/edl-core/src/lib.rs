@@ -16,14 +16,19 @@
 //!   kinematics.
 //! - [`aero`]: total angle of attack, aerodynamic roll angle, the paper's T_AB, Mach number and
 //!   dynamic pressure.
+//! - [`interpolation`]: the one linear interpolation of the workspace (segment search with a
+//!   hint, explicit clamp/extrapolate/reject policy outside the samples).
 //! - [`table`]: validated, serde-friendly 1-D and 2-D linear interpolation tables.
 //! - [`heating`]: Sutton–Graves stagnation-point heat flux.
 //! - [`source_location`]: file/line/column of a field path in a RON case file, for the
 //!   simulators' error messages.
+//! - [`case_error`]: the error of a rejected case file ([`case_error::CaseError`], with its
+//!   location) and the one RON reading of case files shared by ParSim and TumSim.
 //! - [`limits`]: allowed ranges of case-file numbers ([`limits::Bounds`]) and the 6-digit
 //!   number format of messages.
 //! - [`budget`]: the step and wall-clock budget of one run.
 //! - [`warning`]: legal but suspicious cases, reported beside the results.
+//! - [`finite`]: finite-number checks of outputs.
 //! - [`error`]: the crate's error type [`CoreError`].
 //!
 //! # Example

@@ -9,7 +9,8 @@ use super::closed_form::closed_at;
 use super::run::Run;
 use super::schema::ValueSource;
 use super::signal::dominant_frequency;
-use crate::util::{interp, number_at};
+use crate::util::number_at;
+use edl_core::interpolation::{Extrapolation, interpolate};
 
 /// The value of `src` for the run `run`.
 pub fn eval(src: &ValueSource, run: &Run) -> Result<f64> {
@@ -50,7 +51,7 @@ pub fn eval(src: &ValueSource, run: &Run) -> Result<f64> {
         ValueSource::SeriesLast(c) => *run.column(c)?.last().context("empty column")?,
         ValueSource::SeriesAt { column, time } => {
             let t = eval(time, run)?;
-            interp(run.time()?, run.column(column)?, t).context("interpolation")?
+            interpolate(run.time()?, run.column(column)?, t, Extrapolation::Clamp).context("interpolation")?
         }
         ValueSource::SeriesBefore { column, time } => {
             let t = eval(time, run)?;
