@@ -7,7 +7,7 @@
 //! DESIGN.md §5: `_m_s` → m/s, `_Pa` → Pa, `_deg` → deg ...; the quantity from [`QUANTITIES`]
 //! or the words of the name), and the segments between give where it was taken (`landing` →
 //! "at landing", `deploy` → "at deployment", `max_mach_at` → "at max Mach"). So
-//! `stages[drogue].deploy.altitude_m` reads "drogue: altitude at deployment [m]". A name that
+//! `stages[drogue].deploy.altitude_m` reads "drogue: altitude at deployment \[m\]". A name that
 //! is not in the tables still gets a readable label from its words and suffix.
 
 /// A label: the quantity (with where and which stage) and its unit (empty: dimensionless).

@@ -18,7 +18,7 @@
 //!
 //! A shard directory (`--runs A..B`) holds `runs.csv` (its rows only), `nominal.csv`,
 //! `shard.json`, `study.ron` and `geo.json` (the study's geography, [`crate::study_geo`]: the
-//! merge has no study folder to load the zones and the nominal track from); [`merge`] joins shards into the full directory, byte for byte
+//! merge has no study folder to load the zones and the nominal track from); [`merge()`] joins shards into the full directory, byte for byte
 //! what a single machine writes. Every file carries the provenance (a `#` comment line in CSV,
 //! an XML comment in SVG, a section in summary.md, a key in JSON). The writers fill a staging
 //! directory ([`crate::staging`]) that is moved into `--out` when complete.
@@ -34,9 +34,9 @@
 //! `--out` that is or lies inside an input shard is refused; and the result (provenance
 //! included) does not depend on the order the shards are named in.
 //!
-//! One concept per file: [`files`] (atomic writes), [`format`] (CSV fields and numbers in
+//! One concept per file: [`files`](mod@files) (atomic writes), [`format`](mod@format) (CSV fields and numbers in
 //! text), [`shard`] (a shard directory), [`analysis`] (statistics, violations, feasibility,
-//! sensitivity), [`full`] (the complete outputs), [`report_md`] (summary.md), [`merge`].
+//! sensitivity), [`full`] (the complete outputs), [`report_md`] (summary.md), [`merge`](mod@merge).
 
 pub mod analysis;
 pub mod files;

@@ -2,14 +2,14 @@
 //! string): the single-run and study plots of edl-study and the validation report of
 //! `cargo xtask validate`. One plot kind per file:
 //!
-//! - [`line`]: time histories (one or more series against a common x), with vertical event
+//! - [`line`](mod@line): time histories (one or more series against a common x), with vertical event
 //!   markers (deployment, line stretch, full opening, landing ...) and horizontal limit lines
 //!   (a stage's force limit), optionally zoomed to an x window (one opening).
-//! - [`histogram`]: the distribution of a metric, ⌈2 n^(1/3)⌉ bins (Rice's rule, at most 60),
+//! - [`histogram`](mod@histogram): the distribution of a metric, ⌈2 n^(1/3)⌉ bins (Rice's rule, at most 60),
 //!   with labelled vertical markers (limit, percentiles).
 //! - [`scatter`]: panels of one metric against each input, in a grid.
 //! - [`ground`]: plan views at equal scales (a ground track, landing points).
-//! - [`heat_map`]: a grid search's objective over two axes, the feasible region outlined and
+//! - [`heat_map`](mod@heat_map): a grid search's objective over two axes, the feasible region outlined and
 //!   the optimum marked.
 //! - [`panels`]: stacked panels of lines and reference markers with an optional log axis (the
 //!   validation report).

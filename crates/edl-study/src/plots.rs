@@ -14,7 +14,7 @@
 //! - `heat_map.svg` (grid with an objective): the objective over the two axes it is most
 //!   sensitive to (|SRC|; the first two axes without a fit), the other axes held at the
 //!   optimum's values (at the nominal run's without an optimum), the feasible region outlined
-//!   and the optimum marked ([`crate::plot::heat_map`]).
+//!   and the optimum marked ([`crate::plot::heat_map()`]).
 //! - `landing_points.svg` (Monte Carlo with landing points): at most [`LANDING_POINTS`], the
 //!   first in index order, with the nominal run's landing, at equal scales.
 //! - `landing_range.svg` (Monte Carlo): the landing range with its percentiles 5, 50, 95, 99.

@@ -9,7 +9,7 @@
 //! violation with its 95 % Wilson interval, the optimum of a grid, the landing spread); the
 //! warnings; what was left out and why; every plot; and the provenance (edl version, git
 //! revision, input hash, seed). Text is escaped (`&`, `<`, `>`, `"`); numbers go through
-//! [`crate::output::fmt_sig`]. Nothing time- or machine-dependent is written, so the page is
+//! `output::fmt_sig`. Nothing time- or machine-dependent is written, so the page is
 //! as reproducible as the other outputs.
 
 use std::fmt::Write as _;

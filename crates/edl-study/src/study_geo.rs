@@ -21,7 +21,7 @@
 //!   row kept); the surface wind is the trajectory's `wind_north_m_s`/`wind_east_m_s` at its
 //!   last row (ParSim). A nominal run that fails leaves both out.
 //!
-//! Shards write it as `geo.json` (with a checksum in shard.json) so that [`crate::output::merge`]
+//! Shards write it as `geo.json` (with a checksum in shard.json) so that [`crate::output::merge()`]
 //! writes the same landing outputs as one machine: the zone files and the base case are
 //! relative to a study file that the merge does not have.
 

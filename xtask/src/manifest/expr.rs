@@ -51,7 +51,8 @@ pub fn eval(src: &ValueSource, run: &Run) -> Result<f64> {
         ValueSource::SeriesLast(c) => *run.column(c)?.last().context("empty column")?,
         ValueSource::SeriesAt { column, time } => {
             let t = eval(time, run)?;
-            interpolate(run.time()?, run.column(column)?, t, Extrapolation::Clamp).context("interpolation")?
+            interpolate(run.time()?, run.column(column)?, t, Extrapolation::Clamp)
+                .context("interpolation")?
         }
         ValueSource::SeriesBefore { column, time } => {
             let t = eval(time, run)?;

@@ -12,7 +12,7 @@
 //! Every row is of a kind: `Reference` (an independent reference, counted in the report's
 //! headline) or `Consistency` (edl against its own inputs or a second run of itself, counted
 //! apart). The kind is declared in the manifest and checked against how the row is built
-//! ([`row_problem`]), so that a case input can never be counted as a validation.
+//! ([`checks::row_problem`]), so that a case input can never be counted as a validation.
 //!
 //! One concept per file: [`schema`] (the manifest's types and loading), [`run`] (a case run
 //! through edl-study, with overrides), [`expr`] (the small arithmetic language of the rows'

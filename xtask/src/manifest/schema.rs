@@ -64,14 +64,14 @@ pub enum ValueSource {
         /// The closed form.
         model: Box<ClosedForm>,
     },
-    /// Dominant frequency [Hz] of a column's oscillation in [from_s, to_s], from the mean
+    /// Dominant frequency \[Hz\] of a column's oscillation in [from_s, to_s], from the mean
     /// period between successive upward crossings of its mean.
     DominantFrequency {
         /// Column name.
         column: String,
-        /// Window start [s].
+        /// Window start \[s\].
         from_s: f64,
-        /// Window end [s].
+        /// Window end \[s\].
         to_s: f64,
     },
     /// a / b.
@@ -92,11 +92,11 @@ pub enum ClosedForm {
     /// Drag-free flight from a horizontal start (apoapsis) at radius R + h with speed v over a
     /// point-mass sphere (μ, R): the time, ground range (R·Δθ) and speed at r = R.
     Kepler {
-        /// Start altitude [m].
+        /// Start altitude \[m\].
         altitude_m: Box<ValueSource>,
         /// Start speed (horizontal) [m/s].
         speed_m_s: Box<ValueSource>,
-        /// Sphere radius [m].
+        /// Sphere radius \[m\].
         radius_m: Box<ValueSource>,
         /// Gravitational parameter [m³/s²].
         mu_m3_s2: Box<ValueSource>,
@@ -110,20 +110,20 @@ pub enum ClosedForm {
         terminal_speed_m_s: Box<ValueSource>,
         /// Gravity [m/s²].
         g_m_s2: Box<ValueSource>,
-        /// Drop height [m] (for the landing time and speed).
+        /// Drop height \[m\] (for the landing time and speed).
         height_m: Box<ValueSource>,
         /// Which output.
         output: DropOutput,
     },
     /// Terminal speed √(2 m g / (ρ · CdS)).
     TerminalSpeed {
-        /// Mass [kg].
+        /// Mass \[kg\].
         mass_kg: Box<ValueSource>,
         /// Gravity [m/s²].
         g_m_s2: Box<ValueSource>,
         /// Density [kg/m³].
         density_kg_m3: Box<ValueSource>,
-        /// Drag area C_D·S [m²].
+        /// Drag area C_D·S \[m²\].
         drag_area_m2: Box<ValueSource>,
     },
 }
@@ -131,9 +131,9 @@ pub enum ClosedForm {
 /// Outputs of the Kepler closed form.
 #[derive(Clone, Copy, Debug, Deserialize)]
 pub enum KeplerOutput {
-    /// Time to reach r = R [s].
+    /// Time to reach r = R \[s\].
     FlightTime,
-    /// Ground range R·Δθ [m].
+    /// Ground range R·Δθ \[m\].
     Range,
     /// Speed at r = R [m/s].
     ImpactSpeed,
@@ -144,7 +144,7 @@ pub enum KeplerOutput {
 pub enum DropOutput {
     /// Speed as a function of the run's time (for SeriesMaxDeviation).
     SpeedAtTime,
-    /// Landing time [s].
+    /// Landing time \[s\].
     LandingTime,
     /// Landing speed [m/s].
     LandingSpeed,
