@@ -1,9 +1,16 @@
-//! The error type of edl-study.
+//! The error type of edl-study, [`StudyError`], and the typed errors its variants carry:
+//! [`CaseFailure`] (a case the simulator rejected), [`RunError`] (a run that failed after it
+//! started), [`MergeError`] (shards that cannot be merged). Each variant prints exactly the
+//! message the command line has always printed (the CLI tests and the fuzz suite match on it);
+//! the typed parts are there for callers that branch on the reason.
 
 use std::path::PathBuf;
 
+use edl_core::case_error::CaseError;
+
 /// Everything that can go wrong loading, running or writing a case or a study.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum StudyError {
     /// An input file could not be read (an input error).
     #[error("{}: cannot read: {source}", path.display())]
@@ -50,8 +57,8 @@ pub enum StudyError {
         message: String,
     },
     /// A case file is bad (the simulator's own message names file, line, column and field).
-    #[error("{0}")]
-    Case(String),
+    #[error(transparent)]
+    Case(#[from] CaseFailure),
     /// A case file whose first item is not a known case type.
     #[error(
         "{file}:{line}:{column}: the file starts with `{found}`, expected `ParSimCase(` or `TumSimCase(`{hint}"
@@ -80,15 +87,76 @@ pub enum StudyError {
     #[error("cannot merge: {0}")]
     Merge(String),
     /// An output that would hold a non-finite number (NaN, ±inf): refused, never written.
-    #[error("{0}")]
-    NonFinite(String),
+    #[error("{}{}{problem}", file_prefix(file.as_ref()), what.map_or(String::new(), |w| format!("{w}: ")))]
+    NonFinite {
+        /// The output file that would have held it, where known.
+        file: Option<PathBuf>,
+        /// What was being written, where it says more than the file (`the run produced a
+        /// non-finite result`).
+        what: Option<&'static str>,
+        /// The key path and the value ([`crate::finite::NonFinite`]: `` `landing.speed_m_s` is
+        /// NaN: ... ``), or the serializer's message.
+        problem: String,
+    },
     /// A single case run that failed after it started (the simulator's message).
     #[error("the run failed: {0}")]
-    Run(String),
+    Run(#[from] RunError),
     /// A study stopped on request (a cancellation flag, e.g. Ctrl-C in the Python bindings)
     /// before all its runs were done: nothing was written.
     #[error("interrupted: the study was cancelled before its runs were done; no outputs written")]
     Interrupted,
+}
+
+/// What a summary holding a non-finite number was: the run's result.
+pub(crate) const NON_FINITE_RESULT: &str = "the run produced a non-finite result";
+
+fn file_prefix(file: Option<&PathBuf>) -> String {
+    file.map_or(String::new(), |f| format!("{}: ", f.display()))
+}
+
+/// A case the simulator rejected, or one that does not convert to the study's JSON form.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CaseFailure {
+    /// The simulator rejected the case (its message names file, line, column and field).
+    #[error(transparent)]
+    Rejected(#[from] CaseError),
+    /// The base case written inline in a study file does not validate.
+    #[error("{file}: base: {source}")]
+    Base {
+        /// The study file.
+        file: String,
+        /// The simulator's error.
+        #[source]
+        source: CaseError,
+    },
+    /// The case does not convert to or from its JSON value (an override of the wrong type).
+    #[error("{file}: {source}")]
+    Json {
+        /// The case (or study) file.
+        file: String,
+        /// The serializer's error.
+        #[source]
+        source: serde_json::Error,
+    },
+}
+
+/// A single run that failed after it started.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RunError {
+    /// ParSim's error.
+    #[error(transparent)]
+    ParSim(#[from] edl_parsim::SimError),
+    /// TumSim's error.
+    #[error(transparent)]
+    TumSim(#[from] edl_tumsim::SimError),
+    /// A trajectory column asked for by name that the run does not have (or not as numbers).
+    #[error("the trajectory has no numeric column `{0}`")]
+    NoColumn(String),
+    /// The events table of the run could not be written or read back.
+    #[error("events: {0}")]
+    Events(#[from] csv::Error),
 }
 
 fn location(line: Option<usize>, column: Option<usize>) -> String {
@@ -107,7 +175,7 @@ impl StudyError {
             self,
             StudyError::Run(_)
                 | StudyError::Io { .. }
-                | StudyError::NonFinite(_)
+                | StudyError::NonFinite { .. }
                 | StudyError::Interrupted
         )
     }
@@ -116,6 +184,19 @@ impl StudyError {
         StudyError::Read {
             path: path.into(),
             source,
+        }
+    }
+
+    /// A non-finite number refused in `file` (None: not known) while writing `what`.
+    pub(crate) fn non_finite(
+        file: Option<PathBuf>,
+        what: Option<&'static str>,
+        problem: impl std::fmt::Display,
+    ) -> Self {
+        StudyError::NonFinite {
+            file,
+            what,
+            problem: problem.to_string(),
         }
     }
 

@@ -37,7 +37,7 @@ use edl_core::warning::Warning;
 use serde::Deserialize;
 use serde_json::Value;
 
-use crate::error::StudyError;
+use crate::error::{CaseFailure, RunError, StudyError};
 use crate::load::{
     CaseKind, Overrides, RunOptions, detect_case_kind, execute_runs, load_study_text, study_table,
 };
@@ -445,7 +445,7 @@ impl MemoryCase {
         let dir = self.base_dir.as_deref();
         match &self.case {
             TypedCase::ParSim(c) => {
-                let out = edl_parsim::run_in(c, dir).map_err(|e| StudyError::Run(e.to_string()))?;
+                let out = edl_parsim::run_in(c, dir).map_err(RunError::from)?;
                 let mut trajectory = Vec::new();
                 for name in out.trajectory_columns() {
                     let column = match out.series(&name) {
@@ -463,12 +463,12 @@ impl MemoryCase {
                 })
             }
             TypedCase::TumSim(c) => {
-                let out = edl_tumsim::run_in(c, dir).map_err(|e| StudyError::Run(e.to_string()))?;
+                let out = edl_tumsim::run_in(c, dir).map_err(RunError::from)?;
                 let mut trajectory = Vec::new();
                 for name in out.trajectory_columns() {
-                    let column = out.series(&name).ok_or_else(|| {
-                        StudyError::Run(format!("the trajectory has no numeric column `{name}`"))
-                    })?;
+                    let column = out
+                        .series(&name)
+                        .ok_or_else(|| StudyError::Run(RunError::NoColumn(name.to_string())))?;
                     trajectory.push((name, Column::Numbers(column)));
                 }
                 Ok(CaseData {
@@ -489,9 +489,7 @@ impl MemoryCase {
         }
         let text = match &self.case {
             TypedCase::ParSim(c) => c.to_ron_string(),
-            TypedCase::TumSim(c) => c
-                .to_ron_string()
-                .map_err(|e| StudyError::Case(e.to_string()))?,
+            TypedCase::TumSim(c) => c.to_ron_string().map_err(CaseFailure::from)?,
         };
         let folder = self.base_dir.clone().unwrap_or_else(|| PathBuf::from("."));
         let n = HIDDEN_CASES.fetch_add(1, Ordering::Relaxed);
@@ -527,7 +525,7 @@ fn case_value(case: &TypedCase, file: &str) -> Result<Value, Box<CaseProblem>> {
 
 fn summary_value<S: serde::Serialize>(summary: &S) -> Result<Value, StudyError> {
     crate::finite::to_value(summary)
-        .map_err(|e| StudyError::NonFinite(format!("the run produced a non-finite result: {e}")))
+        .map_err(|e| StudyError::non_finite(None, Some(crate::error::NON_FINITE_RESULT), e))
 }
 
 /// The columns of an events CSV written by `write`: numbers where every cell of a column is a
@@ -536,18 +534,18 @@ fn event_columns(
     write: impl FnOnce(&mut Vec<u8>) -> std::io::Result<()>,
 ) -> Result<Vec<(String, Column)>, StudyError> {
     let mut buf = Vec::new();
-    let fail = |e: String| StudyError::Run(format!("events: {e}"));
-    write(&mut buf).map_err(|e| fail(e.to_string()))?;
+    let fail = |e: csv::Error| StudyError::Run(RunError::Events(e));
+    write(&mut buf).map_err(|e| fail(e.into()))?;
     let mut reader = csv::ReaderBuilder::new().from_reader(buf.as_slice());
     let names: Vec<String> = reader
         .headers()
-        .map_err(|e| fail(e.to_string()))?
+        .map_err(fail)?
         .iter()
         .map(str::to_string)
         .collect();
     let mut cells: Vec<Vec<String>> = vec![Vec::new(); names.len()];
     for record in reader.records() {
-        let record = record.map_err(|e| fail(e.to_string()))?;
+        let record = record.map_err(fail)?;
         for (k, cell) in record.iter().enumerate().take(names.len()) {
             cells[k].push(cell.to_string());
         }

@@ -44,7 +44,7 @@ pub fn write(
     let mut notes = Vec::new();
     let path = dir.join("dispersion.json");
     let json = crate::finite::to_string_pretty(&landing.to_json(ctx.provenance))
-        .map_err(|e| StudyError::NonFinite(format!("{}: {}", path.display(), e.0)))?;
+        .map_err(|e| StudyError::non_finite(Some(path.clone()), None, e))?;
     write_atomic(&path, json.as_bytes())?;
 
     let mut feasible = vec![false; table.rows.len()];
@@ -98,8 +98,7 @@ pub fn write(
         );
         for (name, text) in [("landing.geojson", texts.0), ("landing.kml", texts.1)] {
             let path = dir.join(name);
-            let text =
-                text.map_err(|e| StudyError::NonFinite(format!("{}: {e}", path.display())))?;
+            let text = text.map_err(|e| StudyError::non_finite(Some(path.clone()), None, e))?;
             write_atomic(&path, text.as_bytes())?;
         }
         return finish(dir, &line, map, notes);

@@ -95,7 +95,7 @@ pub mod study_geo;
 pub mod table;
 pub mod zones;
 
-pub use error::StudyError;
+pub use error::{CaseFailure, RunError, StudyError};
 pub use load::{
     CaseKind, Overrides, RunOptions, StudyOutcome, check_study, detect_case_kind, load_study,
     load_study_with, parse_range, run_study,

@@ -18,7 +18,7 @@ use edl_core::budget::{MAX_STEPS_BOUNDS, MAX_WALL_TIME_BOUNDS};
 use edl_core::limits::format_number;
 use serde_json::Value;
 
-use crate::error::StudyError;
+use crate::error::{CaseFailure, StudyError};
 use crate::output::{self, Analysis, Context};
 use crate::path::ParamPath;
 use crate::provenance::Provenance;
@@ -123,16 +123,16 @@ pub fn load_case_value(path: &Path) -> Result<(Arc<dyn Simulator>, serde_json::V
     match detect_case_kind(&text, &file)? {
         CaseKind::ParSim => {
             let case = edl_parsim::ParSimCase::from_ron_str_in(&text, &file, dir)
-                .map_err(|e| StudyError::Case(e.to_string()))?;
-            let value = serde_json::to_value(&case)
-                .map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
+                .map_err(CaseFailure::from)?;
+            let value =
+                serde_json::to_value(&case).map_err(|e| crate::single::json_failure(&file, e))?;
             Ok((Arc::new(crate::sim::parsim().with_base_dir(dir)), value))
         }
         CaseKind::TumSim => {
             let case = edl_tumsim::TumSimCase::from_ron_str_in(&text, &file, dir)
-                .map_err(|e| StudyError::Case(e.to_string()))?;
-            let value = serde_json::to_value(&case)
-                .map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
+                .map_err(CaseFailure::from)?;
+            let value =
+                serde_json::to_value(&case).map_err(|e| crate::single::json_failure(&file, e))?;
             Ok((Arc::new(crate::sim::tumsim().with_base_dir(dir)), value))
         }
     }
@@ -273,20 +273,24 @@ pub fn load_study_text(
         }
         // An inline case's relative paths are relative to the study file.
         Base::ParSim(case) => {
-            case.validate()
-                .map_err(|e| StudyError::Case(format!("{file}: base: {e}")))?;
+            case.validate().map_err(|source| CaseFailure::Base {
+                file: file.to_string(),
+                source,
+            })?;
             let value =
-                serde_json::to_value(case).map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
+                serde_json::to_value(case).map_err(|e| crate::single::json_failure(&file, e))?;
             (
                 Arc::new(crate::sim::parsim().with_base_dir(Some(dir))),
                 value,
             )
         }
         Base::TumSim(case) => {
-            case.validate()
-                .map_err(|e| StudyError::Case(format!("{file}: base: {e}")))?;
+            case.validate().map_err(|source| CaseFailure::Base {
+                file: file.to_string(),
+                source,
+            })?;
             let value =
-                serde_json::to_value(case).map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
+                serde_json::to_value(case).map_err(|e| crate::single::json_failure(&file, e))?;
             (
                 Arc::new(crate::sim::tumsim().with_base_dir(Some(dir))),
                 value,

@@ -21,11 +21,12 @@
 
 use std::path::Path;
 
+use edl_core::case_error::CaseError;
 use edl_core::warning::Warning;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use crate::error::StudyError;
+use crate::error::{CaseFailure, NON_FINITE_RESULT, RunError, StudyError};
 use crate::load::{CaseKind, Overrides, detect_case_kind};
 use crate::output::write_atomic;
 use crate::plot::Marker;
@@ -61,18 +62,25 @@ fn prepared<C: Serialize + DeserializeOwned>(
     case: C,
     file: &str,
     overrides: &Overrides,
-    validate: impl Fn(&C) -> Result<(), String>,
+    validate: impl Fn(&C) -> Result<(), CaseError>,
 ) -> Result<C, StudyError> {
     let case = if *overrides == Overrides::default() {
         case
     } else {
-        let mut value =
-            serde_json::to_value(&case).map_err(|e| StudyError::Case(format!("{file}: {e}")))?;
+        let mut value = serde_json::to_value(&case).map_err(|e| json_failure(file, e))?;
         overrides.apply(&mut value)?;
-        C::deserialize(&value).map_err(|e| StudyError::Case(format!("{file}: {e}")))?
+        C::deserialize(&value).map_err(|e| json_failure(file, e))?
     };
-    validate(&case).map_err(StudyError::Case)?;
+    validate(&case).map_err(CaseFailure::from)?;
     Ok(case)
+}
+
+/// The error of a case that does not convert to or from its JSON value.
+pub(crate) fn json_failure(file: &str, source: serde_json::Error) -> StudyError {
+    StudyError::Case(CaseFailure::Json {
+        file: file.to_string(),
+        source,
+    })
 }
 
 /// The ParSim case of a file, overridden and validated (a sounding read relative to `dir`).
@@ -82,11 +90,9 @@ fn parsim_case(
     dir: Option<&Path>,
     overrides: &Overrides,
 ) -> Result<edl_parsim::ParSimCase, StudyError> {
-    let case = edl_parsim::ParSimCase::from_ron_str_in(text, file, dir)
-        .map_err(|e| StudyError::Case(e.to_string()))?;
-    prepared(case, file, overrides, |c| {
-        c.validate_in(dir).map_err(|e| e.to_string())
-    })
+    let case =
+        edl_parsim::ParSimCase::from_ron_str_in(text, file, dir).map_err(CaseFailure::from)?;
+    prepared(case, file, overrides, |c| c.validate_in(dir))
 }
 
 /// The TumSim case of a file, overridden and validated (a sounding read relative to `dir`).
@@ -96,11 +102,9 @@ fn tumsim_case(
     dir: Option<&Path>,
     overrides: &Overrides,
 ) -> Result<edl_tumsim::TumSimCase, StudyError> {
-    let case = edl_tumsim::TumSimCase::from_ron_str_in(text, file, dir)
-        .map_err(|e| StudyError::Case(e.to_string()))?;
-    prepared(case, file, overrides, |c| {
-        c.validate_in(dir).map_err(|e| e.to_string())
-    })
+    let case =
+        edl_tumsim::TumSimCase::from_ron_str_in(text, file, dir).map_err(CaseFailure::from)?;
+    prepared(case, file, overrides, |c| c.validate_in(dir))
 }
 
 /// Validates a case file without running it (with the overrides applied, as `edl run`
@@ -164,8 +168,7 @@ fn track_exports(
     let speed = series("speed_m_s").and_then(|v| v.last().copied());
     let features = crate::map_features::run_features(site, &track, speed);
     let line = provenance.line();
-    let bad =
-        |name: &str, e: String| StudyError::NonFinite(format!("{}: {e}", out.join(name).display()));
+    let bad = |name: &str, e: String| StudyError::non_finite(Some(out.join(name)), None, e);
     let refs: Vec<&crate::map_features::MapFeature> = features.iter().collect();
     let kml = crate::kml::to_kml(&refs, title, &line).map_err(|e| bad("trajectory.kml", e))?;
     let geojson =
@@ -213,12 +216,12 @@ where
     if let serde_json::Value::Object(map) = &mut summary {
         map.insert(
             "provenance".into(),
-            crate::finite::to_value(provenance).map_err(|e| StudyError::NonFinite(e.0))?,
+            crate::finite::to_value(provenance)
+                .map_err(|e| StudyError::non_finite(None, None, e))?,
         );
     }
-    let json = crate::finite::to_string_pretty(&summary).map_err(|e| {
-        StudyError::NonFinite(format!("{}: {e}", out.join("summary.json").display()))
-    })?;
+    let json = crate::finite::to_string_pretty(&summary)
+        .map_err(|e| StudyError::non_finite(Some(out.join("summary.json")), None, e))?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     for (name, svg) in files.plots {
         let svg = svg.map_err(|e| StudyError::io(out.join(&name), std::io::Error::other(e)))?;
@@ -247,10 +250,7 @@ where
 /// summary.json's content: the typed summary, refused if it holds a non-finite number.
 fn summary_value<S: Serialize>(summary: &S, out: &Path) -> Result<serde_json::Value, StudyError> {
     crate::finite::to_value(summary).map_err(|e| {
-        StudyError::NonFinite(format!(
-            "{}: the run produced a non-finite result: {e}",
-            out.join("summary.json").display()
-        ))
+        StudyError::non_finite(Some(out.join("summary.json")), Some(NON_FINITE_RESULT), e)
     })
 }
 
@@ -261,7 +261,7 @@ fn run_parsim(
     provenance: &Provenance,
     html_report: bool,
 ) -> Result<CaseRun, StudyError> {
-    let out = edl_parsim::run_in(case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
+    let out = edl_parsim::run_in(case, case_dir).map_err(RunError::from)?;
     let summary = summary_value(out.summary(), dir)?;
     let warnings = out.summary().warnings.clone();
     let series = |c: &str| out.series(c);
@@ -307,7 +307,7 @@ fn run_tumsim(
     provenance: &Provenance,
     html_report: bool,
 ) -> Result<CaseRun, StudyError> {
-    let out = edl_tumsim::run_in(case, case_dir).map_err(|e| StudyError::Run(e.to_string()))?;
+    let out = edl_tumsim::run_in(case, case_dir).map_err(RunError::from)?;
     let summary = summary_value(out.summary(), dir)?;
     let warnings = out.summary().warnings.clone();
     let series = |c: &str| out.series(c);

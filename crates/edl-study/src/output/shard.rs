@@ -41,7 +41,7 @@ pub(crate) const SHARD_FORMAT: &str = "edl-study-shard-3";
 const SHARD_FILES: [&str; 4] = ["runs.csv", "nominal.csv", "study.ron", "geo.json"];
 
 pub(crate) fn non_finite(path: &Path, message: String) -> StudyError {
-    StudyError::NonFinite(format!("{}: {message}", path.display()))
+    StudyError::non_finite(Some(path.to_path_buf()), None, message)
 }
 
 fn check_names(table: &ResultTable) -> Vec<String> {
