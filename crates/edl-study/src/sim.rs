@@ -8,6 +8,14 @@
 //! folder ([`TypedSim::with_base_dir`]): the case file's folder, or the study file's for an
 //! inline base case. A summary holding a non-finite number fails its run, naming the key
 //! ([`crate::finite`]), instead of turning into a `null`.
+//!
+//! # Errors
+//! The validation and run functions of a [`TypedSim`] return a [`SimFailure`]: the
+//! simulator's own error, boxed. `TypedSim<C>` is generic over the case type and each
+//! simulator has its own error type (ParSim's and TumSim's `SimError`, edl-core's
+//! `CaseError`, a test simulator's `String`); a boxed `dyn Error` keeps the adapter one type
+//! per case without a type parameter per error, and [`RunFailure`] is built from it (its
+//! message is what runs.csv records, so a run read back from a shard is the same value).
 
 use std::fmt;
 use std::marker::PhantomData;
@@ -16,6 +24,9 @@ use std::path::{Path, PathBuf};
 use edl_atmos::SoundingCache;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
+
+/// A simulator's validation or run error, boxed (see the module docs for why).
+pub type SimFailure = Box<dyn std::error::Error + Send + Sync>;
 
 /// Why a run produced no summary.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -27,6 +38,16 @@ pub enum RunFailure {
 }
 
 impl RunFailure {
+    /// The failure of a case that does not validate, from the simulator's error.
+    pub fn invalid(e: &(dyn std::error::Error + Send + Sync)) -> Self {
+        RunFailure::Invalid(e.to_string())
+    }
+
+    /// The failure of a run that started, from the simulator's error.
+    pub fn failed(e: &(dyn std::error::Error + Send + Sync)) -> Self {
+        RunFailure::Failed(e.to_string())
+    }
+
     /// The status word written in runs.csv: `invalid` or `failed`.
     pub fn status(&self) -> &'static str {
         match self {
@@ -62,10 +83,10 @@ pub trait Simulator: Send + Sync + fmt::Debug {
 /// How a [`TypedSim`] runs a typed case.
 enum RunFn<C> {
     /// Without a folder (e.g. the toy).
-    Plain(fn(&C) -> Result<Value, String>),
+    Plain(fn(&C) -> Result<Value, SimFailure>),
     /// With the folder relative file paths in the case are resolved against, and the
     /// simulator's sounding cache (files parsed once for all runs).
-    InDir(fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, String>),
+    InDir(fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, SimFailure>),
 }
 
 impl<C> Clone for RunFn<C> {
@@ -77,12 +98,15 @@ impl<C> Clone for RunFn<C> {
 impl<C> Copy for RunFn<C> {}
 
 /// A case's validation with its files read, relative paths against a folder.
-type ValidateIn<C> = fn(&C, Option<&Path>) -> Result<(), String>;
+type ValidateIn<C> = fn(&C, Option<&Path>) -> Result<(), SimFailure>;
+
+/// A case's validation without its files.
+type Validate<C> = fn(&C) -> Result<(), SimFailure>;
 
 /// Adapter from a typed case and two functions to [`Simulator`].
 pub struct TypedSim<C> {
     name: &'static str,
-    validate: fn(&C) -> Result<(), String>,
+    validate: Validate<C>,
     /// The validation with files read, against the base folder (None: `validate`).
     validate_in: Option<ValidateIn<C>>,
     run: RunFn<C>,
@@ -105,8 +129,8 @@ impl<C> TypedSim<C> {
     /// A simulator named `name` with the case type's validation and run functions.
     pub fn new(
         name: &'static str,
-        validate: fn(&C) -> Result<(), String>,
-        run: fn(&C) -> Result<Value, String>,
+        validate: Validate<C>,
+        run: fn(&C) -> Result<Value, SimFailure>,
     ) -> Self {
         Self {
             name,
@@ -126,8 +150,8 @@ impl<C> TypedSim<C> {
     /// [`Simulator::check_files`] reads them before the first run).
     pub fn new_in(
         name: &'static str,
-        validate: fn(&C) -> Result<(), String>,
-        run: fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, String>,
+        validate: Validate<C>,
+        run: fn(&C, Option<&Path>, &SoundingCache) -> Result<Value, SimFailure>,
     ) -> Self {
         Self {
             name,
@@ -143,10 +167,7 @@ impl<C> TypedSim<C> {
     /// The same simulator checking the files a case names with `validate_in` (the case's
     /// validation with its files read, relative paths against the base folder), for
     /// [`Simulator::check_files`].
-    pub fn with_file_check(
-        mut self,
-        validate_in: fn(&C, Option<&Path>) -> Result<(), String>,
-    ) -> Self {
+    pub fn with_file_check(mut self, validate_in: ValidateIn<C>) -> Self {
         self.validate_in = Some(validate_in);
         self
     }
@@ -169,7 +190,7 @@ impl<C: DeserializeOwned> TypedSim<C> {
     fn typed(&self, case: &Value) -> Result<C, RunFailure> {
         let typed = C::deserialize(case)
             .map_err(|e| RunFailure::Invalid(format!("the case does not deserialise: {e}")))?;
-        (self.validate)(&typed).map_err(RunFailure::Invalid)?;
+        (self.validate)(&typed).map_err(|e| RunFailure::invalid(&*e))?;
         Ok(typed)
     }
 }
@@ -187,7 +208,7 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
         let typed = self.typed(case)?;
         match self.validate_in {
             Some(validate_in) => {
-                validate_in(&typed, self.base_dir.as_deref()).map_err(RunFailure::Invalid)
+                validate_in(&typed, self.base_dir.as_deref()).map_err(|e| RunFailure::invalid(&*e))
             }
             None => Ok(()),
         }
@@ -199,7 +220,7 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
             RunFn::Plain(run) => run(&typed),
             RunFn::InDir(run) => run(&typed, self.base_dir.as_deref(), &self.soundings),
         }
-        .map_err(RunFailure::Failed)
+        .map_err(|e| RunFailure::failed(&*e))
     }
 }
 
@@ -210,14 +231,13 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
 pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
     TypedSim::<edl_parsim::ParSimCase>::new_in(
         "parsim",
-        |c| c.validate().map_err(|e| e.to_string()),
+        |c| Ok(c.validate()?),
         |c, dir, soundings| {
-            let summary =
-                edl_parsim::run_summary_shared(c, dir, soundings).map_err(|e| e.to_string())?;
-            crate::finite::to_value(&summary).map_err(|e| format!("the summary: {e}"))
+            let summary = edl_parsim::run_summary_shared(c, dir, soundings)?;
+            summary_value(&summary)
         },
     )
-    .with_file_check(|c, dir| c.validate_in(dir).map_err(|e| e.to_string()))
+    .with_file_check(|c, dir| Ok(c.validate_in(dir)?))
 }
 
 /// The TumSim simulator (relative paths against the working directory; see
@@ -225,13 +245,18 @@ pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
 pub fn tumsim() -> TypedSim<edl_tumsim::TumSimCase> {
     TypedSim::<edl_tumsim::TumSimCase>::new_in(
         "tumsim",
-        |c| c.validate().map_err(|e| e.to_string()),
+        |c| Ok(c.validate()?),
         |c, dir, soundings| {
-            let out = edl_tumsim::run_shared(c, dir, soundings).map_err(|e| e.to_string())?;
-            crate::finite::to_value(out.summary()).map_err(|e| format!("the summary: {e}"))
+            let out = edl_tumsim::run_shared(c, dir, soundings)?;
+            summary_value(out.summary())
         },
     )
-    .with_file_check(|c, dir| c.validate_in(dir).map_err(|e| e.to_string()))
+    .with_file_check(|c, dir| Ok(c.validate_in(dir)?))
+}
+
+/// A run's summary as a JSON value, refused if it holds a non-finite number.
+fn summary_value<S: serde::Serialize>(summary: &S) -> Result<Value, SimFailure> {
+    crate::finite::to_value(summary).map_err(|e| format!("the summary: {e}").into())
 }
 
 pub mod toy {
@@ -247,7 +272,7 @@ pub mod toy {
     use serde::{Deserialize, Serialize};
     use serde_json::{Value, json};
 
-    use super::TypedSim;
+    use super::{SimFailure, TypedSim};
 
     /// The toy case.
     #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -303,12 +328,13 @@ pub mod toy {
     }
 
     /// The toy run: the summary of module docs.
-    pub fn run(c: &ToyCase) -> Result<Value, String> {
+    pub fn run(c: &ToyCase) -> Result<Value, SimFailure> {
         if c.mass_kg < c.fail_below_kg {
             return Err(format!(
                 "mass {} kg below {} kg: no landing",
                 c.mass_kg, c.fail_below_kg
-            ));
+            )
+            .into());
         }
         let rho = 1.225;
         let v = (2.0 * c.mass_kg * 9.806_65 / (rho * c.cd * c.area_m2)).sqrt();
@@ -329,6 +355,6 @@ pub mod toy {
 
     /// The toy simulator.
     pub fn simulator() -> TypedSim<ToyCase> {
-        TypedSim::new("toy", ToyCase::validate, run)
+        TypedSim::new("toy", |c| Ok(c.validate()?), run)
     }
 }

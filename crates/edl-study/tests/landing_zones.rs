@@ -18,7 +18,7 @@ struct Drop {
     longitude_deg: f64,
 }
 
-fn run(c: &Drop) -> Result<serde_json::Value, String> {
+fn run(c: &Drop) -> Result<serde_json::Value, edl_study::sim::SimFailure> {
     Ok(serde_json::json!({"landing": {
         "latitude_deg": c.latitude_deg,
         "longitude_deg": c.longitude_deg,
