@@ -5,6 +5,7 @@ use edl_core::limits::{Bounds, format_number};
 /// Everything that can go wrong in edl-atmos. Each variant carries the offending value and,
 /// for files, the file name and line.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum AtmosError {
     /// The altitude lies outside the model's range (US76: −5 km to 1000 km) and the policy is
     /// [`crate::OutOfRange::Error`].

@@ -8,6 +8,7 @@ use crate::table::TableError;
 
 /// Every error edl-core reports.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum CoreError {
     /// A coefficient table was rejected (see [`TableError`]).
     #[error(transparent)]

@@ -36,6 +36,7 @@ use crate::limits::format_number;
 
 /// Why a table was rejected. Axis names are `"x"`, `"y"`, `"z"` as in the file format.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum TableError {
     /// An axis without any breakpoint.
     #[error("table axis `{axis}` has no breakpoints (at least one is needed)")]

@@ -6,6 +6,7 @@ use edl_core::limits::format_number as num;
 /// Why an integration failed. Every variant carries the time reached and the step size in use,
 /// so that a failed run can report where it stopped.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum OdeError {
     /// The step size controller asked for a step smaller than the minimum step (`h_min`), or so
     /// small that `t + h` cannot be distinguished from `t` in double precision

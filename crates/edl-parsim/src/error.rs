@@ -41,6 +41,7 @@ impl fmt::Display for StateReached {
 
 /// A run that could not finish.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimError {
     /// The case failed validation.
     #[error("invalid case: {0}")]
@@ -68,14 +69,15 @@ pub enum SimError {
     },
     /// The atmosphere model could not be evaluated.
     #[error(
-        "atmosphere model failed at altitude {} m ({message}); last good state: {reached}",
+        "atmosphere model failed at altitude {} m ({source}); last good state: {reached}",
         edl_core::limits::format_number(*.altitude_m)
     )]
     Atmosphere {
         /// The altitude asked for.
         altitude_m: f64,
-        /// The model's message.
-        message: String,
+        /// The model's error.
+        #[source]
+        source: edl_atmos::AtmosError,
         /// The state at the start of the failing phase.
         reached: StateReached,
     },

@@ -95,7 +95,7 @@ impl Air {
 
     /// (density, speed of sound) at altitude `h`.
     #[inline]
-    pub(crate) fn eval(&self, h: f64) -> Result<(f64, f64), String> {
+    pub(crate) fn eval(&self, h: f64) -> Result<(f64, f64), edl_atmos::AtmosError> {
         match self.state(h) {
             Ok(v) => Ok(v),
             Err(e) => {
@@ -104,7 +104,7 @@ impl Air {
                         return Ok(v);
                     }
                 }
-                Err(e.to_string())
+                Err(e)
             }
         }
     }
@@ -301,9 +301,8 @@ pub(crate) struct Model<'a> {
     /// [`Planet::height`]: edl_core::planet::Planet::height
     /// [`Planet::local`]: edl_core::planet::Planet::local
     height_memo: Cell<([u64; 3], f64)>,
-    /// First atmosphere failure seen by the right-hand side (altitude, message).
-    pub air_error: Cell<Option<f64>>,
-    pub air_message: std::cell::RefCell<String>,
+    /// First atmosphere failure seen by the right-hand side (altitude, the model's error).
+    pub air_error: std::cell::RefCell<Option<(f64, edl_atmos::AtmosError)>>,
 }
 
 /// Course \[deg\] in [0, 360) of a horizontal (north, east) vector (0 for a zero vector).
@@ -345,7 +344,6 @@ impl<'a> Model<'a> {
             air_memo: Cell::new((u64::MAX, f64::NAN, f64::NAN)),
             height_memo: Cell::new(([u64::MAX; 3], f64::NAN)),
             air_error: Default::default(),
-            air_message: Default::default(),
         }
     }
 
@@ -360,10 +358,10 @@ impl<'a> Model<'a> {
                 self.air_memo.set((h.to_bits(), v.0, v.1));
                 v
             }
-            Err(msg) => {
-                if self.air_error.get().is_none() {
-                    self.air_error.set(Some(h));
-                    *self.air_message.borrow_mut() = msg;
+            Err(e) => {
+                let mut first = self.air_error.borrow_mut();
+                if first.is_none() {
+                    *first = Some((h, e));
                 }
                 (0.0, 340.0)
             }

@@ -215,8 +215,7 @@ pub(crate) fn run_once(
             last_h = s.t_end() - s.t_start();
             rec.step(&model, s, t_end);
         });
-        let air_error = model.air_error.get();
-        let air_message = model.air_message.borrow().clone();
+        let air_error = model.air_error.take();
         drop(model);
         let phase = || sim.phases[rec.phase as usize].clone();
         if let Some((t, k, value)) = rec.bad {
@@ -240,7 +239,7 @@ pub(crate) fn run_once(
                 reached: sim.reached_at(rec.last),
             });
         }
-        if let Some(h) = air_error {
+        if let Some((h, source)) = air_error {
             if !h.is_finite() {
                 return Err(SimError::NonFinite {
                     quantity: "altitude".to_string(),
@@ -252,7 +251,7 @@ pub(crate) fn run_once(
             }
             return Err(SimError::Atmosphere {
                 altitude_m: h,
-                message: air_message,
+                source,
                 reached: sim.reached_at(rec.last),
             });
         }

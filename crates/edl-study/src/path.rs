@@ -54,6 +54,7 @@ pub struct ParamPath {
 
 /// Why a path could not be parsed or resolved.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PathError {
     /// The text is not a path.
     #[error("`{path}` is not a valid parameter path: {reason}")]

@@ -8,6 +8,7 @@ pub use edl_core::case_error::CaseError;
 
 /// A run that could not be completed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimError {
     /// The case failed validation.
     #[error("invalid case: {0}")]

@@ -236,7 +236,8 @@ fn run_validated(
             time_s: t,
             altitude_m: last_altitude,
         },
-        OdeError::InvalidOptions { .. } => SimError::Integration {
+        // Invalid options, and any reason a later edl-ode adds: no time reached to report.
+        _ => SimError::Integration {
             source: e,
             time_s: f64::NAN,
             altitude_m: f64::NAN,
