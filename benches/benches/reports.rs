@@ -104,7 +104,8 @@ fn bench(c: &mut Criterion) {
         .canonicalize()
         .expect("the examples folder");
     let tmp = std::env::temp_dir().join(format!("edl-bench-reports-{}", std::process::id()));
-    let single = single_run(&examples, &tmp.join("single"));
+    let single_dir = tmp.join("single");
+    let single = single_run(&examples, &single_dir);
     timed("plots and report.html of a single ParSim run", &single);
 
     let study = load_study(&examples.join("stratos3_montecarlo.ron")).expect("the study");
