@@ -1,6 +1,7 @@
 //! The error type of edl-study, [`StudyError`], and the typed errors its variants carry:
 //! [`CaseFailure`] (a case the simulator rejected), [`RunError`] (a run that failed after it
-//! started), [`MergeError`] (shards that cannot be merged). Each variant prints exactly the
+//! started); shards that cannot be merged still carry their reason as text
+//! ([`StudyError::Merge`]). Each variant prints exactly the
 //! message the command line has always printed (the CLI tests and the fuzz suite match on it);
 //! the typed parts are there for callers that branch on the reason.
 
