@@ -1,13 +1,15 @@
 //! The error type of edl-study, [`StudyError`], and the typed errors its variants carry:
 //! [`CaseFailure`] (a case the simulator rejected), [`RunError`] (a run that failed after it
-//! started); shards that cannot be merged still carry their reason as text
-//! ([`StudyError::Merge`]). Each variant prints exactly the
+//! started) and [`MergeError`] (shards that cannot be merged, in its own file
+//! [`crate::merge_error`]). Each variant prints exactly the
 //! message the command line has always printed (the CLI tests and the fuzz suite match on it);
 //! the typed parts are there for callers that branch on the reason.
 
 use std::path::PathBuf;
 
 use edl_core::case_error::CaseError;
+
+use crate::merge_error::MergeError;
 
 /// Everything that can go wrong loading, running or writing a case or a study.
 #[derive(Debug, thiserror::Error)]
@@ -84,9 +86,10 @@ pub enum StudyError {
         /// What is wrong, with the value and the allowed range.
         message: String,
     },
-    /// Shards that cannot be merged.
+    /// Shards that cannot be merged (the reason, with the shard, run and values at fault;
+    /// boxed, as it is the largest reason).
     #[error("cannot merge: {0}")]
-    Merge(String),
+    Merge(Box<MergeError>),
     /// An output that would hold a non-finite number (NaN, ±inf): refused, never written.
     #[error("{}{}{problem}", file_prefix(file.as_ref()), what.map_or(String::new(), |w| format!("{w}: ")))]
     NonFinite {
@@ -106,6 +109,12 @@ pub enum StudyError {
     /// before all its runs were done: nothing was written.
     #[error("interrupted: the study was cancelled before its runs were done; no outputs written")]
     Interrupted,
+}
+
+impl From<MergeError> for StudyError {
+    fn from(e: MergeError) -> Self {
+        StudyError::Merge(Box::new(e))
+    }
 }
 
 /// What a summary holding a non-finite number was: the run's result.
@@ -179,6 +188,17 @@ impl StudyError {
                 | StudyError::NonFinite { .. }
                 | StudyError::Interrupted
         )
+    }
+
+    /// A value of a simulator's `#[non_exhaustive]` case enum that this edl-study does not
+    /// handle (a variant added after it was written): a rejected case naming the field and
+    /// the variant.
+    pub(crate) fn unsupported(field: &str, variant: &impl std::fmt::Debug) -> Self {
+        StudyError::Case(CaseFailure::Rejected(CaseError::invalid(
+            field,
+            format!("{variant:?}"),
+            "is not supported by this version of edl-study",
+        )))
     }
 
     pub(crate) fn read(path: impl Into<PathBuf>, source: std::io::Error) -> Self {

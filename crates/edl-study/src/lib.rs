@@ -7,7 +7,8 @@
 //!   [`metrics`]: metric names (the flattened summary); [`dist`]: distributions and sampling.
 //! - [`study`]: a loaded study and its parallel execution (rayon; run i depends only on
 //!   (seed, i)); [`load`]: reading files, running a study into a directory, shards.
-//! - [`table`], [`stats`], [`output`], [`plots`]: results, statistics, sensitivity, report.
+//! - [`table`], [`stats`], [`output`], [`plots`]: results, statistics, sensitivity, report;
+//!   [`error`] and [`merge_error`]: what can go wrong (typed, with the values at fault).
 //! - Landing dispersion: [`landing`] (the analysis of a study's landing points),
 //!   [`dispersion`] (mean, covariance, ellipses, CEP), [`zones`] (recovery and keep-out zones,
 //!   point in polygon), [`study_geo`] (surface, launch site, zones, nominal track),
@@ -76,6 +77,7 @@ pub mod landing_map;
 pub mod landing_outputs;
 pub mod load;
 pub mod map_features;
+pub mod merge_error;
 pub mod metrics;
 pub mod output;
 pub mod override_value;
@@ -100,6 +102,7 @@ pub use load::{
     CaseKind, Overrides, RunOptions, StudyOutcome, check_study, detect_case_kind, load_study,
     load_study_with, parse_range, run_study,
 };
+pub use merge_error::{MergeError, RangeProblem, RowProblem};
 pub use output::merge;
 /// The JSON crate of [`sim::Simulator`]'s values, re-exported for implementers.
 pub use serde_json;

@@ -26,6 +26,7 @@ use std::path::Path;
 use rayon::prelude::*;
 
 use crate::error::StudyError;
+use crate::merge_error::{MergeError, RowProblem};
 use crate::metrics::Metric;
 use crate::sim::RunFailure;
 use crate::study::{Outcome, RunRecord};
@@ -350,14 +351,17 @@ pub fn read_rows_csv(
     extend: bool,
     checks: &[String],
 ) -> Result<Vec<RunRecord>, StudyError> {
-    let bad = |m: String| StudyError::Merge(format!("{}: {m}", path.display()));
+    let csv_error = |source: csv::Error| MergeError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
         .from_path(path)
-        .map_err(|e| bad(e.to_string()))?;
+        .map_err(csv_error)?;
     let header: Vec<String> = reader
         .headers()
-        .map_err(|e| bad(e.to_string()))?
+        .map_err(csv_error)?
         .iter()
         .map(str::to_string)
         .collect();
@@ -370,36 +374,52 @@ pub fn read_rows_csv(
         || header[n - 2] != "status"
         || header[n - 1] != "error"
     {
-        return Err(bad(format!(
-            "unexpected header (expected index, {}, metrics…, warnings, status, error)",
-            parameters.join(", ")
-        )));
+        return Err(MergeError::Header {
+            path: path.to_path_buf(),
+            parameters: parameters.to_vec(),
+        }
+        .into());
     }
     let metric_names = &header[p + 1..n - 3];
     let mut records = Vec::new();
     for (line, rec) in reader.records().enumerate() {
-        let rec = rec.map_err(|e| bad(e.to_string()))?;
-        let row = |m: String| bad(format!("data row {}: {m}", line + 1));
+        let rec = rec.map_err(csv_error)?;
+        let row = |problem: RowProblem| -> StudyError {
+            MergeError::Row {
+                path: path.to_path_buf(),
+                row: line + 1,
+                problem,
+            }
+            .into()
+        };
         if rec.len() != n {
-            return Err(row(format!("{} cells, expected {n}", rec.len())));
+            return Err(row(RowProblem::Cells {
+                found: rec.len(),
+                expected: n,
+            }));
         }
         let field = |i: usize| rec.get(i).unwrap_or("");
         let parse = |c: usize| {
             let s = field(c);
             match s.parse::<f64>() {
                 Ok(x) if x.is_finite() => Ok(x),
-                Ok(_) => Err(row(format!(
-                    "`{}` holds `{s}`, not a finite number",
-                    header[c]
-                ))),
-                Err(_) => Err(row(format!("`{}` holds `{s}`, not a number", header[c]))),
+                Ok(_) => Err(row(RowProblem::NotFinite {
+                    column: header[c].clone(),
+                    text: s.to_string(),
+                })),
+                Err(_) => Err(row(RowProblem::NotANumber {
+                    column: header[c].clone(),
+                    text: s.to_string(),
+                })),
             }
         };
         let index = match field(0) {
             "nominal" => 0,
-            s => s
-                .parse::<usize>()
-                .map_err(|_| row(format!("the index `{s}` is not a run number")))?,
+            s => s.parse::<usize>().map_err(|_| {
+                row(RowProblem::Index {
+                    text: s.to_string(),
+                })
+            })?,
         };
         let mut inputs = Vec::with_capacity(p);
         for (c, name) in header.iter().enumerate().take(p + 1).skip(1) {
@@ -413,9 +433,10 @@ pub fn read_rows_csv(
                             strings.len() - 1
                         }
                         None => {
-                            return Err(row(format!(
-                                "`{name}` holds `{s}`, which is not one of its Choice's values"
-                            )));
+                            return Err(row(RowProblem::NotAChoice {
+                                column: name.clone(),
+                                text: s.to_string(),
+                            }));
                         }
                     };
                     inputs.push(k as f64);
@@ -423,9 +444,11 @@ pub fn read_rows_csv(
                 _ => inputs.push(parse(c)?),
             }
         }
-        let warnings = field(n - 3)
-            .parse::<usize>()
-            .map_err(|_| row(format!("`warnings` holds `{}`, not a count", field(n - 3))))?;
+        let warnings = field(n - 3).parse::<usize>().map_err(|_| {
+            row(RowProblem::Warnings {
+                text: field(n - 3).to_string(),
+            })
+        })?;
         let status = field(n - 2);
         let error = field(n - 1).to_string();
         let mut metrics = Vec::new();
@@ -439,18 +462,22 @@ pub fn read_rows_csv(
             }
         }
         if status != "ok" && !metrics.is_empty() {
-            return Err(row(format!(
-                "a run with status `{status}` holds metric values (an `ok` row edited?)"
-            )));
+            return Err(row(RowProblem::MetricsOfFailedRun {
+                status: status.to_string(),
+            }));
         }
         if status == "ok" && !error.is_empty() {
-            return Err(row("an `ok` run holds an error message".into()));
+            return Err(row(RowProblem::ErrorOfOkRun));
         }
         let outcome = match status {
             "ok" => Outcome::Ok(metrics),
             "invalid" => Outcome::Failed(RunFailure::Invalid(error)),
             "failed" => Outcome::Failed(RunFailure::Failed(error)),
-            other => return Err(row(format!("unknown status `{other}`"))),
+            other => {
+                return Err(row(RowProblem::Status {
+                    status: other.to_string(),
+                }));
+            }
         };
         records.push(RunRecord {
             index,

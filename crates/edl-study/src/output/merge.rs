@@ -9,6 +9,7 @@ use super::analysis::Analysis;
 use super::full::write_full;
 use super::shard::{SHARD_FORMAT, ShardInfo};
 use crate::error::StudyError;
+use crate::merge_error::{MergeError, RangeProblem};
 use crate::provenance::Provenance;
 use crate::spec::Method;
 use crate::study::RunRecord;
@@ -43,19 +44,19 @@ fn resolved(path: &Path) -> PathBuf {
 fn verify_checksum(dir: &Path, info: &ShardInfo, name: &str) -> Result<Vec<u8>, StudyError> {
     let path = dir.join(name);
     let bytes = fs::read(&path).map_err(|e| StudyError::read(&path, e))?;
-    let recorded = info.files.get(name).ok_or_else(|| {
-        StudyError::Merge(format!(
-            "{}: shard.json records no checksum of {name}",
-            dir.display()
-        ))
+    let recorded = info.files.get(name).ok_or_else(|| MergeError::NoChecksum {
+        dir: dir.to_path_buf(),
+        file: name.to_string(),
     })?;
     let actual = crate::hash::fnv1a64_hex(&bytes);
     if *recorded != actual {
-        return Err(StudyError::Merge(format!(
-            "{}: {name} has checksum {actual}, but shard.json recorded {recorded} when the shard \
-             was written: the file was changed or replaced",
-            path.display()
-        )));
+        return Err(MergeError::Checksum {
+            path,
+            file: name.to_string(),
+            actual,
+            recorded: recorded.clone(),
+        }
+        .into());
     }
     Ok(bytes)
 }
@@ -73,15 +74,14 @@ fn verify_csv_provenance(path: &Path, bytes: &[u8], p: &Provenance) -> Result<()
     let seed = p.seed.to_string();
     match (get("input_hash"), get("seed")) {
         (Some(h), Some(s)) if h == p.input_hash && s == seed => Ok(()),
-        (h, s) => Err(StudyError::Merge(format!(
-            "{}: its header says input_hash={} seed={}, but the study has input_hash={} seed={}: \
-             the file comes from another study",
-            path.display(),
-            h.unwrap_or("(none)"),
-            s.unwrap_or("(none)"),
-            p.input_hash,
-            seed
-        ))),
+        (h, s) => Err(MergeError::CsvProvenance {
+            path: path.to_path_buf(),
+            found_hash: h.map(str::to_string),
+            found_seed: s.map(str::to_string),
+            input_hash: p.input_hash.clone(),
+            seed: p.seed,
+        }
+        .into()),
     }
 }
 
@@ -92,17 +92,18 @@ fn same_in_every_shard<T: PartialEq>(
     this: T,
     dir: &Path,
     first: &Path,
-    what: &str,
+    what: &'static str,
 ) -> Result<(), StudyError> {
     match seen {
         None => *seen = Some(this),
         Some(s) if *s == this => {}
         Some(_) => {
-            return Err(StudyError::Merge(format!(
-                "{}: {what} differs from that of {}",
-                dir.display(),
-                first.display()
-            )));
+            return Err(MergeError::Differs {
+                dir: dir.to_path_buf(),
+                what,
+                first: first.to_path_buf(),
+            }
+            .into());
         }
     }
     Ok(())
@@ -114,29 +115,31 @@ fn same_in_every_shard<T: PartialEq>(
 /// result does not depend on the order the shards are named in.
 pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
     if shards.is_empty() {
-        return Err(StudyError::Merge("no shard directories given".into()));
+        return Err(MergeError::NoShards.into());
     }
     let out_real = resolved(out);
     let mut infos = Vec::new();
     for dir in shards {
         let real = resolved(dir);
         if out_real == real || out_real.starts_with(&real) {
-            return Err(StudyError::Merge(format!(
-                "--out {} is or lies inside the input shard {}: merging would overwrite it",
-                out.display(),
-                dir.display()
-            )));
+            return Err(MergeError::OutInsideShard {
+                out: out.to_path_buf(),
+                shard: dir.clone(),
+            }
+            .into());
         }
         let path = dir.join("shard.json");
-        let info: ShardInfo = serde_json::from_str(&read(&path)?).map_err(|e| {
-            StudyError::Merge(format!("{}: not a shard description: {e}", path.display()))
-        })?;
+        let info: ShardInfo = match serde_json::from_str(&read(&path)?) {
+            Ok(info) => info,
+            Err(source) => return Err(MergeError::NotAShard { path, source }.into()),
+        };
         if info.format != SHARD_FORMAT {
-            return Err(StudyError::Merge(format!(
-                "{}: unknown format `{}` (expected `{SHARD_FORMAT}`: rerun the shard with this edl)",
-                path.display(),
-                info.format
-            )));
+            return Err(MergeError::UnknownFormat {
+                path,
+                found: info.format,
+                expected: SHARD_FORMAT,
+            }
+            .into());
         }
         infos.push((dir.clone(), info));
     }
@@ -149,71 +152,72 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
             || info.provenance.seed != first.provenance.seed
             || info.total_runs != first.total_runs
         {
-            return Err(StudyError::Merge(format!(
-                "{} comes from another study (hash {}, seed {}, {} runs) than {} (hash {}, seed {}, {} runs)",
-                dir.display(),
-                info.provenance.input_hash,
-                info.provenance.seed,
-                info.total_runs,
-                infos[0].0.display(),
-                first.provenance.input_hash,
-                first.provenance.seed,
-                first.total_runs
-            )));
+            return Err(MergeError::OtherStudy {
+                dir: dir.clone(),
+                hash: info.provenance.input_hash.clone(),
+                seed: info.provenance.seed,
+                total_runs: info.total_runs,
+                first: infos[0].0.clone(),
+                first_hash: first.provenance.input_hash.clone(),
+                first_seed: first.provenance.seed,
+                first_total_runs: first.total_runs,
+            }
+            .into());
         }
         if info.overrides != first.overrides || info.simulator != first.simulator {
-            return Err(StudyError::Merge(format!(
-                "{} was run with other settings ({}, overrides [{}]) than {} ({}, overrides [{}])",
-                dir.display(),
-                info.simulator,
-                info.overrides.join(", "),
-                infos[0].0.display(),
-                first.simulator,
-                first.overrides.join(", ")
-            )));
+            return Err(MergeError::OtherSettings {
+                dir: dir.clone(),
+                simulator: info.simulator.clone(),
+                overrides: info.overrides.clone(),
+                first: infos[0].0.clone(),
+                first_simulator: first.simulator.clone(),
+                first_overrides: first.overrides.clone(),
+            }
+            .into());
         }
     }
     let mut next = 0;
     for (dir, info) in &infos {
         if info.range[0] != next || info.range[1] <= info.range[0] {
-            let what = if info.range[1] <= info.range[0] {
-                "is empty"
+            let problem = if info.range[1] <= info.range[0] {
+                RangeProblem::Empty
             } else if info.range[0] < next {
-                "overlaps the previous shard"
+                RangeProblem::Overlaps
             } else {
-                "leaves a gap before it"
+                RangeProblem::Gap
             };
-            return Err(StudyError::Merge(format!(
-                "{} (runs {}..{}) {what}: runs {}..{} expected next",
-                dir.display(),
-                info.range[0],
-                info.range[1],
-                next,
-                info.range[0].max(next)
-            )));
+            return Err(MergeError::Range {
+                dir: dir.clone(),
+                start: info.range[0],
+                end: info.range[1],
+                problem,
+                expected_start: next,
+                expected_end: info.range[0].max(next),
+            }
+            .into());
         }
         next = info.range[1];
     }
     if next != first.total_runs {
-        return Err(StudyError::Merge(format!(
-            "runs {next}..{} are in no shard",
-            first.total_runs
-        )));
+        return Err(MergeError::MissingRuns {
+            start: next,
+            end: first.total_runs,
+        }
+        .into());
     }
     let mut text = String::new();
     for (k, (dir, info)) in infos.iter().enumerate() {
         let bytes = verify_checksum(dir, info, "study.ron")?;
         if crate::hash::fnv1a64_hex(&bytes) != first.provenance.input_hash {
-            return Err(StudyError::Merge(format!(
-                "{}: study.ron does not match the study hash {}",
-                dir.display(),
-                first.provenance.input_hash
-            )));
+            return Err(MergeError::StudyFile {
+                dir: dir.clone(),
+                hash: first.provenance.input_hash.clone(),
+            }
+            .into());
         }
         if k == 0 {
-            text = String::from_utf8(bytes).map_err(|_| {
-                StudyError::Merge(format!("{}: study.ron is not UTF-8", dir.display()))
-            })?;
+            text = String::from_utf8(bytes)
+                .map_err(|_| MergeError::StudyNotText { dir: dir.clone() })?;
         }
     }
     let spec = crate::load::parse_study_text(&text, "study.ron")?;
@@ -260,11 +264,11 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
         let nom = match <[RunRecord; 1]>::try_from(nom) {
             Ok([n]) => n,
             Err(v) => {
-                return Err(StudyError::Merge(format!(
-                    "{}: nominal.csv holds {} rows, expected 1",
-                    dir.display(),
-                    v.len()
-                )));
+                return Err(MergeError::NominalRows {
+                    dir: dir.clone(),
+                    rows: v.len(),
+                }
+                .into());
             }
         };
         same_in_every_shard(&mut nominal, nom, dir, &infos[0].0, "the nominal run")?;
@@ -281,39 +285,39 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
             .enumerate()
             .find(|(k, r)| r.index != info.range[0] + k)
         {
-            return Err(StudyError::Merge(format!(
-                "{}: runs.csv row {} holds run {}, expected run {} (the shard holds runs {}..{} in order)",
-                dir.display(),
-                k + 1,
-                r.index,
-                info.range[0] + k,
-                info.range[0],
-                info.range[1]
-            )));
+            return Err(MergeError::RunOrder {
+                dir: dir.clone(),
+                row: k + 1,
+                found: r.index,
+                expected: info.range[0] + k,
+                start: info.range[0],
+                end: info.range[1],
+            }
+            .into());
         }
         if rows.len() != expected {
-            return Err(StudyError::Merge(format!(
-                "{}: runs.csv holds {} runs, expected {expected} (runs {}..{})",
-                dir.display(),
-                rows.len(),
-                info.range[0],
-                info.range[1]
-            )));
+            return Err(MergeError::RunCount {
+                dir: dir.clone(),
+                found: rows.len(),
+                expected,
+                start: info.range[0],
+                end: info.range[1],
+            }
+            .into());
         }
         records.extend(rows);
     }
-    let nominal = nominal.ok_or_else(|| StudyError::Merge("no nominal run".into()))?;
+    let nominal = nominal.ok_or(MergeError::NoNominal)?;
     let table = ResultTable::build(parameters, &nominal, &records).with_labels(labels);
     // The study's geography (zones, launch site, nominal track): the same in every shard.
     let mut geo: Option<Option<StudyGeo>> = None;
     for (dir, info) in &infos {
         let bytes = verify_checksum(dir, info, "geo.json")?;
-        let this: Option<StudyGeo> = serde_json::from_slice(&bytes).map_err(|e| {
-            StudyError::Merge(format!(
-                "{}: geo.json is not a study geography: {e}",
-                dir.display()
-            ))
-        })?;
+        let this: Option<StudyGeo> =
+            serde_json::from_slice(&bytes).map_err(|source| MergeError::Geography {
+                dir: dir.clone(),
+                source,
+            })?;
         same_in_every_shard(&mut geo, this, dir, &infos[0].0, "geo.json")?;
     }
     let geo = geo.flatten();
