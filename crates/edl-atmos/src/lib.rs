@@ -194,6 +194,7 @@ impl<A: Atmosphere + ?Sized> Atmosphere for &A {
 /// What to do with a finite altitude outside a model's range. NaN and infinite altitudes are
 /// always errors.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[non_exhaustive]
 pub enum OutOfRange {
     /// Return [`AtmosError::OutOfRange`] (or [`AtmosError::OutsideTable`]). The default.
     #[default]

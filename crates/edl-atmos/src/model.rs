@@ -37,6 +37,7 @@ fn default_blending_height() -> f64 {
 /// The choice of atmosphere in a case file. Default: `Us76`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum AtmosphereModel {
     /// The US Standard Atmosphere 1976, −5 km to 1000 km; out of range is an error.
     #[default]

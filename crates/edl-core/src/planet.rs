@@ -81,6 +81,7 @@ const VINCENTY_TOLERANCE_RAD: f64 = 1e-12;
 
 /// The planet of a simulation (all models symmetric about z; see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Planet {
     /// A sphere with point-mass gravity μ/r², turning at `omega_rad_s` (0: the paper's
     /// non-rotating Earth).

@@ -45,6 +45,7 @@ use crate::stats::Stats;
 
 /// Which sign changes of an event function fire the event (in the direction of integration).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Direction {
     /// From negative to zero or positive.
     Rising,
@@ -56,6 +57,7 @@ pub enum Direction {
 
 /// What the integrator does when an event fires.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum EventAction {
     /// End the integration at the event (the caller may restart from a changed state).
     Stop,

@@ -126,6 +126,7 @@ impl Default for Earth {
 /// The planet models.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum EarthModel {
     /// Spherical non-rotating Earth, gravity μ/r² (the paper's model).
     #[default]
@@ -147,6 +148,7 @@ pub enum EarthModel {
 /// line and column; a variant edl-atmos adds is written `Model(<it>)` until it is listed here.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum AtmosphereSpelling {
     /// `Us76`.
     Us76,
@@ -297,6 +299,7 @@ fn default_true() -> bool {
 /// Body drag coefficient models.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum BodyDrag {
     /// The same C_D at every Mach number and angle of attack.
     Constant {
@@ -373,6 +376,7 @@ pub struct Stage {
 /// stage at release).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Trigger {
     /// Altitude falling through a value \[m\]; fires at once if armed below it.
     AltitudeBelow {
@@ -410,6 +414,7 @@ pub enum Trigger {
 /// Opening (inflation) models; equations in [`crate::opening`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Inflation {
     /// The full drag area at line stretch (no inflation; for tests and very small canopies).
     Instant,

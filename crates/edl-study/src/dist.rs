@@ -132,6 +132,7 @@ pub fn normal_quantile(p: f64) -> f64 {
 /// [`Mode`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Distribution {
     /// Normal with `mean` (default 0) and standard deviation `std` > 0.
     Normal {
@@ -187,6 +188,7 @@ pub enum Distribution {
 /// One value of a [`Distribution::Choice`]: a number or a string (written as such in RON).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
+#[non_exhaustive]
 pub enum ChoiceValue {
     /// A number.
     Number(f64),
@@ -229,6 +231,7 @@ fn one() -> f64 {
 
 /// How a drawn variate δ becomes the parameter's value x, given the nominal value x₀.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum Mode {
     /// x = δ: the distribution is the parameter's own (absolute, in its units).
     Absolute,

@@ -153,8 +153,11 @@ fn case_dir(study: &Study) -> PathBuf {
     }
 }
 
-/// The surface and the launch site [latitude, longitude] of a ParSim case (module docs).
-pub fn parsim_surface_and_site(case: &edl_parsim::ParSimCase) -> (Ellipsoid, [f64; 2]) {
+/// The surface and the launch site [latitude, longitude] of a ParSim case (module docs); an
+/// Earth model this edl-study does not know is an error naming it.
+pub fn parsim_surface_and_site(
+    case: &edl_parsim::ParSimCase,
+) -> Result<(Ellipsoid, [f64; 2]), StudyError> {
     use edl_parsim::EarthModel;
     let ellipsoid = match case.earth.model {
         EarthModel::Wgs84 => Ellipsoid::WGS84,
@@ -162,6 +165,7 @@ pub fn parsim_surface_and_site(case: &edl_parsim::ParSimCase) -> (Ellipsoid, [f6
             Ellipsoid::sphere(case.earth.radius_m)
         }
         EarthModel::Flat => Ellipsoid::sphere(FLAT_MAP_RADIUS_M),
+        other => return Err(StudyError::unsupported("earth.model", &other)),
     };
     let site = match &case.launch_site {
         Some(site) => [site.latitude_deg, site.longitude_deg],
@@ -183,7 +187,7 @@ pub fn parsim_surface_and_site(case: &edl_parsim::ParSimCase) -> (Ellipsoid, [f6
             [g.latitude_rad.to_degrees(), g.longitude_rad.to_degrees()]
         }
     };
-    (ellipsoid, site)
+    Ok((ellipsoid, site))
 }
 
 impl StudyGeo {
@@ -341,7 +345,9 @@ impl StudyGeo {
         let Ok(case) = edl_parsim::ParSimCase::deserialize(study.base()) else {
             return;
         };
-        let (ellipsoid, site) = parsim_surface_and_site(&case);
+        let Ok((ellipsoid, site)) = parsim_surface_and_site(&case) else {
+            return;
+        };
         self.ellipsoid = ellipsoid;
         self.launch_site = Some(site);
         if !with_track {

@@ -84,6 +84,7 @@ pub struct ZoneSpec {
 /// The shape of a zone (module docs).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Shape {
     /// A geodesic circle.
     Circle {
@@ -117,6 +118,7 @@ pub struct ZonePolygon {
 
 /// A zone ready to test points against.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum ZoneGeometry {
     /// A geodesic circle.
     Circle {

@@ -96,6 +96,7 @@ fn default_gravity() -> GravityModel {
 /// Shape and rotation of the Earth.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum EarthModel {
     /// WGS-84 ellipsoid rotating at ω = 7.292115e-5 rad/s; ECI and ECEF coincide at t = 0.
     #[default]
@@ -180,6 +181,7 @@ pub struct BodyPoint {
 /// An aerodynamic coefficient as a function of Mach number M and total angle of attack α_t.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Coefficient {
     /// The same value everywhere.
     Constant(f64),
@@ -228,6 +230,7 @@ impl Default for Coefficient {
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum AeroModel {
     /// No aerodynamic force or moment.
     #[default]
@@ -381,6 +384,7 @@ pub struct Stop {
 /// position \[m\], ECI velocity \[m/s\], quaternion \[-\], body rates \[rad/s\]).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Integrator {
     /// Dormand-Prince 8(5,3) with 7th-order dense output.
     Dop853 {

@@ -40,6 +40,7 @@ use crate::AtmosError;
 /// The format of a sounding file. In case files: `format: Uwyo`, `format: Csv`, or `Auto`
 /// (the default; the rule is in the [module docs](self)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[non_exhaustive]
 pub enum SoundingFormat {
     /// From the file's name and content (the default).
     #[default]

@@ -41,6 +41,7 @@ pub const ROUGHNESS_LENGTH_BOUNDS: Bounds = Bounds::closed(1e-5, 10.0, "m");
 /// `surface_layer: LogLaw(roughness_length_m: 0.03)`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum SurfaceLayer {
     /// The lowest level's wind held down to the ground. The default.
     #[default]
