@@ -46,11 +46,12 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::common::initial_step;
 use crate::dense::{DenseStep, Interpolant};
 use crate::event::EventSet;
 use crate::linalg::Lu;
 use crate::options::{OdeSystem, Options, first_non_finite};
-use crate::skeleton::{Run, adaptive_setup, empty_solution, first_derivative, initial_step};
+use crate::skeleton::{Run, adaptive_setup, empty_solution, first_derivative};
 use crate::stats::{Solution, Stats};
 use crate::{OdeError, Solver};
 

@@ -1,17 +1,19 @@
-//! Arithmetic shared by the methods: Hairer's initial step estimate, the search for a
+//! Arithmetic shared by the methods: the first step (given, or Hairer's estimate), the search for a
 //! non-finite component, and the latency helpers of the explicit Runge–Kutta step loops. The
 //! step skeleton around it (set-up, budget, events, result) is in `skeleton`.
 
 use nalgebra::SVector;
 
 use crate::OdeSystem;
-use crate::options::Tolerances;
+use crate::options::Options;
+use crate::stats::Stats;
 
 /// Hairer's unit roundoff `UROUND` (DOPRI5, DOP853).
 pub(crate) const UROUND: f64 = 2.3e-16;
 
-/// Hairer's initial step size estimate `HINIT` (DOPRI5/DOP853; Hairer, Nørsett & Wanner,
-/// Solving ODEs I, section II.4):
+/// The first step, signed by `dir`: `options.h_initial` bounded by `h_max` where given, else
+/// Hairer's initial step size estimate `HINIT` of order `iord` (DOPRI5/DOP853; Hairer, Nørsett
+/// & Wanner, Solving ODEs I, section II.4):
 ///
 /// 1. `d0 = ‖y0‖`, `d1 = ‖f0‖` in the weighted norm with `sk = atol + rtol·|y0|`;
 ///    `h0 = 0.01·d0/d1` (`1e-6` if either is below `1e-5`), bounded by `h_max`;
@@ -19,18 +21,25 @@ pub(crate) const UROUND: f64 = 2.3e-16;
 /// 3. `h1 = (0.01 / max(d1, d2))^(1/iord)` (or `max(1e-6, 1e-3·h0)` if that maximum is below
 ///    1e-15), and `h = min(100·h0, h1, h_max)`.
 ///
-/// `h_max` is positive; the result carries the sign `dir`. Costs one RHS evaluation.
+/// `h_max` is positive; the result carries the sign `dir`. The estimate costs one RHS
+/// evaluation, counted in `stats`; a given `h_initial` costs none.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn hinit<const N: usize, S: OdeSystem<N>>(
+pub(crate) fn initial_step<const N: usize, S: OdeSystem<N>>(
     system: &S,
+    opt: &Options<N>,
     t: f64,
     y: &SVector<f64, N>,
     f0: &SVector<f64, N>,
     dir: f64,
     iord: i32,
     h_max: f64,
-    tol: &Tolerances<N>,
+    stats: &mut Stats,
 ) -> f64 {
+    if let Some(h) = opt.h_initial {
+        return h.abs().min(h_max) * dir;
+    }
+    stats.rhs_evaluations += 1;
+    let tol = &opt.tolerances;
     let mut dnf = 0.0;
     let mut dny = 0.0;
     for i in 0..N {

@@ -13,7 +13,7 @@
 //!   after an accepted step; after a rejection `h_new = h / min(1/fac1, fac11/safe)` and the next
 //!   accepted step may not grow;
 //! - the last step is stretched to hit `t_end` when `t + 1.01 h` passes it;
-//! - initial step by Hairer's `HINIT` with `iord = 5` (see `common::hinit`);
+//! - initial step by Hairer's `HINIT` with `iord = 5` (see `common::initial_step`);
 //! - continuous extension CONTD5 (Dormand & Prince's 4th-order dense output, Shampine's
 //!   coefficients `d_j` as in DOPRI5), built only for the steps whose dense output is used
 //!   (no extra RHS evaluation either way).

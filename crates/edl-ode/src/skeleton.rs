@@ -41,12 +41,13 @@
 
 use nalgebra::SVector;
 
+use crate::common::initial_step;
 use crate::common::{UROUND, bounded_by_h_max, step_to_end};
 use crate::dense::DenseStep;
 use crate::event::{EventHit, EventSet, EventTracker, StopReason};
 use crate::options::{Options, StepLimits, first_non_finite, validate_call};
 use crate::stats::{Solution, Stats};
-use crate::{OdeError, OdeSystem, common::hinit};
+use crate::{OdeError, OdeSystem};
 
 // ------------------------------------------------------------------------------------------
 // Set-up.
@@ -106,29 +107,6 @@ pub(crate) fn first_derivative<const N: usize, S: OdeSystem<N>>(
             component,
         }),
         None => Ok(f),
-    }
-}
-
-/// The first step, signed by `dir`: `options.h_initial` bounded by `h_max`, or Hairer's
-/// [`hinit`] of order `iord` (one more evaluation, counted).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn initial_step<const N: usize, S: OdeSystem<N>>(
-    system: &S,
-    opt: &Options<N>,
-    t: f64,
-    y: &SVector<f64, N>,
-    f0: &SVector<f64, N>,
-    dir: f64,
-    iord: i32,
-    h_max: f64,
-    stats: &mut Stats,
-) -> f64 {
-    match opt.h_initial {
-        Some(h) => h.abs().min(h_max) * dir,
-        None => {
-            stats.rhs_evaluations += 1;
-            hinit(system, t, y, f0, dir, iord, h_max, &opt.tolerances)
-        }
     }
 }
 
