@@ -277,23 +277,18 @@ mod tests {
     #[test]
     fn miscategorised_rows_are_refused() {
         let refs = References::default();
-        let row = |text: &str| ron::from_str::<CheckSpec>(text);
+        let row =
+            |text: &str| ron::from_str::<CheckSpec>(text).unwrap_or_else(|e| panic!("{text}: {e}"));
         let input = row(
             "(value: Input(\"body.mass_kg\"), against: Computed(label: \"x\", \
                          quantity: \"m\", unit: \"kg\", value: Const(16.0)), gate: Rel(1e-12))",
         );
-        assert!(input.is_ok(), "{input:?}");
-        if let Ok(r) = &input {
-            assert!(row_problem(r, None, &refs).is_some());
-        }
+        assert!(row_problem(&input, None, &refs).is_some());
         let ungated = row(
             "(value: Summary(\"landing.time_s\"), against: Computed(label: \"x\", \
                            quantity: \"t\", unit: \"s\", value: Const(1.0)), gate: NotGated)",
         );
-        assert!(ungated.is_ok(), "{ungated:?}");
-        if let Ok(r) = &ungated {
-            assert!(row_problem(r, None, &refs).is_some());
-            assert!(row_problem(r, Some("why"), &refs).is_none());
-        }
+        assert!(row_problem(&ungated, None, &refs).is_some());
+        assert!(row_problem(&ungated, Some("why"), &refs).is_none());
     }
 }

@@ -36,6 +36,23 @@ fn force_columns(run: &Run) -> Vec<String> {
     cols
 }
 
+/// The plot `file` drawn from `panels` (1000 pixels wide, `panel_height` a panel), with its
+/// caption.
+fn plot(
+    file: String,
+    panels: &[Panel],
+    panel_height: u32,
+    caption: String,
+) -> Result<(Plot, String)> {
+    Ok((
+        Plot {
+            file,
+            svg: render(panels, 1000, panel_height)?,
+        },
+        caption,
+    ))
+}
+
 /// Draws plot `p` of case `spec`: the plot and its caption.
 pub fn draw(
     spec: &CaseSpec,
@@ -81,14 +98,12 @@ pub fn draw(
                     series: forces,
                 },
             ];
-            let file = format!("{}_trajectory.svg", spec.id);
-            Ok((
-                Plot {
-                    file,
-                    svg: render(&panels, 1000, 340)?,
-                },
+            plot(
+                format!("{}_trajectory.svg", spec.id),
+                &panels,
+                340,
                 format!("{}: altitude, speed and forces over time", spec.title),
-            ))
+            )
         }
         PlotSpec::Load {
             stage,
@@ -134,12 +149,10 @@ pub fn draw(
                 log_y: false,
                 series,
             };
-            let file = format!("{}_load_stage{stage}.svg", spec.id);
-            Ok((
-                Plot {
-                    file,
-                    svg: render(&[panel], 1000, 420)?,
-                },
+            plot(
+                format!("{}_load_stage{stage}.svg", spec.id),
+                &[panel],
+                420,
                 format!(
                     "{}: forces around the deployment of stage {stage} ({}){}",
                     spec.title,
@@ -151,7 +164,7 @@ pub fn draw(
                         ""
                     }
                 ),
-            ))
+            )
         }
         PlotSpec::Attitude() => {
             let panel = |title: &str, unit: &str, cols: &[(&str, &str)]| -> Result<Panel> {
@@ -187,17 +200,15 @@ pub fn draw(
                     &[("alpha_total_deg", "α_t")],
                 )?,
             ];
-            let file = format!("{}_attitude.svg", spec.id);
-            Ok((
-                Plot {
-                    file,
-                    svg: render(&panels, 1000, 340)?,
-                },
+            plot(
+                format!("{}_attitude.svg", spec.id),
+                &panels,
+                340,
                 format!(
                     "{}: attitude, body rates and total angle of attack",
                     spec.title
                 ),
-            ))
+            )
         }
         PlotSpec::AgainstTumSim { path } => {
             let tum = run_file(Engine::TumSim, &root.join(path), &[])?;
@@ -225,14 +236,12 @@ pub fn draw(
                     ],
                 },
             ];
-            let file = format!("{}_vs_tumsim.svg", spec.id);
-            Ok((
-                Plot {
-                    file,
-                    svg: render(&panels, 1000, 360)?,
-                },
+            plot(
+                format!("{}_vs_tumsim.svg", spec.id),
+                &panels,
+                360,
                 format!("{}: ParSim against TumSim ({path})", spec.title),
-            ))
+            )
         }
     }
 }
