@@ -1,8 +1,21 @@
-//! Validation against the paper's published figures and against closed-form solutions
-//! (issue 4, "Validation"). Where no independent reference can be met (the ASPIRE opening
-//! models other than the paper's, the DRAMA sphere's Table 1), the value is pinned tightly as
-//! a regression and said to be one: a pin is a consistency check, not a validation. Every
-//! test prints its figures (`cargo test -p edl-parsim -- --nocapture`).
+//! Validation of ParSim against closed-form solutions, invariants of its models, and
+//! regression pins (issue 4, "Validation"). Every test prints its figures
+//! (`cargo test -p edl-parsim -- --nocapture`).
+//!
+//! **The split with `cargo xtask validate`.** The paper's figures (ASPIRE's deployment
+//! altitude and Mach, Stratos III's landing speed, speed before the main and envelope, the
+//! Table 5 inputs) are gated once, by `validation/cases/manifest.ron`; xtask's test
+//! `manifest::paper_gates` runs those cases through the same code as `cargo xtask validate`
+//! and asserts that every gated row passes, so `cargo test -p xtask` fails where the
+//! validation would. This file does not restate those gates. It keeps what the manifest does
+//! not check: the closed forms at the default *and* the tight tolerances (the manifest's
+//! analytic cases run one setting, with the closed forms written in its RON expressions; the
+//! Rust forms here are an independent derivation), the bounds and identities of the opening
+//! models (peak = C_k × steady drag, instant opening = q·C_D·S0), invariants of a run (event
+//! times at tight tolerance for every example, dense-output maxima, the mass margin, trigger
+//! semantics), and regression pins of values the manifest shows but does not gate (ASPIRE's
+//! peak at +5.0 % of the paper's ParSim and the other opening models, the DRAMA sphere's
+//! Table 1 figures). A pin is a consistency check, not a validation, and is said to be one.
 
 mod common;
 use common::example;
@@ -22,8 +35,9 @@ fn tight(mut case: ParSimCase) -> ParSimCase {
     case
 }
 
-/// ASPIRE SR01 (paper IV.iv, Table 4): deployment altitude and Mach against the flight, the
-/// `paper` model's peak load against the paper's ParSim, and every model against the flight.
+/// ASPIRE SR01 (paper IV.iv, Table 4): the `paper` model's peak load pinned against the
+/// paper's ParSim, every model's bounds, and every model printed against the flight (the
+/// deployment altitude and Mach are gated by the manifest).
 #[test]
 fn aspire_sr01() {
     let case = example("aspire_sr01.ron");
@@ -38,8 +52,6 @@ fn aspire_sr01() {
         d.mach,
         100.0 * rel(d.mach, 1.77)
     );
-    assert!(rel(d.altitude_m, 42430.0).abs() < 0.005);
-    assert!(rel(d.mach, 1.77).abs() < 0.01);
     println!(
         "ASPIRE paper model: peak {:.2} kN vs the paper's ParSim 146.59 kN ({:+.2} %), vs flight 144.07 kN ({:+.2} %)",
         peak / 1e3,
@@ -122,8 +134,9 @@ fn aspire_sr01() {
     assert!(rel(p, q_cds).abs() < 1e-9);
 }
 
-/// Stratos III at alpha 0 (paper V.i): the canopy-determined figures, the envelope, and the
-/// rest printed against the paper.
+/// Stratos III at alpha 0 (paper V.i): the figures printed against the paper (the manifest
+/// gates the canopy-determined ones and the envelope), every envelope check evaluated, and the
+/// main's peak at C_k times its steady drag.
 #[test]
 fn stratos3_alpha0() {
     let out = run(&example("stratos3_alpha0.ron")).unwrap();
@@ -135,14 +148,26 @@ fn stratos3_alpha0() {
         "Stratos III a0: landing {:.2} m/s (paper ~14), under the drogue before the main {:.2} m/s (paper 58)",
         s.landing.speed_m_s, v_before_main
     );
-    assert!((s.landing.speed_m_s - 14.0).abs() <= 0.7);
-    assert!((v_before_main - 58.0).abs() <= 4.0);
-    assert!(s.envelope_pass);
+    // The manifest gates that every envelope passes; here, that each stage has all three of
+    // its limits evaluated and that the stage's verdict is their conjunction.
     for st in &s.stages {
-        assert!(st.envelope.pass, "{}", st.name);
-        assert!(st.envelope.max_force.unwrap().pass);
-        assert!(st.envelope.dynamic_pressure.unwrap().pass);
-        assert!(st.envelope.mach.unwrap().pass);
+        let e = &st.envelope;
+        let (force, q, mach) = (
+            e.max_force.as_ref().map(|c| c.pass),
+            e.dynamic_pressure.as_ref().map(|c| c.pass),
+            e.mach.as_ref().map(|c| c.pass),
+        );
+        assert!(
+            force.is_some() && q.is_some() && mach.is_some(),
+            "{}",
+            st.name
+        );
+        assert_eq!(
+            e.pass,
+            force == Some(true) && q == Some(true) && mach == Some(true),
+            "{}",
+            st.name
+        );
     }
     println!(
         "  max speed {:.0} m/s at {:.1} s, {:.0} m (paper ~1190 m/s at ~140 s)",
@@ -174,7 +199,8 @@ fn stratos3_alpha0() {
     assert!((ratio - 2.0).abs() < 1e-9);
 }
 
-/// Stratos III at alpha 90 until the drogue (paper V.ii).
+/// Stratos III at alpha 90 until the drogue (paper V.ii): printed against the paper; the
+/// landing speed equals the alpha 0 case's.
 #[test]
 fn stratos3_alpha90() {
     let out = run(&example("stratos3_alpha90.ron")).unwrap();
@@ -192,11 +218,18 @@ fn stratos3_alpha90() {
         s.landing.speed_m_s,
         s.landing.time_s
     );
-    assert!((s.landing.speed_m_s - 14.0).abs() <= 0.7);
-    assert!((drogue.deploy.unwrap().speed_m_s - 50.0).abs() <= 4.0);
-    assert!((main.deploy.unwrap().speed_m_s - 59.0).abs() <= 4.0);
-    assert!((s.max_speed.speed_m_s - 958.0).abs() / 958.0 < 0.05);
-    assert!(s.envelope_pass);
+    // The manifest shows these figures against the paper without gating them (they depend on
+    // the unpublished broadside drag table). What holds whatever that table: after the drogue
+    // opens the body flies nose-first under the same canopies as at alpha 0, so both land at
+    // the same steady descent speed.
+    let alpha0 = run(&example("stratos3_alpha0.ron")).unwrap();
+    let v0 = alpha0.summary().landing.speed_m_s;
+    println!(
+        "  landing {:.6} m/s vs alpha 0 {v0:.6} m/s ({:+.2e})",
+        s.landing.speed_m_s,
+        rel(s.landing.speed_m_s, v0)
+    );
+    assert!(rel(s.landing.speed_m_s, v0).abs() < 1e-9);
 }
 
 /// Kepler orbit from the DRAMA initial state without drag: range and flight time against the

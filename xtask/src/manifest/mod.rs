@@ -19,11 +19,17 @@
 //! values), [`closed_form`] (Kepler orbit, tanh drop, terminal speed), [`signal`] (dominant
 //! frequency), [`checks`] (rows into report checks, their categories, conditions) and
 //! [`figures`] (the plots a case asks for).
+//!
+//! The manifest is the one place where a paper figure is gated: the test in `paper_gates`
+//! runs every case that gates one through [`run_case`] and asserts that its gated rows pass
+//! (`cargo test -p xtask`), and edl-parsim's tests no longer restate those gates.
 
 mod checks;
 mod closed_form;
 mod expr;
 mod figures;
+#[cfg(test)]
+mod paper_gates;
 mod run;
 mod schema;
 mod signal;
