@@ -8,7 +8,7 @@ use edl_study::load::{RunOptions, parse_study_text, run_study, with_threads};
 use edl_study::sim::toy::{ToyCase, simulator};
 use edl_study::stats::{pearson, summarize};
 use edl_study::study::{Outcome, Study};
-use edl_study::{StudyError, merge};
+use edl_study::{MergeError, RangeProblem, StudyError, merge};
 
 fn toy_study(text: &str) -> Result<Study, StudyError> {
     let spec = parse_study_text(text, "toy_study.ron")?;
@@ -303,14 +303,36 @@ fn shards_merge_to_the_single_run() {
             "{name} differs between the single run and the merge"
         );
     }
-    // A missing shard or an overlap is refused.
+    // A missing shard or an overlap is refused, with the shard's runs and the runs expected.
+    let range = |e: &StudyError| match e {
+        StudyError::Merge(m) => match **m {
+            MergeError::Range {
+                start,
+                end,
+                problem,
+                expected_start,
+                expected_end,
+                ..
+            } => Some((start, end, problem, expected_start, expected_end)),
+            _ => None,
+        },
+        _ => None,
+    };
     let e = merge(
         &[shard_dirs[0].clone(), shard_dirs[2].clone()],
         &temp_dir("gap"),
     )
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("gap"), "{e}");
+    .unwrap_err();
+    assert_eq!(
+        range(&e),
+        Some((171, 500, RangeProblem::Gap, 170, 171)),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .ends_with("(runs 171..500) leaves a gap before it: runs 170..171 expected next"),
+        "{e}"
+    );
     let e = merge(
         &[
             shard_dirs[0].clone(),
@@ -320,9 +342,19 @@ fn shards_merge_to_the_single_run() {
         ],
         &temp_dir("overlap"),
     )
-    .unwrap_err()
-    .to_string();
-    assert!(e.contains("overlaps"), "{e}");
+    .unwrap_err();
+    assert_eq!(
+        range(&e),
+        Some((0, 170, RangeProblem::Overlaps, 170, 170)),
+        "{e}"
+    );
+    assert!(e.to_string().contains("overlaps the previous shard"), "{e}");
+    let e = merge(&[], &temp_dir("none")).unwrap_err();
+    assert!(
+        matches!(&e, StudyError::Merge(m) if matches!(**m, MergeError::NoShards)),
+        "{e}"
+    );
+    assert_eq!(e.to_string(), "cannot merge: no shard directories given");
     for d in shard_dirs.into_iter().chain([single, merged]) {
         let _ = std::fs::remove_dir_all(d);
     }
