@@ -105,6 +105,18 @@ pub fn segment_near(
 
 /// y(q) over the breakpoints `x` under `policy` (binary search); `None` as [`segment`], or
 /// when `y` is not as long as `x`.
+///
+/// ```
+/// use edl_core::interpolation::{Extrapolation, interpolate};
+///
+/// let (x, y) = ([0.0, 10.0, 20.0], [1.0, 3.0, 4.0]);
+/// assert_eq!(interpolate(&x, &y, 5.0, Extrapolation::Clamp), Some(2.0));
+/// // outside the breakpoints, each policy says what it does:
+/// assert_eq!(interpolate(&x, &y, 40.0, Extrapolation::Clamp), Some(4.0)); // end value held
+/// assert_eq!(interpolate(&x, &y, 40.0, Extrapolation::Linear), Some(6.0)); // end segment continued
+/// assert_eq!(interpolate(&x, &y, 40.0, Extrapolation::Reject), None);
+/// assert_eq!(interpolate(&x, &y[..2], 5.0, Extrapolation::Clamp), None); // lengths differ
+/// ```
 #[inline]
 pub fn interpolate(x: &[f64], y: &[f64], q: f64, policy: Extrapolation) -> Option<f64> {
     if x.len() != y.len() {

@@ -127,6 +127,22 @@ fn check_len(axis: &'static str, expected: usize, found: usize) -> Result<(), Ta
 /// 1-D table y(x), linear interpolation, CLAMPED (end values held) outside the breakpoints.
 /// Validated on construction: ≥ 1 point (1 point = constant), strictly increasing x, finite,
 /// same lengths. serde: `(x: [..], y: [..])`, validated on deserialize (serde try_from).
+///
+/// ```
+/// use edl_core::table::{Table1D, TableError};
+///
+/// // A drag coefficient over Mach: straight lines between the breakpoints, the end values
+/// // held outside them.
+/// let cd = Table1D::new(vec![0.0, 1.0, 2.0], vec![0.5, 0.9, 0.7])?;
+/// assert!((cd.eval(0.5) - 0.7).abs() < 1e-12);
+/// assert!((cd.eval(1.5) - 0.8).abs() < 1e-12);
+/// assert_eq!((cd.eval(-1.0), cd.eval(5.0)), (0.5, 0.7));
+/// assert_eq!(cd.value_range(), (0.5, 0.9));
+/// // x must increase strictly: the error names the axis and the breakpoint at fault
+/// let bad = Table1D::new(vec![0.0, 2.0, 1.0], vec![0.5, 0.9, 0.7]);
+/// assert!(matches!(bad, Err(TableError::NotIncreasing { index: 2, .. })), "{bad:?}");
+/// # Ok::<(), TableError>(())
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "Table1DData")]
 pub struct Table1D {

@@ -469,6 +469,36 @@ pub use warnings::case_warnings;
 /// Validates and runs a case: the nominal mass, and with `mass_margin` also (1 ± margin)·mass
 /// (their summaries in [`Summary::mass_variants`]; the trajectory is the nominal one).
 /// A `Model(Table(path:))` sounding is read relative to the working directory; see [`run_in`].
+///
+/// ```
+/// use edl_parsim::{ParSimCase, run};
+///
+/// // 16 kg dropped from 3 km; the main opens (instantly) as the body falls through 2.5 km.
+/// let mut case = ParSimCase::from_ron_str(
+///     r#"ParSimCase(
+///         earth: (model: Flat, flat_g_m_s2: 9.80665),
+///         atmosphere: Constant(density_kg_m3: 1.1, speed_of_sound_m_s: 340.0),
+///         initial: (altitude_m: 3000.0, speed_m_s: 0.0, flight_path_angle_deg: -90.0),
+///         body: (mass_kg: 16.0, diameter_m: 0.278, nose_radius_m: 0.1, drag: Constant(cd: 0.4)),
+///         stages: [(name: "main", area_m2: 2.0, cd0: 0.65,
+///                   trigger: AltitudeBelow(altitude_m: 2500.0), inflation: Instant)],
+///     )"#,
+///     "drop.ron",
+/// )?;
+/// case.mass_margin = Some(0.1); // also fly 14.4 kg and 17.6 kg
+/// let out = run(&case)?;
+/// let summary = out.summary();
+/// let deploy = summary.stages[0].deploy.ok_or("the main did not deploy")?;
+/// assert!((deploy.altitude_m - 2500.0).abs() < 1e-6); // the trigger, found on the dense output
+/// let [light, heavy] = &summary.mass_variants[..] else {
+///     return Err("two mass variants expected".into());
+/// };
+/// assert!((light.mass_kg - 14.4).abs() < 1e-12 && (heavy.mass_kg - 17.6).abs() < 1e-12);
+/// // under the canopy the descent speed grows with √m
+/// assert!(light.summary.landing.speed_m_s < summary.landing.speed_m_s);
+/// assert!(summary.landing.speed_m_s < heavy.summary.landing.speed_m_s);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(case: &ParSimCase) -> Result<RunOutput, SimError> {
     run_in(case, None)
 }

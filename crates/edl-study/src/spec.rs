@@ -91,7 +91,37 @@ fn values_error(field: &'static str, message: String) -> ValuesError {
     ValuesError { field, message }
 }
 
-/// A study file (written `Study(..)` in RON).
+/// A study file (written `Study(..)` in RON). [`crate::load::parse_study_text`] reads one
+/// (unknown fields refused, with their place); [`crate::load::load_study`] also loads its base
+/// case and checks every parameter path against it.
+///
+/// ```
+/// use edl_study::StudyError;
+/// use edl_study::load::parse_study_text;
+/// use edl_study::spec::{Base, Method};
+///
+/// let study = parse_study_text(
+///     r#"Study(
+///         base: File("stratos3_alpha0.ron"),
+///         method: MonteCarlo(runs: 500, seed: 7, dispersions: [
+///             (parameter: "body.mass_kg", mode: Relative,
+///              distribution: Uniform(low: -0.1, high: 0.1)),
+///         ]),
+///     )"#,
+///     "mass.ron",
+/// )?;
+/// assert!(matches!(&study.base, Base::File(f) if f == "stratos3_alpha0.ron"));
+/// assert!(matches!(
+///     &study.method,
+///     Method::MonteCarlo { runs: 500, seed: 7, dispersions, .. } if dispersions.len() == 1
+/// ));
+/// assert!(study.constraints.is_empty() && study.objective.is_none()); // optional fields
+///
+/// // A misspelt field: refused, with its line and column.
+/// let typo = parse_study_text("Study(base: File(\"a.ron\"), methd: Grid(axes: []))", "t.ron");
+/// assert!(matches!(typo, Err(StudyError::Parse { line: 1, .. })), "{typo:?}");
+/// # Ok::<(), StudyError>(())
+/// ```
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(rename = "Study", deny_unknown_fields)]
 pub struct StudyFile {
@@ -150,6 +180,7 @@ pub struct Landing {
 /// The base case of a study.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Base {
     /// A case file, relative to the study file's directory.
     File(String),
@@ -162,6 +193,7 @@ pub enum Base {
 /// How the runs are generated.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Method {
     /// Full-factorial grid.
     Grid {
@@ -195,6 +227,7 @@ pub struct Axis {
 /// The values of a grid axis.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Values {
     /// Explicit values.
     List(Vec<f64>),
@@ -361,6 +394,7 @@ pub struct Correlation {
 /// A constraint on each run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Constraint {
     /// Every envelope check (boolean metric) of the summary passes.
     Envelopes,
@@ -404,6 +438,7 @@ impl Constraint {
 /// The objective of a grid search.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum Objective {
     /// Lowest value of the metric among feasible runs.
     Minimize(String),

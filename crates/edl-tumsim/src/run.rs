@@ -105,6 +105,28 @@ fn adaptive_options(
 
 /// Runs a case (validated first) and returns its trajectory, events and summary.
 /// A `Table` atmosphere's path is taken relative to the working directory; see [`run_in`].
+///
+/// ```
+/// use edl_tumsim::{TumSimCase, run};
+///
+/// // A drop from rest at 1 km over a flat Earth without air, stopped on the way down at
+/// // 500 m: the stop is found at that altitude, after √(2·500 m / g).
+/// let case = TumSimCase::from_ron_str(
+///     r#"TumSimCase(
+///         earth: Flat(gravity_m_s2: 9.80665),
+///         body: (mass_kg: 2.0, inertia_kg_m2: (ixx: 0.01, iyy: 0.05, izz: 0.05)),
+///         aero: None,
+///         initial: (latitude_deg: 0.0, longitude_deg: 0.0, altitude_m: 1000.0),
+///         stop: (end_time_s: 60.0, stop_altitude_m: 500.0),
+///     )"#,
+///     "stop.ron",
+/// )?;
+/// let summary = run(&case)?.summary().clone();
+/// assert_eq!(summary.end_reason, "stop_altitude");
+/// assert!((summary.end.altitude_m - 500.0).abs() < 1e-6);
+/// assert!((summary.end.time_s - (2.0 * 500.0 / 9.80665_f64).sqrt()).abs() < 1e-6); // 10.098 s
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(case: &TumSimCase) -> Result<RunOutput, SimError> {
     run_in(case, None)
 }

@@ -29,9 +29,30 @@ pub const WIND_ALTITUDE_BOUNDS: Bounds = Bounds::closed(-2e4, 1e7, "m");
 /// ```
 ///
 /// `surface_layer` (optional, default `None`) and `format` (optional, default `Auto`) may be
-/// left out. Conventions in [`crate::wind`].
+/// left out. Conventions in [`crate::wind`]. [`WindProfile::load`] turns a profile into a
+/// [`LoadedWind`](crate::LoadedWind) to evaluate:
+///
+/// ```
+/// use edl_atmos::{WindPerturbation, WindProfile};
+///
+/// // 10 m/s from the west (270°): the air moves east, at every altitude.
+/// let westerly = WindProfile::ConstantFrom { speed_m_s: 10.0, from_deg: 270.0 };
+/// let wind = westerly.load(None, &WindPerturbation::default())?;
+/// let [north, east, down] = wind.wind_ned(5000.0).into();
+/// assert!(north.abs() < 1e-12 && (east - 10.0).abs() < 1e-12 && down == 0.0);
+///
+/// // A table: linear between its levels, the highest level held above.
+/// let table: WindProfile = ron::from_str(
+///     "Table(altitude_m: [0.0, 1000.0], north_m_s: [2.0, 8.0], east_m_s: [0.0, 1.5])",
+/// )?;
+/// let wind = table.load(None, &WindPerturbation::default())?;
+/// assert!((wind.wind_ned(500.0)[0] - 5.0).abs() < 1e-12);
+/// assert!((wind.wind_ned(3000.0)[0] - 8.0).abs() < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum WindProfile {
     /// No wind. The default.
     #[default]
