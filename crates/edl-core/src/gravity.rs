@@ -71,6 +71,10 @@ pub trait Gravitation {
 /// A gravity model, selectable by name in case files:
 /// `PointMass(mu_m3_s2: 3.986004418e14)`,
 /// `J2(mu_m3_s2: 3.986004418e14, j2: 1.08262982e-3, radius_m: 6378137.0)`, `Wgs84Normal`.
+///
+/// Unlike the other configuration enums this one is not (yet) `#[non_exhaustive]`: ParSim's
+/// and TumSim's case validation match it exhaustively, and the arm naming an unknown model
+/// belongs in those files' validation when they are next edited (issue 12).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum GravityModel {
