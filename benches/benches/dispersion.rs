@@ -55,6 +55,7 @@ fn bench(c: &mut Criterion) {
     let options = RunOptions {
         threads: Some(2),
         runs: None,
+        ..RunOptions::default()
     };
     let (wall, cpu) = (Instant::now(), cpu_seconds());
     let outcome = run_study(&study, &tmp.join("whole"), &options, None).expect("the study runs");

@@ -111,7 +111,7 @@ fn bench(c: &mut Criterion) {
     let study = load_study(&examples.join("stratos3_montecarlo.ron")).expect("the study");
     let options = RunOptions {
         threads: Some(2),
-        runs: None,
+        ..RunOptions::default()
     };
     let outcome = run_study(&study, &tmp.join("whole"), &options, None).expect("the study runs");
     let table = outcome.table;

@@ -70,6 +70,7 @@ fn run(study: &Study, threads: usize, dir: &std::path::Path) -> usize {
         &RunOptions {
             threads: Some(threads),
             runs: None,
+            ..RunOptions::default()
         },
         None,
     ) {

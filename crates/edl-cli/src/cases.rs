@@ -74,7 +74,7 @@ pub struct StudyArgs {
     /// Compute only runs A..B (B exclusive) and write a shard for `edl study merge`.
     #[arg(long, value_name = "A..B")]
     pub runs: Option<String>,
-    /// Leave report.html out of the outputs.
+    /// Leave report.html out of the outputs (the others are the same; a shard has none).
     #[arg(long)]
     pub no_report: bool,
     #[command(flatten)]
@@ -153,8 +153,9 @@ pub fn run(args: &RunArgs) -> ExitCode {
             } else {
                 ""
             };
+            let report = if args.no_report { "" } else { ", report.html" };
             say(&format!(
-                "wrote trajectory.csv, events.csv, summary.json{maps} and plots to {}",
+                "wrote trajectory.csv, events.csv, summary.json{maps}{report} and plots to {}",
                 args.out.display()
             ));
             print_warnings(&args.case, &run.warnings);
@@ -199,6 +200,16 @@ pub fn check(args: &CheckArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// The report files of a study's outputs in `out`: report.html (when written) and summary.md.
+fn reports(out: &std::path::Path, html_report: bool) -> String {
+    let summary = out.join("summary.md").display().to_string();
+    if html_report {
+        format!("{} and {summary}", out.join("report.html").display())
+    } else {
+        summary
+    }
+}
+
 /// `edl study` and `edl study merge`.
 pub fn study(args: &StudyArgs) -> ExitCode {
     if let Some(StudyCommand::Merge { shards, out }) = &args.command {
@@ -210,7 +221,7 @@ pub fn study(args: &StudyArgs) -> ExitCode {
                     a.failures.1,
                     a.failures.0,
                     a.warnings.0,
-                    out.join("summary.md").display()
+                    reports(out, true)
                 ));
                 ExitCode::SUCCESS
             }
@@ -231,6 +242,7 @@ pub fn study(args: &StudyArgs) -> ExitCode {
     let options = RunOptions {
         threads: args.threads,
         runs,
+        html_report: !args.no_report,
     };
     if let Err(e) = options.check(&study) {
         return fail(&e);
@@ -251,10 +263,6 @@ pub fn study(args: &StudyArgs) -> ExitCode {
         }
     };
     let result = edl_study::run_study(&study, out, &options, Some(&tick));
-    if args.no_report && result.is_ok() {
-        // report.html is part of the full outputs (a merge writes it too): taken out again.
-        let _ = std::fs::remove_file(out.join("report.html"));
-    }
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
@@ -309,7 +317,7 @@ pub fn study(args: &StudyArgs) -> ExitCode {
                         ));
                     }
                 }
-                say(&format!("report: {}", out.join("summary.md").display()));
+                say(&format!("report: {}", reports(out, options.html_report)));
             }
             ExitCode::SUCCESS
         }

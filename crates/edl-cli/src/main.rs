@@ -4,13 +4,16 @@
 //! codes. Exit code 0 on success, 2 on bad arguments or bad input files, 1 on a run that
 //! failed after it started (or an output that could not be written).
 //!
-//! - `edl run CASE.ron --out DIR [--max-steps N] [--max-wall-time-s S]`: one ParSim or TumSim
-//!   case → trajectory.csv, events.csv, summary.json, SVG plots, a short report on stdout and
-//!   the run's warnings on stderr. `--max-steps`/`--max-wall-time-s` override the case's
+//! - `edl run CASE.ron --out DIR [--max-steps N] [--max-wall-time-s S] [--no-report]`: one
+//!   ParSim or TumSim case → trajectory.csv, events.csv, summary.json, SVG plots, report.html
+//!   (not with `--no-report`), a short report on stdout (its last line names the files
+//!   written) and the run's warnings on stderr. `--max-steps`/`--max-wall-time-s` override the case's
 //!   `budget` (also for every run of `edl study`).
 //! - `edl check FILE.ron...`: validate case or study files without running them.
-//! - `edl study STUDY.ron --out DIR [--threads N] [--runs A..B]`: a grid or Monte Carlo study;
-//!   with `--runs`, one shard of it. The summary line gives the runs, failures and warnings,
+//! - `edl study STUDY.ron --out DIR [--threads N] [--runs A..B] [--no-report]`: a grid or
+//!   Monte Carlo study; with `--runs`, one shard of it; `--no-report` writes every output but
+//!   report.html, and the last line names the reports (report.html and summary.md, or
+//!   summary.md alone). The summary line gives the runs, failures and warnings,
 //!   a grid's optimum, and for runs that report a landing point (3-D ParSim) its spread
 //!   (`edl_study::output::landing_spread`: mean ± standard deviation of north and east, the
 //!   distance from the launch site at p50/p95/p99 and its maximum).

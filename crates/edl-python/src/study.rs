@@ -514,6 +514,7 @@ pub fn study(
     let options = RunOptions {
         threads,
         runs: range,
+        ..RunOptions::default()
     };
     options.check(&study).map_err(|e| study_error(py, &e))?;
     let total = options.runs.as_ref().map_or(study.len(), Range::len);

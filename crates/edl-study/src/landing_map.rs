@@ -10,15 +10,16 @@
 //! projection. Drawn: the zones (recovery green, keep-out red, each ring outlined and named),
 //! the ellipses (σ dashed-looking thin lines, requested probabilities solid; each labelled
 //! with its name and normal probability at its northernmost vertex), the landing points (at
-//! most [`crate::plots::LANDING_POINTS`], the first in run order) coloured by a metric from
-//! blue (lowest) to red (highest), the nominal landing, the mean landing point, the launch site
+//! most [`crate::plots::LANDING_POINTS`], the first in run order; a cloud of
+//! [`crate::plot::Dots`], 65 % opaque) coloured by a metric from blue (lowest) to red (highest), the nominal landing, the mean landing point, the launch site
 //! and an arrow of the surface wind (pointing where the air moves to, 10 % of the map's width
 //! long whatever the speed, labelled with the speed and the direction) in the upper left.
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::plot::equal_scale;
+use crate::plot::{
+    Dots, PlotResult, SvgArea, SvgChart, TITLE_SIZE, draw_legend, equal_scale, render_svg,
+};
 
 /// Most landing points drawn in the overview panel (every k-th of them).
 pub const OVERVIEW_POINTS: usize = 2000;
@@ -161,11 +162,12 @@ pub fn clip_to_view(ring: &[(f64, f64)], v: View) -> Vec<(f64, f64)> {
 }
 
 fn draw_panel(
-    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    area: &SvgArea<'_>,
+    dots: &mut Dots,
     m: &MapInput,
     view: View,
     detail: bool,
-) -> Result<(), Box<dyn std::error::Error>> {
+) -> PlotResult {
     let origin = if m.origin_is_site {
         "the launch site"
     } else {
@@ -268,22 +270,23 @@ fn draw_panel(
         } else {
             m.points.len().div_ceil(OVERVIEW_POINTS).max(1)
         };
-        let series = chart.draw_series(
-            m.points
-                .iter()
-                .step_by(stride)
-                .filter(|p| finite(&(p.0, p.1)) && inside(&(p.0, p.1)))
-                .map(|p| {
-                    let t = if vmax > vmin {
-                        (p.2 - vmin) / span
-                    } else {
-                        0.5
-                    };
-                    Circle::new((p.0, p.1), radius, colour(t).mix(0.65).filled())
-                }),
-        )?;
+        let points = m
+            .points
+            .iter()
+            .step_by(stride)
+            .filter(|p| finite(&(p.0, p.1)) && inside(&(p.0, p.1)))
+            .map(|p| {
+                let t = if vmax > vmin {
+                    (p.2 - vmin) / span
+                } else {
+                    0.5
+                };
+                (chart.backend_coord(&(p.0, p.1)), Some(colour(t)))
+            });
+        dots.add(area, points, radius, colour(0.5), 0.65)?;
         if detail {
-            series
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())?
                 .label(format!(
                     "{} landings, colour {}: {} (blue) to {} (red)",
                     m.points.len(),
@@ -326,14 +329,7 @@ fn draw_panel(
             }
         }
     }
-    let mark = |chart: &mut ChartContext<
-        '_,
-        SVGBackend<'_>,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-                p: (f64, f64),
-                label: &str,
-                c: RGBColor| {
+    let mark = |chart: &mut SvgChart<'_, '_>, p: (f64, f64), label: &str, c: RGBColor| {
         chart
             .draw_series(std::iter::once(Cross::new(p, 6, c.stroke_width(3))))
             .map(|s| {
@@ -391,14 +387,7 @@ fn draw_panel(
             ("sans-serif", 13).into_font().color(&c),
         )))?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .label_font(("sans-serif", 12))
-        .draw()?;
-    Ok(())
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)
 }
 
 /// The SVG text of the map: an overview (launch site, ground track, zones, the cloud and its
@@ -426,19 +415,12 @@ pub fn landing_map(m: &MapInput) -> Result<String, String> {
         0.05,
     )
     .ok_or("no finite landing point")?;
-    let mut svg = String::new();
-    let result: Result<(), Box<dyn std::error::Error>> = (|| {
-        let root = SVGBackend::with_string(&mut svg, (1500, 760)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let root = root.titled(&m.title, ("sans-serif", 22))?;
+    render_svg((1500, 760), |root, dots| {
+        let root = root.titled(&m.title, ("sans-serif", TITLE_SIZE))?;
         let (left, right) = root.split_horizontally(700);
-        draw_panel(&left, m, overview, false)?;
-        draw_panel(&right, m, zoom, true)?;
-        root.present()?;
-        Ok(())
-    })();
-    result.map_err(|e| e.to_string())?;
-    Ok(svg)
+        draw_panel(&left, dots, m, overview, false)?;
+        draw_panel(&right, dots, m, zoom, true)
+    })
 }
 
 #[cfg(test)]

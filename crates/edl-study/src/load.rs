@@ -312,13 +312,27 @@ pub fn check_study(path: &Path, overrides: &Overrides) -> Result<(Study, RunReco
     Ok((study, nominal))
 }
 
-/// How to run a study.
-#[derive(Clone, Debug, Default)]
+/// How to run a study. The default: every run on rayon's threads, with report.html.
+#[derive(Clone, Debug)]
 pub struct RunOptions {
     /// Worker threads (None: rayon's default, one per core).
     pub threads: Option<usize>,
     /// Only these runs (a shard); None: all, with the full outputs.
     pub runs: Option<Range<usize>>,
+    /// Write report.html with the full outputs (default true; `edl study --no-report`
+    /// clears it, and the other outputs stay byte for byte the same). A shard has no
+    /// report either way: `edl study merge` writes it.
+    pub html_report: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            threads: None,
+            runs: None,
+            html_report: true,
+        }
+    }
 }
 
 /// What a study run wrote.
@@ -445,7 +459,12 @@ pub fn run_study_until(
         output::write_shard(staging.dir(), &ctx, &table, total, [range.start, range.end])?;
         None
     } else {
-        Some(output::write_full(staging.dir(), &ctx, &table)?)
+        Some(output::write_full(
+            staging.dir(),
+            &ctx,
+            &table,
+            options.html_report,
+        )?)
     };
     staging.commit()?;
     Ok(StudyOutcome {

@@ -9,8 +9,12 @@
 //!   A grid is not a sample of anything, so a grid gets no histograms (its heat map shows it).
 //! - `scatter_<metric>.svg` per key metric: the metric against every numeric input (dispersed
 //!   parameter or grid axis), the inputs ordered by |Spearman ρ| with the metric (the most
-//!   influential first), at most [`SCATTER_POINTS`] completed runs (in index order, so the
-//!   picture does not depend on sharding).
+//!   influential first), at most [`SCATTER_POINTS`] completed runs: the first in index order,
+//!   so the picture does not depend on sharding or thread count (a Monte Carlo's runs are
+//!   independent draws, so the first 400 are a random sample of them; a grid's points are
+//!   all drawn up to 400). 400 points a panel show the trend and the spread of the cloud
+//!   and keep a scatter plot of 11 inputs near 150 kB (1 500 points a panel made it 1.6 MB
+//!   and 10 000-run report.html 19 MB).
 //! - `heat_map.svg` (grid with an objective): the objective over the two axes it is most
 //!   sensitive to (|SRC|; the first two axes without a fit), the other axes held at the
 //!   optimum's values (at the nominal run's without an optimum), the feasible region outlined
@@ -30,15 +34,15 @@ use rayon::prelude::*;
 
 use crate::error::StudyError;
 use crate::labels::with_unit;
-use crate::output::{Analysis, Context, fmt_sig, write_atomic};
+use crate::output::{Analysis, Context, SensitivityEntry, fmt_sig, write_atomic};
 pub use crate::plot::stamp;
 use crate::plot::{HeatMap, Marker, file_stem, ground_plot, heat_map, histogram, scatter_panels};
 use crate::spec::{Constraint, Method};
 use crate::stats::{percentile_sorted, wilson_interval};
 use crate::table::{ResultTable, Row};
 
-/// Maximum number of points in a scatter plot.
-pub const SCATTER_POINTS: usize = 1500;
+/// Maximum number of points in each panel of a scatter plot (module docs).
+pub const SCATTER_POINTS: usize = 400;
 /// Maximum number of landing points in a Monte Carlo's `landing_points.svg`.
 pub const LANDING_POINTS: usize = 10_000;
 /// The resolution of a metric, relative to its largest magnitude (module docs).
@@ -129,6 +133,23 @@ pub fn exceedance_label(label: &str, x: f64, upper: bool, values: &[f64]) -> Str
     format!("{label}: P({what}) = {p:.4} [{lo:.4}, {hi:.4}] ({k} of {n})")
 }
 
+/// The inputs of metric `k`'s fit, the most influential first: by the magnitude of
+/// `measure` of their sensitivity rows (SRC or ρ), ties in table order.
+fn inputs_by_influence(
+    analysis: &Analysis,
+    k: usize,
+    measure: impl Fn(&SensitivityEntry) -> f64,
+) -> Vec<usize> {
+    let mut ranked: Vec<(usize, f64)> = analysis
+        .sensitivity
+        .iter()
+        .filter(|e| e.0 == k)
+        .map(|e| (e.1, measure(e).abs()))
+        .collect();
+    ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    ranked.into_iter().map(|(j, _)| j).collect()
+}
+
 /// The 5th, 50th and 95th percentiles of `values` as markers.
 fn percentiles(values: &[f64], unit: &str, at: &[(&str, f64)]) -> Vec<Marker> {
     let mut sorted = values.to_vec();
@@ -197,15 +218,8 @@ fn metric_plots(
         .take(SCATTER_POINTS)
         .collect();
     let y: Vec<f64> = ok.iter().filter_map(|r| r.values[k]).collect();
-    let mut order: Vec<(usize, f64)> = analysis
-        .sensitivity
-        .iter()
-        .filter(|e| e.0 == k)
-        .map(|e| (e.1, e.3.abs()))
-        .collect();
-    order.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
     // Every numeric input: those of the fit by |ρ|, then the others in table order.
-    let mut chosen: Vec<usize> = order.iter().map(|e| e.0).collect();
+    let mut chosen = inputs_by_influence(analysis, k, |&(_, _, _, rho, _)| rho);
     let rest: Vec<usize> = (0..table.parameters.len())
         .filter(|j| !table.is_text(*j) && !chosen.contains(j))
         .collect();
@@ -251,14 +265,8 @@ fn grid_heat_map(
     if numeric.len() < 2 {
         return None;
     }
-    let mut by_src: Vec<(usize, f64)> = analysis
-        .sensitivity
-        .iter()
-        .filter(|e| e.0 == k)
-        .map(|e| (e.1, e.2.abs()))
-        .collect();
-    by_src.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-    let mut axes: Vec<usize> = by_src.iter().map(|e| e.0).take(2).collect();
+    let mut axes = inputs_by_influence(analysis, k, |&(_, _, src, _, _)| src);
+    axes.truncate(2);
     for &j in &numeric {
         if axes.len() < 2 && !axes.contains(&j) {
             axes.push(j);

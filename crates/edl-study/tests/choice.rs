@@ -204,6 +204,7 @@ fn string_columns_in_outputs_and_merge() {
             &RunOptions {
                 threads: Some(threads),
                 runs: None,
+                ..RunOptions::default()
             },
             None,
         )
@@ -258,6 +259,7 @@ fn string_columns_in_outputs_and_merge() {
             &RunOptions {
                 threads: Some(2),
                 runs: Some(range),
+                ..RunOptions::default()
             },
             None,
         )

@@ -133,6 +133,7 @@ fn a_study_in_memory_is_the_written_study() {
     let options = RunOptions {
         threads: Some(2),
         runs: Some(0..24),
+        ..RunOptions::default()
     };
     let dir = temp_dir("grid");
     let written = run_study(&study, &dir, &options, None).unwrap();
@@ -145,6 +146,7 @@ fn a_study_in_memory_is_the_written_study() {
         &RunOptions {
             threads: Some(1),
             runs: Some(0..24),
+            ..RunOptions::default()
         },
         None,
         None,
@@ -167,6 +169,7 @@ fn a_study_in_memory_is_the_written_study() {
         &RunOptions {
             threads: Some(2),
             runs: None,
+            ..RunOptions::default()
         },
         None,
         None,

@@ -128,6 +128,7 @@ fn shards_merge_into_the_same_landing_outputs() {
         let o = RunOptions {
             threads: Some(2),
             runs: Some(range),
+            ..RunOptions::default()
         };
         run_study(&s, dir, &o, None).unwrap();
         assert!(dir.join("geo.json").is_file());

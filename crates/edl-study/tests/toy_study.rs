@@ -162,6 +162,7 @@ fn csv_bytes(study: &Study, threads: usize, dir: &Path) -> Vec<u8> {
         &RunOptions {
             threads: Some(threads),
             runs: None,
+            ..RunOptions::default()
         },
         None,
     )
@@ -255,6 +256,7 @@ fn shards_merge_to_the_single_run() {
         &RunOptions {
             threads: Some(2),
             runs: None,
+            ..RunOptions::default()
         },
         None,
     )
@@ -274,6 +276,7 @@ fn shards_merge_to_the_single_run() {
                 &RunOptions {
                     threads: Some(1),
                     runs: Some(a..b),
+                    ..RunOptions::default()
                 },
                 None,
             )

@@ -1,7 +1,7 @@
 //! The complete outputs of a study (what a single machine writes, and what a merge of shards
 //! writes byte for byte): the CSVs, statistics.csv, violations.csv, sensitivity.csv,
 //! feasible.csv of a grid, the plots, the landing outputs, summary.md and report.html
-//! ([`crate::report_html`]).
+//! ([`crate::report_html`]; left out on request, [`write_full`]).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -11,17 +11,19 @@ use super::analysis::{Analysis, analyse_with, key_metrics};
 use super::files::{create_dir, write_atomic};
 use super::format::csv_field;
 use super::report_md::report;
-use super::shard::{non_finite, write_csvs};
+use super::shard::{write_csvs, write_rows};
 use crate::error::StudyError;
 use crate::spec::Method;
 use crate::stats;
-use crate::table::{ResultTable, Row, num, write_rows_csv};
+use crate::table::{ResultTable, Row, num};
 
-/// Writes the complete outputs of a study (what a single machine writes).
+/// Writes the complete outputs of a study (what a single machine writes), report.html only
+/// when `html_report` (`edl study --no-report` leaves it out; nothing else changes).
 pub fn write_full(
     dir: &Path,
     ctx: &Context<'_>,
     table: &ResultTable,
+    html_report: bool,
 ) -> Result<Analysis, StudyError> {
     create_dir(dir)?;
     // runs.csv and nominal.csv are written while the analysis runs (both deterministic).
@@ -92,39 +94,34 @@ pub fn write_full(
 
     if matches!(ctx.spec.method, Method::Grid { .. }) {
         let rows: Vec<&Row> = analysis.feasible.iter().map(|&i| &table.rows[i]).collect();
-        let path = dir.join("feasible.csv");
-        let bytes = write_rows_csv(
-            &line,
-            &table.parameters,
-            &table.labels,
-            &table.metrics,
-            &rows,
-            None,
-        )
-        .map_err(|e| non_finite(&path, e))?;
-        write_atomic(&path, &bytes)?;
+        write_rows(&dir.join("feasible.csv"), &line, table, &rows, None)?;
     }
     let mut analysis = analysis;
-    let written =
-        crate::plots::write_plots(dir, ctx, table, &key_metrics(ctx.spec, table), &analysis)?;
+    // The study's plots and its landing outputs are independent: drawn at the same time.
+    let (written, landing) = rayon::join(
+        || crate::plots::write_plots(dir, ctx, table, &key_metrics(ctx.spec, table), &analysis),
+        || crate::landing_outputs::write(dir, ctx, table, &analysis),
+    );
+    let (written, (landing_files, landing_notes)) = (written?, landing?);
     let mut plots = written.plots;
     analysis.notes.extend(written.notes);
-    let (landing_files, landing_notes) = crate::landing_outputs::write(dir, ctx, table, &analysis)?;
     analysis.notes.extend(landing_notes);
     plots.extend(landing_files);
     write_atomic(
         &dir.join("summary.md"),
         report(ctx, table, &analysis, &plots).as_bytes(),
     )?;
-    let html = crate::report_html::study_report(
-        dir,
-        ctx.spec,
-        ctx.simulator,
-        table,
-        &analysis,
-        ctx.provenance,
-    );
-    crate::report_html::write(dir, &html)?;
+    if html_report {
+        let html = crate::report_html::study_report(
+            dir,
+            ctx.spec,
+            ctx.simulator,
+            table,
+            &analysis,
+            ctx.provenance,
+        );
+        crate::report_html::write(dir, &html)?;
+    }
     write_atomic(&dir.join("study.ron"), ctx.text.as_bytes())?;
     Ok(analysis)
 }

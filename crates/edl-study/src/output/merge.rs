@@ -326,7 +326,7 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
         geo: geo.as_ref(),
     };
     let staging = crate::staging::Staging::begin(out)?;
-    let analysis = write_full(staging.dir(), &ctx, &table)?;
+    let analysis = write_full(staging.dir(), &ctx, &table, true)?;
     staging.commit()?;
     Ok(analysis)
 }

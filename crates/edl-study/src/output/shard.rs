@@ -96,26 +96,33 @@ pub(crate) fn write_csvs(
 ) -> Result<(), StudyError> {
     let line = ctx.provenance.line();
     let rows: Vec<&Row> = table.rows.iter().collect();
-    let runs = dir.join("runs.csv");
-    let bytes = write_rows_csv(
+    write_rows(&dir.join("runs.csv"), &line, table, &rows, None)?;
+    write_rows(
+        &dir.join("nominal.csv"),
         &line,
-        &table.parameters,
-        &table.labels,
-        &table.metrics,
-        &rows,
-        None,
-    )
-    .map_err(|e| non_finite(&runs, e))?;
-    write_atomic(&runs, &bytes)?;
-    let nominal = dir.join("nominal.csv");
-    let bytes = write_rows_csv(
-        &line,
-        &table.parameters,
-        &table.labels,
-        &table.metrics,
+        table,
         &[&table.nominal],
         Some("nominal"),
     )
-    .map_err(|e| non_finite(&nominal, e))?;
-    write_atomic(&nominal, &bytes)
+}
+
+/// Writes `rows` of `table` as a results CSV at `path` (runs.csv, nominal.csv with the index
+/// `tag` "nominal", a grid's feasible.csv), headed by the provenance `line`.
+pub(crate) fn write_rows(
+    path: &Path,
+    line: &str,
+    table: &ResultTable,
+    rows: &[&Row],
+    tag: Option<&str>,
+) -> Result<(), StudyError> {
+    let bytes = write_rows_csv(
+        line,
+        &table.parameters,
+        &table.labels,
+        &table.metrics,
+        rows,
+        tag,
+    )
+    .map_err(|e| non_finite(path, e))?;
+    write_atomic(path, &bytes)
 }

@@ -6,7 +6,7 @@
 
 use plotters::prelude::*;
 
-use super::{MAX_AXIS, PlotResult, TAB10, TITLE_SIZE, range_of};
+use super::{MAX_AXIS, TAB10, TITLE_SIZE, draw_legend, range_of, render_svg};
 
 /// Axis ranges holding `x` and `y` (each widened about its centre) whose spans are in the
 /// ratio of the plotting area's pixels `(w, h)`: equal scales on both axes.
@@ -61,10 +61,7 @@ pub fn ground_plot(
     let north: Vec<f64> = all().map(|p| p.1).collect();
     let (e0, e1) = range_of(east.iter())?;
     let (n0, n1) = range_of(north.iter())?;
-    let mut svg = String::new();
-    let result: PlotResult = (|| {
-        let root = SVGBackend::with_string(&mut svg, (820, 760)).into_drawing_area();
-        root.fill(&WHITE)?;
+    render_svg((820, 760), |root, dots| {
         let root = root.titled(title, ("sans-serif", TITLE_SIZE))?;
         let build = |x: std::ops::Range<f64>, y: std::ops::Range<f64>| {
             ChartBuilder::on(&root)
@@ -90,8 +87,15 @@ pub fn ground_plot(
             .draw()?;
         if !cloud.is_empty() {
             let color = BLUE.mix(0.35);
+            dots.add(
+                &root,
+                cloud.iter().map(|p| (chart.backend_coord(p), None)),
+                2,
+                BLUE,
+                0.35,
+            )?;
             chart
-                .draw_series(cloud.iter().map(|&p| Circle::new(p, 2, color.filled())))?
+                .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())?
                 .label(format!("landing points ({})", cloud.len()))
                 .legend(move |(px, py)| Circle::new((px + 10, py), 3, color.filled()));
         }
@@ -124,17 +128,8 @@ pub fn ground_plot(
                     + Text::new(label.clone(), (9, -14), ("sans-serif", 15)),
             ))?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
-        root.present()?;
-        Ok(())
-    })();
-    result.map_err(|e| e.to_string())?;
-    Ok(svg)
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+    })
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@
 
 use plotters::prelude::*;
 
-use super::{PlotResult, TITLE_SIZE, range_of};
+use super::{TITLE_SIZE, draw_legend, range_of, render_svg};
 
 /// What a heat map shows. `z`, `feasible`: row-major, `z[iy * xs.len() + ix]`.
 #[derive(Debug, Clone, Copy)]
@@ -95,10 +95,7 @@ pub fn heat_map(h: &HeatMap<'_>) -> Result<String, String> {
             (a.min(z), b.max(z))
         });
     let span = if zmax > zmin { zmax - zmin } else { 1.0 };
-    let mut svg = String::new();
-    let result: PlotResult = (|| {
-        let root = SVGBackend::with_string(&mut svg, (900, 620)).into_drawing_area();
-        root.fill(&WHITE)?;
+    render_svg((900, 620), |root, _| {
         let root = root.titled(h.title, ("sans-serif", TITLE_SIZE))?;
         let root = root.titled(h.subtitle, ("sans-serif", 14))?;
         let (main, bar) = root.split_horizontally(780);
@@ -172,12 +169,7 @@ pub fn heat_map(h: &HeatMap<'_>) -> Result<String, String> {
                 .legend(move |(px, py)| Cross::new((px + 10, py), 5, red.stroke_width(3)));
         }
         if n_outline > 0 || h.optimum.is_some() {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::LowerRight)
-                .draw()?;
+            draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
         }
         // The colour bar: 50 steps from the smallest value (bottom) to the largest (top).
         if zmin.is_finite() {
@@ -196,22 +188,14 @@ pub fn heat_map(h: &HeatMap<'_>) -> Result<String, String> {
                     colour(0.5 * (a + b)).filled(),
                 )
             }))?;
-            bar.draw_series([Text::new(
-                crate::output::fmt_sig(zmax),
-                (0.0, zmin + span),
-                ("sans-serif", 12),
-            )])?;
-            bar.draw_series([Text::new(
-                crate::output::fmt_sig(zmin),
-                (0.0, zmin),
-                ("sans-serif", 12),
-            )])?;
+            // The ends of the bar labelled: the largest value at its top, the smallest at
+            // its bottom.
+            bar.draw_series([(zmax, zmin + span), (zmin, zmin)].map(|(value, at)| {
+                Text::new(crate::output::fmt_sig(value), (0.0, at), ("sans-serif", 12))
+            }))?;
         }
-        root.present()?;
         Ok(())
-    })();
-    result.map_err(|e| e.to_string())?;
-    Ok(svg)
+    })
 }
 
 #[cfg(test)]

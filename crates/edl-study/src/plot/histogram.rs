@@ -5,7 +5,7 @@
 
 use plotters::prelude::*;
 
-use super::{LIMIT, Marker, PlotResult, TAB10, TITLE_SIZE, range_of};
+use super::{LIMIT, Marker, TAB10, TITLE_SIZE, draw_legend, range_of, render_svg};
 
 /// The number of bins for `n` values (Rice's rule, 1 to 60).
 pub fn bins(n: usize) -> usize {
@@ -21,7 +21,6 @@ pub fn histogram(
     markers: &[Marker],
     limits: &[Marker],
 ) -> Result<String, String> {
-    let mut svg = String::new();
     let bins = bins(values.len());
     let (lo, hi) = range_of(values.iter())?;
     let width = (hi - lo) / bins as f64;
@@ -36,10 +35,8 @@ pub fn histogram(
             .chain(markers.iter().chain(limits).map(|(_, x)| x)),
     )?;
     let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64 * 1.08;
-    let result: PlotResult = (|| {
-        let root = SVGBackend::with_string(&mut svg, (900, 540)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let mut chart = ChartBuilder::on(&root)
+    render_svg((900, 540), |root, _| {
+        let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", TITLE_SIZE))
             .margin(12)
             .x_label_area_size(45)
@@ -70,18 +67,11 @@ pub fn histogram(
                     PathElement::new(vec![(px, py), (px + 20, py)], color.stroke_width(w))
                 });
         }
-        if !markers.is_empty() || !limits.is_empty() {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .draw()?;
+        if markers.is_empty() && limits.is_empty() {
+            return Ok(());
         }
-        root.present()?;
-        Ok(())
-    })();
-    result.map_err(|e| e.to_string())?;
-    Ok(svg)
+        draw_legend(&mut chart, SeriesLabelPosition::MiddleRight)
+    })
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::{LIMIT, Marker, PlotResult, TAB10, TITLE_SIZE, range_of};
+use super::{LIMIT, Marker, TAB10, TITLE_SIZE, draw_legend, range_of, render_svg};
 
 /// What a line plot shows.
 #[derive(Debug, Clone, Copy)]
@@ -55,10 +55,7 @@ impl<'a> Lines<'a> {
 /// Draws a line plot; returns the SVG text, or why it cannot be drawn.
 pub fn line_plot(p: &Lines<'_>) -> Result<String, String> {
     let inside = |t: f64| p.window.is_none_or(|(a, b)| t >= a && t <= b);
-    let mut svg = String::new();
-    let result: PlotResult = (|| {
-        let root = SVGBackend::with_string(&mut svg, (900, 540)).into_drawing_area();
-        root.fill(&WHITE)?;
+    render_svg((900, 540), |root, _| {
         let (x0, x1) = match p.window {
             Some((a, b)) if b > a => (a, b),
             _ => range_of(p.x.iter())?,
@@ -70,7 +67,7 @@ pub fn line_plot(p: &Lines<'_>) -> Result<String, String> {
                 .map(|(y, _)| y)
         });
         let (y0, y1) = range_of(visible.chain(p.limits.iter().map(|(_, y)| y)))?;
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(root)
             .caption(p.title, ("sans-serif", TITLE_SIZE))
             .margin(12)
             .x_label_area_size(45)
@@ -139,19 +136,11 @@ pub fn line_plot(p: &Lines<'_>) -> Result<String, String> {
                 font.clone(),
             )))?;
         }
-        if p.series.len() > 1 || !p.limits.is_empty() {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperRight)
-                .draw()?;
+        if p.series.len() < 2 && p.limits.is_empty() {
+            return Ok(());
         }
-        root.present()?;
-        Ok(())
-    })();
-    result.map_err(|e| e.to_string())?;
-    Ok(svg)
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+    })
 }
 
 #[cfg(test)]

@@ -57,14 +57,9 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
-const COLOURS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(23, 190, 207),
-];
+/// The line colours of a panel, in order: blue, red, green, orange, purple, cyan of the
+/// palette ([`super::TAB10`]).
+const COLOURS: [usize; 6] = [0, 3, 2, 1, 4, 7];
 
 /// Renders panels stacked vertically into one SVG document.
 pub fn render(panels: &[Panel], width: u32, panel_height: u32) -> Result<String> {
@@ -182,7 +177,7 @@ where
     Y: Ranged<ValueType = f64>,
 {
     for (i, (series, points)) in panel.series.iter().zip(pts.iter()).enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
+        let colour = super::TAB10[COLOURS[i % COLOURS.len()]];
         // Earlier lines wider, so that coinciding lines stay visible.
         let width = 3u32
             .saturating_sub(u32::try_from(i).unwrap_or(u32::MAX))

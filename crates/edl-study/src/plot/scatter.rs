@@ -1,9 +1,11 @@
 //! Scatter panels: one metric (y, with its label) against each input (x), three panels a
-//! row, in the order given (the caller orders them by sensitivity).
+//! row, in the order given (the caller orders them by sensitivity). The points are a cloud
+//! of [`super::Dots`] per panel (blue, 40 % opaque, radius 2 px); non-finite pairs are not
+//! drawn.
 
 use plotters::prelude::*;
 
-use super::{PlotResult, TITLE_SIZE, range_of};
+use super::{TITLE_SIZE, range_of, render_svg};
 
 /// Scatter plots of `y` against each input, in a grid of panels; returns the SVG text.
 pub fn scatter_panels(
@@ -12,14 +14,10 @@ pub fn scatter_panels(
     inputs: &[(String, Vec<f64>)],
     y: &[f64],
 ) -> Result<String, String> {
-    let mut svg = String::new();
     let panels = inputs.len().max(1);
     let cols = panels.min(3);
     let rows = panels.div_ceil(cols);
-    let result: PlotResult = (|| {
-        let root = SVGBackend::with_string(&mut svg, (400 * cols as u32, 320 * rows as u32 + 40))
-            .into_drawing_area();
-        root.fill(&WHITE)?;
+    render_svg((400 * cols as u32, 320 * rows as u32 + 40), |root, dots| {
         let root = root.titled(title, ("sans-serif", TITLE_SIZE))?;
         let (y0, y1) = range_of(y.iter())?;
         for (area, (name, x)) in root.split_evenly((rows, cols)).into_iter().zip(inputs) {
@@ -36,15 +34,13 @@ pub fn scatter_panels(
                 .x_labels(5)
                 .y_labels(5)
                 .draw()?;
-            chart.draw_series(
-                x.iter()
-                    .zip(y)
-                    .map(|(&a, &b)| Circle::new((a, b), 2, BLUE.mix(0.4).filled())),
-            )?;
+            let points = x
+                .iter()
+                .zip(y)
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .map(|(&a, &b)| (chart.backend_coord(&(a, b)), None));
+            dots.add(&area, points, 2, BLUE, 0.4)?;
         }
-        root.present()?;
         Ok(())
-    })();
-    result.map_err(|e| e.to_string())?;
-    Ok(svg)
+    })
 }
