@@ -1,12 +1,16 @@
 //! Every example's report.html loads in a real browser (issue 18): headless Chromium renders
 //! the report of a ParSim run (examples/stratos3_wind.ron), a TumSim run
 //! (examples/stratos3_tumsim.ron), a grid search (examples/stratos3_grid.ron) and a Monte
-//! Carlo (examples/stratos3_dispersion.ron with 200 runs, so that the test stays short) and:
+//! Carlo (examples/stratos3_dispersion.ron with 200 runs, so that the test stays short) and
+//! the 10 000-run Monte Carlo of the speed target (examples/stratos3_montecarlo.ron), and:
 //! - `--dump-dom`: the page's section headings are there, it has no `<img>` and no `<script>`,
 //!   and every inline `<svg>` has drawn content (paths, lines, rectangles, circles or text);
 //! - `--screenshot`: the PNG (decoded here: zlib through miniz_oxide, the five PNG filters
 //!   undone) is not blank — more than 30 distinct colours and more than 2 % of the pixels not
 //!   white.
+//!
+//! `edl run` and `edl study` name report.html in their last line; with `--no-report` they
+//! write none, do not name it, and a study's other outputs are the same byte for byte.
 //!
 //! Without Chromium (Debian package chromium, installed by .ci/run) the test fails under CI
 //! (the environment variable `CI` set) and is skipped with a note otherwise.
@@ -200,6 +204,11 @@ fn every_examples_report_loads_in_a_browser() {
             out.to_str().unwrap(),
         ]);
         assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+        let wrote = last_line(&o);
+        assert!(
+            wrote.starts_with("wrote ") && wrote.contains(", report.html and plots to "),
+            "{wrote}"
+        );
         let mut headings = run.to_vec();
         headings.extend(extra);
         check_report(browser, &out, &headings);
@@ -220,23 +229,25 @@ fn every_examples_report_loads_in_a_browser() {
         "Plots",
         "Provenance",
     ];
+    // The 10 000-run Monte Carlo of the speed target (issue 18) renders too.
     for (file, extra) in [
         (ex.join("stratos3_grid.ron"), "Optimum"),
         (dispersion, "Landing dispersion"),
+        (ex.join("stratos3_montecarlo.ron"), "Landing dispersion"),
     ] {
         let out = dir.join(file.file_stem().unwrap());
-        let o = edl(&[
-            "study",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+        let o = study_run(&file, &out, &[]);
+        let report = format!(
+            "report: {} and {}",
+            out.join("report.html").display(),
+            out.join("summary.md").display()
+        );
+        assert_eq!(last_line(&o), report);
         let mut headings = study.to_vec();
         headings.push(extra);
         check_report(browser, &out, &headings);
     }
-    // --no-report leaves it out.
+    // --no-report leaves it out, of a run and of a study, and changes nothing else.
     let out = dir.join("no_report");
     let file = ex.join("stratos3_wind.ron");
     let o = edl(&[
@@ -248,4 +259,70 @@ fn every_examples_report_loads_in_a_browser() {
     ]);
     assert_eq!(code(&o), 0);
     assert!(out.join("summary.json").is_file() && !out.join("report.html").exists());
+    assert!(!last_line(&o).contains("report.html"), "{}", last_line(&o));
+    let out = dir.join("grid_no_report");
+    let o = study_run(&ex.join("stratos3_grid.ron"), &out, &["--no-report"]);
+    assert_eq!(
+        last_line(&o),
+        format!("report: {}", out.join("summary.md").display())
+    );
+    assert!(!out.join("report.html").exists());
+    let with_report = outputs_but_the_report(&dir.join("stratos3_grid"));
+    let without = outputs_but_the_report(&out);
+    assert!(with_report.len() > 10, "{} files", with_report.len());
+    assert_eq!(
+        with_report.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        without.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    for (a, b) in with_report.iter().zip(&without) {
+        assert!(a.1 == b.1, "{} differs with --no-report", a.0);
+    }
+}
+
+/// The last line `edl` printed on stdout.
+fn last_line(o: &std::process::Output) -> String {
+    let text = String::from_utf8_lossy(&o.stdout);
+    text.lines().last().unwrap_or_default().to_string()
+}
+
+/// `edl study FILE --out OUT ARGS...`, which must succeed.
+fn study_run(file: &Path, out: &Path, args: &[&str]) -> std::process::Output {
+    let mut all = vec![
+        "study",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    all.extend(args);
+    let o = edl(&all);
+    assert_eq!(code(&o), 0, "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
+/// The files of an output folder by name, with their bytes, without report.html (and the
+/// test's report.png); the list of outputs (`.edl-outputs`) with report.html's line removed.
+fn outputs_but_the_report(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .map(|e| (e.file_name().into_string().unwrap(), e.path()))
+        .filter(|(name, _)| name != "report.html" && name != "report.png")
+        .map(|(name, path)| {
+            let bytes = std::fs::read(path).unwrap();
+            let bytes = if name == ".edl-outputs" {
+                String::from_utf8(bytes)
+                    .unwrap()
+                    .lines()
+                    .filter(|l| *l != "report.html")
+                    .collect::<Vec<_>>()
+                    .join("\n")
+                    .into_bytes()
+            } else {
+                bytes
+            };
+            (name, bytes)
+        })
+        .collect();
+    files.sort();
+    files
 }

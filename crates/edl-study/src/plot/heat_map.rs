@@ -209,7 +209,7 @@ mod tests {
         assert_eq!(colour(1.0), RGBColor(250, 230, 40));
         assert_eq!(edges(&[1.0, 2.0, 4.0]), vec![0.5, 1.5, 3.0, 5.0]);
         let z = [Some(1.0), Some(2.0), None, Some(4.0)];
-        let svg = heat_map(&HeatMap {
+        let grid = HeatMap {
             title: "Grid",
             subtitle: "c at d = 1",
             x_label: "a [m]",
@@ -220,26 +220,10 @@ mod tests {
             z: &z,
             feasible: &[true, true, false, false],
             optimum: Some((1.0, 10.0, "optimum: c = 1")),
-        })
-        .unwrap_or_default();
+        };
+        let svg = heat_map(&grid).unwrap_or_default();
         assert!(svg.contains("feasible region") && svg.contains("optimum: c = 1"));
-        assert!(
-            heat_map(&HeatMap {
-                z: &z[..3],
-                ..HeatMap {
-                    title: "",
-                    subtitle: "",
-                    x_label: "",
-                    y_label: "",
-                    z_label: "",
-                    xs: &[1.0, 2.0],
-                    ys: &[1.0, 2.0],
-                    z: &z,
-                    feasible: &[true; 4],
-                    optimum: None
-                }
-            })
-            .is_err()
-        );
+        // One value short of the 2 × 2 grid: refused.
+        assert!(heat_map(&HeatMap { z: &z[..3], ..grid }).is_err());
     }
 }
