@@ -11,9 +11,10 @@
 //! the ellipses (σ dashed-looking thin lines, requested probabilities solid; each labelled
 //! with its name and normal probability at its northernmost vertex), the landing points (at
 //! most [`crate::plots::LANDING_POINTS`], the first in run order; a cloud of
-//! [`crate::plot::Dots`], 65 % opaque) coloured by a metric from blue (lowest) to red (highest), the nominal landing, the mean landing point, the launch site
-//! and an arrow of the surface wind (pointing where the air moves to, 10 % of the map's width
-//! long whatever the speed, labelled with the speed and the direction) in the upper left.
+//! [`crate::plot::Dots`], 65 % opaque) coloured by a metric from blue (lowest) to red
+//! (highest), the nominal landing, the mean landing point, the launch site and an arrow of
+//! the surface wind (pointing where the air moves to, 10 % of the map's width long whatever
+//! the speed, labelled with the speed and the direction) in the upper left.
 
 use plotters::prelude::*;
 
