@@ -442,6 +442,7 @@ use std::path::Path;
 mod case;
 mod error;
 mod events;
+mod floor;
 mod geometry;
 mod max_search;
 mod model;
@@ -459,6 +460,7 @@ pub use case::{
     Overinflation, ParSimCase, Range, Stage, Trigger,
 };
 pub use error::{CaseError, Location, SimError, StateReached};
+pub use floor::RhsFloor;
 pub use output::{
     At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_OUTPUT_GRID_ROWS,
     MAX_STAGES, MAX_TRAJECTORY_SAMPLES, MassVariant, MaxSpeed, PeakForce, RangeCheck, RunOutput,

@@ -36,6 +36,27 @@ pub(crate) struct Best {
     pub(crate) altitude: f64,
 }
 
+impl Best {
+    /// `value` at (t, altitude) becomes the maximum if it is larger.
+    #[inline]
+    fn offer(&mut self, value: f64, t: f64, altitude: f64) {
+        if value > self.value {
+            *self = Best { value, t, altitude };
+        }
+    }
+}
+
+/// A recorded row.
+#[inline]
+fn raw_row(t: f64, y: &State, phase: u32, config: u32) -> RawRow {
+    RawRow {
+        t,
+        y: [y[0], y[1], y[2], y[3], y[4], y[5]],
+        phase,
+        config,
+    }
+}
+
 /// Records rows, maxima (on the dense output) and the heat load.
 pub(crate) struct Recorder {
     pub(crate) nq: usize,
@@ -122,13 +143,7 @@ impl Recorder {
 
     #[inline]
     fn candidate(&mut self, k: usize, v: f64, t: f64, altitude: f64) {
-        if v > self.best[k].value {
-            self.best[k] = Best {
-                value: v,
-                t,
-                altitude,
-            };
-        }
+        self.best[k].offer(v, t, altitude);
     }
 
     #[inline]
@@ -141,12 +156,7 @@ impl Recorder {
             // No finite check here: a row is interpolated between accepted states, which
             // edl-ode checks (`OdeError::NonFinite`), and the trajectory writer refuses any
             // non-finite value of the columns derived from it.
-            self.rows.push(RawRow {
-                t,
-                y: [y[0], y[1], y[2], y[3], y[4], y[5]],
-                phase: self.phase,
-                config: self.config,
-            });
+            self.rows.push(raw_row(t, y, self.phase, self.config));
         }
     }
 
@@ -277,24 +287,33 @@ impl Recorder {
         if self.bad.is_none() {
             self.last = (te, *step.y_end());
         }
-        for k in 0..self.nq {
-            if self.rising[k] && vc[k] < vb[k] {
-                self.search_max(model, step, k, ts, te);
-            }
-            self.candidate(k, vc[k], te, alt_e);
-            self.rising[k] = vc[k] > vb[k];
+        // The searches first (each changes only its own quantity's maximum), then every
+        // quantity's end value as a candidate and its new slope sign: the same maxima as one
+        // pass per quantity, without the bounds checks of indexing four arrays.
+        let mut from = 0;
+        while let Some(k) = (from..self.nq).find(|&k| self.rising[k] && vc[k] < vb[k]) {
+            self.search_max(model, step, k, ts, te);
+            from = k + 1;
+        }
+        for (((best, rising), &c), &b) in
+            self.best.iter_mut().zip(&mut self.rising).zip(&vc).zip(&vb)
+        {
+            best.offer(c, te, alt_e);
+            *rising = c > b;
         }
         // output samples on the grid t0 + i·dt inside (ts, te), and at te unless te ends the
         // phase (the phase's event row follows); none without rows to keep. The index starts
         // at most a rounding or two below the step: a few skips, bounded, and at most
         // MAX_TRAJECTORY_SAMPLES rows in all.
         if self.keep_rows {
-            let dt = self.grid_dt;
-            let mut i = ((ts - self.grid_t0) / dt).floor() as i64 + 1;
+            let (t0, dt) = (self.grid_t0, self.grid_dt);
+            let (phase, config) = (self.phase, self.config);
+            let rows = &mut self.rows;
+            let mut i = ((ts - t0) / dt).floor() as i64 + 1;
             let last_ok = te < phase_end - 1e-9;
             let mut skips = 0;
             while !self.overflow {
-                let t = self.grid_t0 + i as f64 * dt;
+                let t = t0 + i as f64 * dt;
                 if t <= ts {
                     i = i.saturating_add(1);
                     skips += 1;
@@ -306,8 +325,13 @@ impl Recorder {
                 if t > te || (t >= te - 1e-12 && !last_ok) {
                     break;
                 }
+                if rows.len() >= MAX_TRAJECTORY_SAMPLES {
+                    self.overflow = true;
+                    break;
+                }
+                // as `push_row`, with the grid and the labels in locals
                 let y = step.interpolate(t.min(te));
-                self.push_row(t, &y);
+                rows.push(raw_row(t, &y, phase, config));
                 i = i.saturating_add(1);
             }
         }

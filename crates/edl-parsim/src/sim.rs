@@ -550,7 +550,7 @@ pub(crate) fn materialize(
     (rows, loads)
 }
 
-fn canopies_of(case: &ParSimCase) -> Vec<CanopyAero<'_>> {
+pub(crate) fn canopies_of(case: &ParSimCase) -> Vec<CanopyAero<'_>> {
     case.stages
         .iter()
         .map(|s| CanopyAero {

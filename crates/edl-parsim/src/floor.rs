@@ -1,0 +1,101 @@
+//! The right-hand-side floor of a run: a chain of as many dependent right-hand-side
+//! evaluations as the run makes, with nothing else (no step-size control, no dense output,
+//! no events, no recorder), against which a run's time is measured (issue 19; the integrator
+//! benchmarks' `rhs_chain` for the Arenstorf orbit is the same idea).
+//!
+//! The evaluations walk along the run's own trajectory, so that each one costs what an
+//! evaluation of the run costs there (the upper-atmosphere table above 86 km, the open canopies
+//! and their opening laws below the deployments, the wind table, the planet's height): the run's
+//! recorded states (every `output_step_s` and at the events), each with its phase's model, are
+//! visited in order, evaluation i at sample ⌊i·m/n⌋ of the m samples. Each evaluation's input
+//! depends on the previous one's output, as the stages of a Runge–Kutta step do:
+//! y_i = y(sample) + c·f_{i−1} with c = 1e-6 s (a tiny stage step), so that the chain cannot be
+//! overlapped by the processor beyond what a step's stages allow.
+//!
+//! The set-up ([`RhsFloor::new`]: validation, loading the atmosphere and wind, one run to record
+//! the samples) is outside what [`RhsFloor::chain`] does; the chain builds the models of the
+//! run's phases (one per phase, as the run does) and evaluates.
+
+use std::path::Path;
+
+use edl_ode::OdeSystem;
+
+use crate::case::ParSimCase;
+use crate::error::SimError;
+use crate::geometry::Geometry;
+use crate::model::{Air, CanopyAero, Model, PhaseConfig, RawRow, State};
+use crate::sim::{Budget, canopies_of, run_once};
+
+/// Stage step of the chain's coupling y_i = y(sample) + c·f_{i−1} \[s\].
+const COUPLING_S: f64 = 1e-6;
+
+/// A run's trajectory prepared for its right-hand-side floor (module documentation).
+#[derive(Debug)]
+pub struct RhsFloor<'a> {
+    case: &'a ParSimCase,
+    geo: Geometry,
+    air: Air,
+    canopies: Vec<CanopyAero<'a>>,
+    mass_kg: f64,
+    configs: Vec<PhaseConfig>,
+    samples: Vec<RawRow>,
+    rhs_evaluations: u64,
+}
+
+impl<'a> RhsFloor<'a> {
+    /// Validates `case`, loads its atmosphere and wind (files relative to `base_dir`, as
+    /// [`crate::run_in`]) and runs its nominal mass once, keeping the recorded states.
+    pub fn new(case: &'a ParSimCase, base_dir: Option<&Path>) -> Result<Self, SimError> {
+        case.validate()?;
+        let air = crate::load_air(case, base_dir, &mut edl_atmos::SoundingFiles::new())?;
+        let mut budget = Budget::start(&case.budget);
+        let data = run_once(case, air.clone(), 1.0, true, &mut budget)?;
+        Ok(RhsFloor {
+            case,
+            geo: Geometry::of(case),
+            air,
+            canopies: canopies_of(case),
+            mass_kg: case.body.mass_kg,
+            configs: data.configs,
+            samples: data.rows,
+            rhs_evaluations: data.summary.stats.rhs_evaluations,
+        })
+    }
+
+    /// The right-hand-side evaluations of the nominal run (the chain's length for the floor).
+    pub fn rhs_evaluations(&self) -> u64 {
+        self.rhs_evaluations
+    }
+
+    /// `n` dependent right-hand-side evaluations along the trajectory; returns the last one.
+    pub fn chain(&self, n: u64) -> [f64; 6] {
+        let models: Vec<Model<'_>> = self
+            .configs
+            .iter()
+            .map(|c| {
+                Model::new(
+                    &self.case.body,
+                    &self.geo,
+                    &self.air,
+                    &self.canopies,
+                    self.mass_kg,
+                    c,
+                )
+            })
+            .collect();
+        let m = self.samples.len() as u64;
+        let mut f = State::zeros();
+        if m == 0 || models.is_empty() {
+            return [0.0; 6];
+        }
+        for i in 0..n {
+            let s = &self.samples[usize::try_from(i * m / n.max(1)).unwrap_or(0)];
+            let Some(model) = models.get(s.config as usize) else {
+                continue;
+            };
+            let y = State::from(s.y) + COUPLING_S * f;
+            f = model.rhs(s.t, &y);
+        }
+        [f[0], f[1], f[2], f[3], f[4], f[5]]
+    }
+}
