@@ -11,12 +11,20 @@
 //! run as `edl run` does) ≤ 0.5 ms on the non-rotating sphere (`stratos3_wind_sphere_run`: the
 //! example with `earth: (model: Spherical)`) and ≤ 0.7 ms on the rotating WGS-84 Earth with J2
 //! (`stratos3_wind_wgs84_run`: the example as it is).
+//!
+//! Floors (issue 19): beside each run, `<run>_rhs_floor` times [`RhsFloor::chain`], a chain of
+//! as many dependent right-hand-side evaluations as the run makes, along the run's own
+//! trajectory (each evaluation at a recorded state of the run, with that phase's model, its
+//! input formed from the previous evaluation's output). Target: the α = 0 run ≤ 1.4× its floor.
+//! Before the samples the bench prints each run's evaluations and a rough ratio run / floor
+//! (best of 5 rounds of 100 of each, wall clock, whatever the load of the moment).
 
 use std::hint::black_box;
 use std::path::PathBuf;
+use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use edl_parsim::{ParSimCase, run, run_in};
+use edl_parsim::{ParSimCase, RhsFloor, run, run_in};
 
 fn examples() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples")
@@ -33,19 +41,62 @@ fn parsed(path: &std::path::Path) -> ParSimCase {
     }
 }
 
+fn floor_of<'a>(case: &'a ParSimCase, dir: &std::path::Path) -> RhsFloor<'a> {
+    match RhsFloor::new(case, Some(dir)) {
+        Ok(f) => f,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// Best of 5 rounds of 100 calls of `f` \[s per call\].
+fn best_time(mut f: impl FnMut() -> f64) -> f64 {
+    (0..5)
+        .map(|_| {
+            let t0 = Instant::now();
+            for _ in 0..100 {
+                black_box(f());
+            }
+            t0.elapsed().as_secs_f64() / 100.0
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Times `name`'s run and its floor: the criterion benchmarks, after a printed rough ratio.
+fn run_and_floor(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    case: &ParSimCase,
+    dir: &std::path::Path,
+) {
+    let floor = floor_of(case, dir);
+    let n = floor.rhs_evaluations();
+    let one_run = || match run_in(black_box(case), Some(dir)) {
+        Ok(o) => o.summary().landing.drift_m,
+        Err(_) => f64::NAN,
+    };
+    let (t_run, t_floor) = (
+        best_time(one_run),
+        best_time(|| floor.chain(black_box(n))[3]),
+    );
+    println!(
+        "{name}: {n} RHS; run {:.1} µs, floor {:.1} µs ({:.1} ns an evaluation), \
+         run / floor = {:.2}",
+        t_run * 1e6,
+        t_floor * 1e6,
+        t_floor * 1e9 / n as f64,
+        t_run / t_floor
+    );
+    group.bench_function(name, |b| b.iter(one_run));
+    group.bench_function(format!("{name}_rhs_floor"), |b| {
+        b.iter(|| floor.chain(black_box(n)))
+    });
+}
+
 fn stratos3(c: &mut Criterion) {
     edl_atmos::Us76::warm_up();
     let case = parsed(&case_path());
     let mut group = c.benchmark_group("parsim");
-    group.bench_function("stratos3_alpha0_run", |b| {
-        b.iter(|| {
-            let out = run(black_box(&case));
-            match out {
-                Ok(o) => black_box(o.summary().landing.speed_m_s),
-                Err(_) => f64::NAN,
-            }
-        })
-    });
+    run_and_floor(&mut group, "stratos3_alpha0_run", &case, &examples());
     let text = std::fs::read_to_string(case_path()).unwrap_or_default();
     group.bench_function("stratos3_alpha0_parse_and_run", |b| {
         b.iter(
@@ -69,12 +120,7 @@ fn stratos3_wind(c: &mut Criterion) {
         ("stratos3_wind_sphere_run", &sphere),
         ("stratos3_wind_wgs84_run", &wgs84),
     ] {
-        group.bench_function(name, |b| {
-            b.iter(|| match run_in(black_box(case), Some(&dir)) {
-                Ok(o) => black_box(o.summary().landing.drift_m),
-                Err(_) => f64::NAN,
-            })
-        });
+        run_and_floor(&mut group, name, case, &dir);
     }
     group.finish();
 }

@@ -27,6 +27,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use edl_benches::cpu_seconds;
 use edl_study::serde_json::Value;
 use edl_study::sim::{RunFailure, Simulator, TypedSim};
 use edl_study::{RunOptions, Study, load_study, run_study};
@@ -76,20 +77,6 @@ fn run(study: &Study, threads: usize, dir: &std::path::Path) -> usize {
         Ok(outcome) => outcome.table.rows.len(),
         Err(e) => panic!("{e}"),
     }
-}
-
-/// CPU time (user + system) of this process so far [s], from /proc/self/stat (ticks of 10 ms).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let after = stat.rsplit_once(')').map_or("", |(_, r)| r);
-    let fields: Vec<&str> = after.split_whitespace().collect();
-    let ticks = |k: usize| {
-        fields
-            .get(k)
-            .and_then(|f| f.parse::<f64>().ok())
-            .unwrap_or(0.0)
-    };
-    (ticks(11) + ticks(12)) / 100.0
 }
 
 fn timed(label: &str, f: impl FnOnce() -> usize) -> (f64, f64) {
