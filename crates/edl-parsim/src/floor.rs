@@ -99,3 +99,54 @@ impl<'a> RhsFloor<'a> {
         [f[0], f[1], f[2], f[3], f[4], f[5]]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stratos3() -> ParSimCase {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/stratos3_alpha0.ron");
+        match ParSimCase::from_path(&p) {
+            Ok(c) => c,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The floor's length is the run's count (3234 for the Stratos III example, the count the
+    /// benchmarks quote); its first evaluation is the right-hand side at the first recorded
+    /// state (the coupling of a zero previous output adds nothing); the chain stays finite
+    /// along the whole trajectory and ends at the landing.
+    #[test]
+    fn the_chain_walks_the_run_s_trajectory() {
+        let case = stratos3();
+        let floor = match RhsFloor::new(&case, None) {
+            Ok(f) => f,
+            Err(e) => panic!("{e}"),
+        };
+        let n = floor.rhs_evaluations();
+        assert_eq!(n, 3234);
+        let first = &floor.samples[0];
+        let model = Model::new(
+            &case.body,
+            &floor.geo,
+            &floor.air,
+            &floor.canopies,
+            floor.mass_kg,
+            &floor.configs[first.config as usize],
+        );
+        let direct = model.rhs(first.t, &State::from(first.y));
+        assert_eq!(floor.chain(1), [0, 1, 2, 3, 4, 5].map(|i| direct[i]));
+        let last = floor.chain(n);
+        assert!(last.iter().all(|v| v.is_finite()), "{last:?}");
+        // The last evaluation is at the last sample, the landing: its first three components
+        // are the velocity there (plus c·acceleration, under 1e-5 m/s at a steady descent),
+        // whose magnitude is the summary's landing speed (inertial = Earth-relative here).
+        let landing = match crate::run(&case) {
+            Ok(o) => o.summary().landing.speed_m_s,
+            Err(e) => panic!("{e}"),
+        };
+        let speed = (last[0] * last[0] + last[1] * last[1] + last[2] * last[2]).sqrt();
+        assert!((speed - landing).abs() < 1e-5, "{speed} vs {landing}");
+        assert_eq!(floor.chain(0), [0.0; 6]);
+    }
+}
