@@ -57,6 +57,17 @@ fn spread(threads: usize, count: usize, job: impl Fn() -> f64 + Sync) -> f64 {
     pool(threads).install(|| (0..count).into_par_iter().map(|_| job()).sum())
 }
 
+/// 10 000 Arenstorf orbits with `runner` (an adapter of `integrators.rs`).
+fn arenstorf(name: &'static str, runner: integrators::Runner) -> Ensemble {
+    Ensemble {
+        name,
+        count: 10_000,
+        run_on: Box::new(move |threads| {
+            spread(threads, 10_000, || runner(black_box(ARENSTORF_TOL)).3)
+        }),
+    }
+}
+
 fn ensembles() -> Vec<Ensemble> {
     edl_atmos::Us76::warm_up();
     let edl_runners: Vec<integrators::Runner> = integrators::runners()
@@ -79,20 +90,8 @@ fn ensembles() -> Vec<Ensemble> {
     };
     let study_runs = study.len();
     vec![
-        Ensemble {
-            name: "arenstorf_dopri5_10k",
-            count: 10_000,
-            run_on: Box::new(move |threads| {
-                spread(threads, 10_000, || dopri5(black_box(ARENSTORF_TOL)).3)
-            }),
-        },
-        Ensemble {
-            name: "arenstorf_dop853_10k",
-            count: 10_000,
-            run_on: Box::new(move |threads| {
-                spread(threads, 10_000, || dop853(black_box(ARENSTORF_TOL)).3)
-            }),
-        },
+        arenstorf("arenstorf_dopri5_10k", dopri5),
+        arenstorf("arenstorf_dop853_10k", dop853),
         Ensemble {
             name: "parsim_10k",
             count: 10_000,

@@ -103,14 +103,7 @@ impl<'a> RhsFloor<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn stratos3() -> ParSimCase {
-        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/stratos3_alpha0.ron");
-        match ParSimCase::from_path(&p) {
-            Ok(c) => c,
-            Err(e) => panic!("{e}"),
-        }
-    }
+    use crate::sim::tests::stratos3;
 
     /// The floor's length is the run's count (3234 for the Stratos III example, the count the
     /// benchmarks quote); its first evaluation is the right-hand side at the first recorded

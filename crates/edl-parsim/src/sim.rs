@@ -561,12 +561,13 @@ pub(crate) fn canopies_of(case: &ParSimCase) -> Vec<CanopyAero<'_>> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     //! Runs past validation: cases `validate` rejects must still end, and end cleanly.
     use super::*;
     use crate::case::Inflation;
 
-    fn stratos3() -> ParSimCase {
+    /// The Stratos III example (`examples/stratos3_alpha0.ron`).
+    pub(crate) fn stratos3() -> ParSimCase {
         let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../examples/stratos3_alpha0.ron");
         match ParSimCase::from_path(&p) {
