@@ -119,6 +119,7 @@ fn ensembles() -> Vec<Ensemble> {
                 let options = edl_study::RunOptions {
                     threads: Some(threads),
                     runs: None,
+                    ..edl_study::RunOptions::default()
                 };
                 match edl_study::in_memory::run_study_in_memory(&study, &options, None, None) {
                     Ok(data) => data.table.rows.len() as f64,
