@@ -12,12 +12,66 @@
 //!   from the release point along the great circle of the initial heading
 //!   ([`Downrange::point_along`]), so that the downrange at release is `initial.range_m`, as in
 //!   the 2-D cases.
+//! - A run may instead start from an [`InertialState`] (the combined flight of edl-flight hands
+//!   the state of its 6DOF phase over): the ECI position and velocity at a time t ≥
+//!   `initial.time_s`, in this same ECI frame (ECEF at `initial.time_s`), used as they are, bit
+//!   for bit. `initial` then still places the release point, its heading and the launch site
+//!   (the downrange and the north/east coordinates), and `initial.time_s` is still the release
+//!   time of `TimeAfterRelease` triggers and of `integration.max_time_s`.
 
 use edl_core::geodesy::Geodetic;
 use edl_core::planet::{Downrange, Planet};
 use nalgebra::Vector3;
 
 use crate::case::{EarthModel, ParSimCase};
+
+/// A state to start a run from instead of `initial`'s speed, flight-path angle and heading
+/// ([`crate::run_from_state`]): time and ECI position and velocity, in the frame of the
+/// crate documentation (ECI = ECEF at `initial.time_s`; the flat planet's East-North-Up).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct InertialState {
+    /// Time \[s\], at or after `initial.time_s`.
+    pub time_s: f64,
+    /// ECI position \[m\].
+    pub position_m: [f64; 3],
+    /// ECI (inertial) velocity \[m/s\].
+    pub velocity_m_s: [f64; 3],
+}
+
+/// Where an ECI position lies ([`InertialState::place`]): the trajectory columns of the same
+/// names (crate documentation: launch site, north/east, range).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct GroundPlace {
+    /// Geodetic latitude \[deg\].
+    pub latitude_deg: f64,
+    /// Longitude \[deg\], (−180, 180].
+    pub longitude_deg: f64,
+    /// North of the launch site \[m\].
+    pub north_m: f64,
+    /// East of the launch site \[m\].
+    pub east_m: f64,
+    /// Downrange from the launch site along the initial heading \[m\] (within half a
+    /// revolution of the launch site).
+    pub range_m: f64,
+}
+
+impl InertialState {
+    /// Where this state's position lies over the planet of `case` (a validated case), from
+    /// its launch site: what the trajectory of a run of `case` reports for a row with this
+    /// state (edl-flight places the rows of its 6DOF phase with it).
+    pub fn place(&self, case: &ParSimCase) -> GroundPlace {
+        let geo = Geometry::of(case);
+        let r = Vector3::from(self.position_m);
+        let p = geo.place(self.time_s, &r);
+        GroundPlace {
+            latitude_deg: p.latitude_deg,
+            longitude_deg: p.longitude_deg,
+            north_m: p.north,
+            east_m: p.east,
+            range_m: geo.range(geo.downrange_angle(self.time_s, &r, 0.0)),
+        }
+    }
+}
 
 /// Where a state lies.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -104,6 +158,22 @@ impl Geometry {
             self.heading,
         );
         [r.x, r.y, r.z, v.x, v.y, v.z]
+    }
+
+    /// The time and ECI state a run starts from: `start` as it is, or the case's release
+    /// ([`Geometry::initial_state`]) at `initial.time_s`.
+    pub(crate) fn start(
+        &self,
+        case: &ParSimCase,
+        start: Option<&InertialState>,
+    ) -> (f64, [f64; 6]) {
+        match start {
+            Some(s) => {
+                let (r, v) = (s.position_m, s.velocity_m_s);
+                (s.time_s, [r[0], r[1], r[2], v[0], v[1], v[2]])
+            }
+            None => (case.initial.time_s, self.initial_state(case)),
+        }
     }
 
     /// Latitude, longitude, north and east of the launch site at time `t` of ECI position `r`.

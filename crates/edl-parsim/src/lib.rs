@@ -459,6 +459,7 @@ pub use case::{
     Overinflation, ParSimCase, Range, Stage, Trigger,
 };
 pub use error::{CaseError, Location, SimError, StateReached};
+pub use geometry::{GroundPlace, InertialState};
 pub use output::{
     At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_OUTPUT_GRID_ROWS,
     MAX_STAGES, MAX_TRAJECTORY_SAMPLES, MassVariant, MaxSpeed, PeakForce, RangeCheck, RunOutput,
@@ -476,7 +477,46 @@ pub fn run(case: &ParSimCase) -> Result<RunOutput, SimError> {
 /// [`run`] with a relative sounding-file path in the case resolved against `base_dir` (the
 /// case file's folder).
 pub fn run_in(case: &ParSimCase, base_dir: Option<&Path>) -> Result<RunOutput, SimError> {
-    let (nominal, air) = run_with(case, base_dir, &mut edl_atmos::SoundingFiles::new(), true)?;
+    let files = &mut edl_atmos::SoundingFiles::new();
+    output_of(case, run_with(case, base_dir, files, true, None)?)
+}
+
+/// [`run_in`] from `start`, a time and ECI state after release, instead of `initial`'s speed,
+/// flight-path angle and heading (`initial` still places the release point, the launch site
+/// and the downrange, and `initial.time_s` is still the release time: geometry module docs):
+/// the entry point of edl-flight's hand-off. `start` is used bit for bit; it must be finite,
+/// at or after `initial.time_s` and before `initial.time_s + integration.max_time_s`
+/// ([`CaseError::Invalid`] of `start.time_s` or `start.state` otherwise). Sounding files are
+/// read through `soundings` (shared with other runs).
+pub fn run_from_state(
+    case: &ParSimCase,
+    start: &InertialState,
+    base_dir: Option<&Path>,
+    soundings: &edl_atmos::SoundingCache,
+) -> Result<RunOutput, SimError> {
+    let t0 = case.initial.time_s;
+    let t = start.time_s;
+    if !(t >= t0 && t < t0 + case.integration.max_time_s) {
+        let reason = "must lie in [initial.time_s, initial.time_s + integration.max_time_s) s";
+        return Err(CaseError::invalid("start.time_s", t, reason).into());
+    }
+    if let Some(x) = start
+        .position_m
+        .iter()
+        .chain(&start.velocity_m_s)
+        .find(|x| !x.is_finite())
+    {
+        return Err(CaseError::invalid("start.state", x, "must be finite").into());
+    }
+    let files = &mut soundings.files();
+    output_of(case, run_with(case, base_dir, files, true, Some(start))?)
+}
+
+/// The output of a nominal run with its atmosphere.
+fn output_of(
+    case: &ParSimCase,
+    (nominal, air): (sim::RunData, model::Air),
+) -> Result<RunOutput, SimError> {
     Ok(RunOutput {
         case: case.clone(),
         stage_names: case.stages.iter().map(|s| s.name.clone()).collect(),
@@ -507,10 +547,12 @@ pub fn run_summary_shared(
     base_dir: Option<&Path>,
     soundings: &edl_atmos::SoundingCache,
 ) -> Result<Summary, SimError> {
-    run_with(case, base_dir, &mut soundings.files(), false).map(|(nominal, _)| nominal.summary)
+    run_with(case, base_dir, &mut soundings.files(), false, None)
+        .map(|(nominal, _)| nominal.summary)
 }
 
-/// Validates `case`, resolves its atmosphere (files through `files`) and runs the nominal mass (its summary's warnings:
+/// Validates `case`, resolves its atmosphere (files through `files`) and runs (from `start`
+/// when given) the nominal mass (its summary's warnings:
 /// [`case_warnings`], then those of the run) (keeping its output rows
 /// if `keep_rows`) and the mass variants; returns the nominal run (its summary with the mass
 /// variants) and the atmosphere.
@@ -519,17 +561,18 @@ fn run_with(
     base_dir: Option<&Path>,
     files: &mut edl_atmos::SoundingFiles,
     keep_rows: bool,
+    start: Option<&InertialState>,
 ) -> Result<(sim::RunData, model::Air), SimError> {
     case.validate()?;
     let air = load_air(case, base_dir, files)?;
     let mut budget = sim::Budget::start(&case.budget);
-    let mut nominal = sim::run_once(case, air.clone(), 1.0, keep_rows, &mut budget)?;
+    let mut nominal = sim::run_from(case, air.clone(), 1.0, keep_rows, &mut budget, start)?;
     let mut warnings = case_warnings(case);
     warnings.append(&mut nominal.summary.warnings);
     nominal.summary.warnings = warnings;
     if let Some(m) = case.mass_margin {
         for factor in [1.0 - m, 1.0 + m] {
-            let v = sim::run_once(case, air.clone(), factor, false, &mut budget)?;
+            let v = sim::run_from(case, air.clone(), factor, false, &mut budget, start)?;
             nominal.summary.mass_variants.push(MassVariant {
                 mass_factor: factor,
                 mass_kg: case.body.mass_kg * factor,

@@ -19,7 +19,7 @@ use edl_ode::{Dopri5, OdeError, Options, Solver, StopReason};
 use crate::case::ParSimCase;
 use crate::error::SimError;
 use crate::events::Events;
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, InertialState};
 use crate::model::{
     Air, CanopyAero, Model, PhaseConfig, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED,
     Q_STAGE0, Q_TOTAL, RawRow, State, position,
@@ -112,21 +112,24 @@ pub(crate) struct RunData {
 }
 
 /// Runs the (validated) case in the resolved atmosphere `air` with the body mass multiplied by
-/// `mass_factor`.
-pub(crate) fn run_once(
+/// `mass_factor`, from `start` (an inertial state after release) when given, else from the
+/// case's release.
+pub(crate) fn run_from(
     case: &ParSimCase,
     air: Air,
     mass_factor: f64,
     keep_rows: bool,
     budget: &mut Budget,
+    start: Option<&InertialState>,
 ) -> Result<RunData, SimError> {
     let ig = &case.integration;
     let geo = Geometry::of(case);
     let init = &case.initial;
-    let y0 = State::from(geo.initial_state(case));
+    let (t_start, y0) = geo.start(case, start);
+    let y0 = State::from(y0);
     let n = case.stages.len();
     let canopies = canopies_of(case);
-    let theta0 = geo.downrange_angle(init.time_s, &position(&y0), 0.0);
+    let theta0 = geo.downrange_angle(t_start, &position(&y0), 0.0);
     let mut sim = Sim {
         case,
         geo,
@@ -134,7 +137,7 @@ pub(crate) fn run_once(
         canopies,
         mass: case.body.mass_kg * mass_factor,
         t0: init.time_s,
-        t: init.time_s,
+        t: t_start,
         y: y0,
         cfg: PhaseConfig {
             laws: vec![AreaLaw::Off; n],
@@ -151,7 +154,7 @@ pub(crate) fn run_once(
         theta_ref: theta0,
         armed_now: Vec::new(),
     };
-    let mut rec = Recorder::new(n, keep_rows, init.time_s, ig.output_step_s, theta0);
+    let mut rec = Recorder::new(n, keep_rows, t_start, ig.output_step_s, theta0);
     if keep_rows {
         let est = ((ig.max_time_s.min(3600.0)) / ig.output_step_s) as usize;
         rec.rows.reserve(est.min(200_000));
@@ -580,7 +583,7 @@ mod tests {
             Ok(a) => a,
             Err(e) => panic!("{e}"),
         };
-        run_once(case, air, 1.0, true, &mut Budget::start(&case.budget))
+        run_from(case, air, 1.0, true, &mut Budget::start(&case.budget), None)
     }
 
     /// Issue 11's hang: `earth.radius_m: 1e-300`. The run must end (an error or a result)

@@ -87,6 +87,18 @@ pub struct TumSimCase {
     /// [`edl_core::budget`]).
     #[serde(default)]
     pub budget: edl_core::budget::RunBudget,
+    /// Outward normal of the parachute bay, a direction in body axes (normalised; any
+    /// length in [`limits::BAY_NORMAL_LENGTH`]). Default `[-1, 0, 0]`: the base. The trajectory
+    /// column `bay_flow_angle_deg` is its angle to the air-relative flow ([`crate::output`]).
+    #[serde(default = "default_bay_normal")]
+    pub bay_normal_body: [f64; 3],
+}
+
+/// The base of the body, −x: where the parachute bay of a nose cone opens.
+pub const DEFAULT_BAY_NORMAL_BODY: [f64; 3] = [-1.0, 0.0, 0.0];
+
+fn default_bay_normal() -> [f64; 3] {
+    DEFAULT_BAY_NORMAL_BODY
 }
 
 fn default_gravity() -> GravityModel {
@@ -764,6 +776,7 @@ impl TumSimCase {
         for (k, h) in o.report_altitudes_m.iter().enumerate() {
             within(&format!("output.report_altitudes_m[{k}]"), *h, ALTITUDE)?;
         }
+        validate_bay_normal("bay_normal_body", &self.bay_normal_body)?;
         self.budget
             .check()
             .map_err(|(field, value, reason)| invalid(&format!("budget.{field}"), value, &reason))
@@ -812,6 +825,15 @@ impl TumSimCase {
     }
 }
 
+/// Rejects a bay normal (at `field`) with a non-finite component or a length outside
+/// [`limits::BAY_NORMAL_LENGTH`] (a zero vector has no direction).
+pub fn validate_bay_normal(field: &str, n: &[f64; 3]) -> Result<(), CaseError> {
+    let length = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+    limits::BAY_NORMAL_LENGTH.check(length).map_err(|reason| {
+        CaseError::invalid(field, format!("{n:?}"), &format!("its length {reason}"))
+    })
+}
+
 /// The allowed range of every number of a TumSim case (DESIGN.md §5): physically generous,
 /// finite, and narrow enough that no arithmetic of the run overflows, underflows into a hang or
 /// makes a NaN. Listed with the fields in the crate documentation.
@@ -828,6 +850,8 @@ pub mod limits {
     pub const MU: Bounds = Bounds::closed(1e9, 1e18, "m³/s²");
     /// `gravity.j2` (Earth 1.08e-3, Jupiter 1.47e-2).
     pub const J2: Bounds = Bounds::closed(-0.1, 0.1, "");
+    /// Length of `bay_normal_body` (normalised before use).
+    pub const BAY_NORMAL_LENGTH: Bounds = Bounds::closed(1e-3, 1e3, "");
     /// `body.mass_kg`.
     pub const MASS: Bounds = Bounds::closed(1e-3, 1e6, "kg");
     /// `body.inertia_kg_m2.ixx`, `iyy`, `izz`.

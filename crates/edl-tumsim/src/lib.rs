@@ -66,6 +66,7 @@
 //! | `output.oscillation_windows[].start_s`, `end_s` | s | required | [0, 1e6], end after start |
 //! | `output.report_altitudes_m[]` | m | none | [−20 000, 1e7] |
 //! | `budget` | `(max_steps:, max_wall_time_s:)` | 2 000 000, 120 s | [1, 1e9] steps, [0.001, 86 400] s |
+//! | `bay_normal_body` | `(x, y, z)`, body axes | `(-1, 0, 0)` (the base) | length [0.001, 1000] (normalised); gives the column `bay_flow_angle_deg` ([`output`]) |
 //!
 //! ## Use
 //! ```

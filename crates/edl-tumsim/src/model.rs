@@ -99,6 +99,8 @@ pub(crate) struct Model {
     ground_m: f64,
     /// First atmosphere failure seen by the right-hand side: (t, altitude).
     pub atmosphere_failure: Cell<Option<(f64, f64)>>,
+    /// The parachute bay's outward normal, body axes, unit length (for the output only).
+    pub bay_normal: Vector3<f64>,
 }
 
 impl Model {
@@ -157,6 +159,7 @@ impl Model {
             aero: Aero::build(&case.aero)?,
             ground_m: case.stop.ground_altitude_m,
             atmosphere_failure: Cell::new(None),
+            bay_normal: Vector3::from(case.bay_normal_body).normalize(),
         })
     }
 

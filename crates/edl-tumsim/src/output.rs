@@ -5,7 +5,15 @@
 //! γ = atan2(−v_D, √(v_N² + v_E²)), heading χ = atan2(v_E, v_N) in [0, 360), 3-2-1 Euler angles
 //! of the body relative to local NED, body rates with respect to inertial space, total angle
 //! of attack and aerodynamic roll angle (air-relative), Mach, dynamic pressure, and the ECI
-//! position and velocity. Angles in degrees.
+//! position and velocity, and the bay–flow angle. Angles in degrees.
+//!
+//! The bay–flow angle (`bay_flow_angle_deg`, in [0, 180]) is the angle between the parachute
+//! bay's outward normal n̂ (`bay_normal_body`) and the direction the air flows past the body,
+//! f̂ = −v̂_air: 0 when the bay faces straight downstream (into the wake, where a canopy can be
+//! extracted), 180 when it faces into the oncoming flow. From the aerodynamic angles,
+//! v̂_air = (cos α_t, sin α_t sin φ_A, sin α_t cos φ_A) in body axes, and the angle is
+//! atan2(|n̂ × f̂|, n̂ · f̂); for the default n̂ = −x it is α_t. At rest (no airspeed) α_t = 0 is
+//! taken, as for the other aerodynamic angles.
 //!
 //! Dominant oscillation frequency in a window: the samples of the column in the window, with
 //! their mean and linear trend removed and a Hann window applied, are Fourier-transformed on
@@ -23,7 +31,7 @@ use serde::Serialize;
 use crate::model::{Model, State, position, rates, velocity};
 
 /// Trajectory column names, in CSV order.
-pub const COLUMNS: [&str; 26] = [
+pub const COLUMNS: [&str; 27] = [
     "time_s",
     "latitude_deg",
     "longitude_deg",
@@ -50,6 +58,7 @@ pub const COLUMNS: [&str; 26] = [
     "eci_vx_m_s",
     "eci_vy_m_s",
     "eci_vz_m_s",
+    "bay_flow_angle_deg",
 ];
 
 /// Index of a column in [`COLUMNS`].
@@ -61,7 +70,7 @@ pub fn column_index(name: &str) -> Option<usize> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     /// Column values, in [`COLUMNS`] order.
-    pub values: [f64; 26],
+    pub values: [f64; 27],
     /// Attitude q_eci_body (w, x, y, z), normalised.
     pub q_eci_body: [f64; 4],
     /// Attitude q_ned_body (w, x, y, z), normalised: body relative to local NED.
@@ -143,6 +152,7 @@ impl Model {
             v.x,
             v.y,
             v.z,
+            bay_flow_angle(&self.bay_normal, &k.angles).to_degrees(),
         ];
         Sample {
             values,
@@ -150,6 +160,15 @@ impl Model {
             q_ned_body: [q_ned_body.w, q_ned_body.i, q_ned_body.j, q_ned_body.k],
         }
     }
+}
+
+/// The angle \[rad\] between the unit bay normal `n` (body axes) and the air flowing past the
+/// body, −v̂_air, with v̂_air from the aerodynamic angles (module docs).
+pub fn bay_flow_angle(n: &nalgebra::Vector3<f64>, angles: &edl_core::aero::AeroAngles) -> f64 {
+    let (sa, ca) = angles.alpha_total_rad.sin_cos();
+    let (sr, cr) = angles.aero_roll_rad.sin_cos();
+    let flow = -nalgebra::Vector3::new(ca, sa * sr, sa * cr);
+    n.cross(&flow).norm().atan2(n.dot(&flow))
 }
 
 /// Kind of a recorded event.
@@ -507,7 +526,7 @@ pub(crate) fn summarize(
         .map(|e| e.kind.label())
         .unwrap_or_else(|| "end_time".into());
     let empty = Sample {
-        values: [0.0; 26],
+        values: [0.0; 27],
         q_eci_body: [1.0, 0.0, 0.0, 0.0],
         q_ned_body: [1.0, 0.0, 0.0, 0.0],
     };

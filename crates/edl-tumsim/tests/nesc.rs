@@ -65,7 +65,7 @@ fn case_01_dragless_sphere() {
         return;
     };
     // End state quoted in the README (SIM 5, t = 30 s).
-    let end = out.samples().last().map(|s| s.values).unwrap_or([0.0; 26]);
+    let end = out.samples().last().map(|s| s.values).unwrap_or([0.0; 27]);
     assert!((end[3] - 4754.546).abs() < 1e-3, "altitude {}", end[3]);
     assert!((end[6] - 292.697).abs() < 1e-3, "down velocity {}", end[6]);
 }
@@ -75,7 +75,7 @@ fn case_02_tumbling_brick() {
     let Some(out) = check(2, "nesc::case_02_tumbling_brick") else {
         return;
     };
-    let end = out.samples().last().map(|s| s.values).unwrap_or([0.0; 26]);
+    let end = out.samples().last().map(|s| s.values).unwrap_or([0.0; 27]);
     for (k, v) in [(13, 12.618424), (14, -17.397444), (15, 31.119603)] {
         assert!((end[k] - v).abs() < 5e-3, "end rate {} vs {v}", end[k]);
     }
