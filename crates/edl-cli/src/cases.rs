@@ -35,7 +35,7 @@ impl BudgetArgs {
 /// Arguments of `edl run`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
-    /// The case file (ParSim or TumSim, recognised from its first item).
+    /// The case file (ParSim, TumSim or flight, recognised from its first item).
     pub case: PathBuf,
     /// Output directory (created if needed).
     #[arg(long)]

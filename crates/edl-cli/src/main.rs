@@ -4,7 +4,7 @@
 //! codes. Exit code 0 on success, 2 on bad arguments or bad input files, 1 on a run that
 //! failed after it started (or an output that could not be written).
 //!
-//! - `edl run CASE.ron --out DIR [--max-steps N] [--max-wall-time-s S]`: one ParSim or TumSim
+//! - `edl run CASE.ron --out DIR [--max-steps N] [--max-wall-time-s S]`: one ParSim, TumSim or flight
 //!   case → trajectory.csv, events.csv, summary.json, SVG plots, a short report on stdout and
 //!   the run's warnings on stderr. `--max-steps`/`--max-wall-time-s` override the case's
 //!   `budget` (also for every run of `edl study`).
@@ -42,7 +42,7 @@ struct Cli {
 enum Command {
     /// Print the US Standard Atmosphere 1976 as CSV over an altitude range.
     Atmosphere(atmosphere::AtmosphereArgs),
-    /// Run one case file (ParSim or TumSim) and write its outputs.
+    /// Run one case file (ParSim, TumSim or flight) and write its outputs.
     Run(cases::RunArgs),
     /// Validate case or study files without running them.
     Check(cases::CheckArgs),

@@ -135,6 +135,15 @@ impl FlightCase {
         case_from_path(path, |case: &Self, base_dir| case.validate_in(base_dir))
     }
 
+    /// Serialises the case as RON (pretty), starting `FlightCase(`.
+    pub fn to_ron_string(&self) -> Result<String, CaseError> {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default().struct_names(true))
+            .map_err(|e| CaseError::Io {
+                file: String::new(),
+                message: e.to_string(),
+            })
+    }
+
     /// Rejects what no flight can run (crate documentation), before anything runs.
     pub fn validate(&self) -> Result<(), CaseError> {
         self.validate_own()?;

@@ -30,6 +30,7 @@ fn kind_name(kind: CaseKind) -> &'static str {
     match kind {
         CaseKind::ParSim => "ParSim",
         CaseKind::TumSim => "TumSim",
+        CaseKind::Flight => "Flight",
     }
 }
 
@@ -98,6 +99,7 @@ pub fn case_from_dict(
         None => None,
         Some("ParSim") => Some(CaseKind::ParSim),
         Some("TumSim") => Some(CaseKind::TumSim),
+        Some("Flight") => Some(CaseKind::Flight),
         Some(other) => {
             return Err(argument_error(
                 py,

@@ -152,6 +152,9 @@ pub enum RunError {
     /// TumSim's error.
     #[error(transparent)]
     TumSim(#[from] edl_tumsim::SimError),
+    /// edl-flight's error.
+    #[error(transparent)]
+    Flight(#[from] edl_flight::FlightError),
     /// A trajectory column asked for by name that the run does not have (or not as numbers).
     #[error("the trajectory has no numeric column `{0}`")]
     NoColumn(String),

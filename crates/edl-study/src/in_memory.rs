@@ -228,6 +228,8 @@ pub enum TypedCase {
     ParSim(Box<edl_parsim::ParSimCase>),
     /// A TumSim case.
     TumSim(Box<edl_tumsim::TumSimCase>),
+    /// A flight case (edl-flight).
+    Flight(Box<edl_flight::FlightCase>),
 }
 
 /// A validated case held in memory.
@@ -344,6 +346,10 @@ impl MemoryCase {
                 edl_tumsim::TumSimCase::from_ron_str_in(&text, &file, dir)
                     .map_err(|e| Box::new(CaseProblem::case(&e, &file)))?,
             )),
+            CaseKind::Flight => TypedCase::Flight(Box::new(
+                edl_flight::FlightCase::from_ron_str_in(&text, &file, dir)
+                    .map_err(|e| Box::new(CaseProblem::case(&e, &file)))?,
+            )),
         };
         let value = case_value(&case, &file)?;
         Ok(Self {
@@ -356,7 +362,8 @@ impl MemoryCase {
 
     /// A case from its JSON value, validated with its files (relative paths against
     /// `base_dir`; None: the working directory). `kind` None: a TumSim case when the value
-    /// has a `stop` field (TumSim requires one, ParSim has none), ParSim otherwise. `name`
+    /// has a `stop` field (TumSim requires one, ParSim has none), a flight when it has a
+    /// `free_fall` field, ParSim otherwise. `name`
     /// stands for the file in errors (e.g. `<dict>`).
     pub fn from_value(
         value: Value,
@@ -366,6 +373,8 @@ impl MemoryCase {
     ) -> Result<Self, Box<CaseProblem>> {
         let kind = kind.unwrap_or(if value.get("stop").is_some() {
             CaseKind::TumSim
+        } else if value.get("free_fall").is_some() {
+            CaseKind::Flight
         } else {
             CaseKind::ParSim
         });
@@ -400,6 +409,13 @@ impl MemoryCase {
                     .map_err(|e| bad(unplaced(e.to_string()), e.field().map(str::to_string)))?;
                 TypedCase::TumSim(Box::new(c))
             }
+            CaseKind::Flight => {
+                let c = edl_flight::FlightCase::deserialize(&value)
+                    .map_err(|e| bad(format!("not a flight case: {e}"), None))?;
+                c.validate_in(base_dir)
+                    .map_err(|e| bad(unplaced(e.to_string()), e.field().map(str::to_string)))?;
+                TypedCase::Flight(Box::new(c))
+            }
         };
         // The value of the typed case: defaults filled in, as `to_dict` shows it.
         let value = case_value(&case, name)?;
@@ -416,6 +432,7 @@ impl MemoryCase {
         match self.case {
             TypedCase::ParSim(_) => CaseKind::ParSim,
             TypedCase::TumSim(_) => CaseKind::TumSim,
+            TypedCase::Flight(_) => CaseKind::Flight,
         }
     }
 
@@ -479,6 +496,30 @@ impl MemoryCase {
                     warnings: out.summary().warnings.clone(),
                 })
             }
+            TypedCase::Flight(c) => {
+                let out = edl_flight::run_in(c, dir).map_err(RunError::from)?;
+                // The columns with a value in every row of both phases (a column of one phase
+                // only, the 6DOF attitude or ParSim's forces, is in trajectory.csv, with empty
+                // fields where it has none: never a NaN here).
+                let mut trajectory = Vec::new();
+                for name in out.trajectory_columns() {
+                    match out.series(&name) {
+                        Some(v) => {
+                            if let Some(v) = v.into_iter().collect::<Option<Vec<f64>>>() {
+                                trajectory.push((name, Column::Numbers(v)));
+                            }
+                        }
+                        None => trajectory.push((name, labels(out.phase_labels()))),
+                    }
+                }
+                Ok(CaseData {
+                    trajectory,
+                    events: event_columns(|w| out.write_events_csv(w))?,
+                    summary: summary_value(out.summary())?,
+                    report: out.print_report(),
+                    warnings: out.summary().descent.warnings.clone(),
+                })
+            }
         }
     }
 
@@ -490,6 +531,7 @@ impl MemoryCase {
         let text = match &self.case {
             TypedCase::ParSim(c) => c.to_ron_string(),
             TypedCase::TumSim(c) => c.to_ron_string().map_err(CaseFailure::from)?,
+            TypedCase::Flight(c) => c.to_ron_string().map_err(CaseFailure::from)?,
         };
         let folder = self.base_dir.clone().unwrap_or_else(|| PathBuf::from("."));
         let n = HIDDEN_CASES.fetch_add(1, Ordering::Relaxed);
@@ -513,6 +555,7 @@ fn case_value(case: &TypedCase, file: &str) -> Result<Value, Box<CaseProblem>> {
     match case {
         TypedCase::ParSim(c) => serde_json::to_value(c),
         TypedCase::TumSim(c) => serde_json::to_value(c),
+        TypedCase::Flight(c) => serde_json::to_value(c),
     }
     .map_err(|e| {
         Box::new(CaseProblem::from_message(

@@ -34,6 +34,8 @@ pub enum CaseKind {
     ParSim,
     /// `TumSimCase(` …
     TumSim,
+    /// `FlightCase(` … (edl-flight: TumSim's free fall, then ParSim's canopies)
+    Flight,
 }
 
 /// Skips whitespace, `//` and `/* */` comments and `#![…]` RON attributes; returns the byte
@@ -67,7 +69,8 @@ pub fn first_item_name(text: &str) -> String {
         .collect()
 }
 
-/// The kind of a case file from its first RON item (`ParSimCase(` or `TumSimCase(`).
+/// The kind of a case file from its first RON item (`ParSimCase(`, `TumSimCase(` or
+/// `FlightCase(`).
 pub fn detect_case_kind(text: &str, file: &str) -> Result<CaseKind, StudyError> {
     let at = first_item(text);
     let rest = &text[at..];
@@ -80,6 +83,7 @@ pub fn detect_case_kind(text: &str, file: &str) -> Result<CaseKind, StudyError> 
     match (ident.as_str(), after.starts_with('(')) {
         ("ParSimCase", true) => Ok(CaseKind::ParSim),
         ("TumSimCase", true) => Ok(CaseKind::TumSim),
+        ("FlightCase", true) => Ok(CaseKind::Flight),
         _ => {
             let found: String = rest.chars().take(24).take_while(|&c| c != '\n').collect();
             let hint = if ident == "Study" {
@@ -134,6 +138,13 @@ pub fn load_case_value(path: &Path) -> Result<(Arc<dyn Simulator>, serde_json::V
             let value =
                 serde_json::to_value(&case).map_err(|e| crate::single::json_failure(&file, e))?;
             Ok((Arc::new(crate::sim::tumsim().with_base_dir(dir)), value))
+        }
+        CaseKind::Flight => {
+            let case = edl_flight::FlightCase::from_ron_str_in(&text, &file, dir)
+                .map_err(CaseFailure::from)?;
+            let value =
+                serde_json::to_value(&case).map_err(|e| crate::single::json_failure(&file, e))?;
+            Ok((Arc::new(crate::sim::flight().with_base_dir(dir)), value))
         }
     }
 }

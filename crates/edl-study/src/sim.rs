@@ -254,6 +254,21 @@ pub fn tumsim() -> TypedSim<edl_tumsim::TumSimCase> {
     .with_file_check(|c, dir| Ok(c.validate_in(dir)?))
 }
 
+/// The flight simulator (edl-flight: TumSim's free fall handed over to ParSim's canopies;
+/// relative paths against the working directory, see [`TypedSim::with_base_dir`]; sounding
+/// files parsed once for all runs).
+pub fn flight() -> TypedSim<edl_flight::FlightCase> {
+    TypedSim::<edl_flight::FlightCase>::new_in(
+        "flight",
+        |c| Ok(c.validate()?),
+        |c, dir, soundings| {
+            let out = edl_flight::run_shared(c, dir, soundings)?;
+            summary_value(out.summary())
+        },
+    )
+    .with_file_check(|c, dir| Ok(c.validate_in(dir)?))
+}
+
 /// A run's summary as a JSON value, refused if it holds a non-finite number.
 fn summary_value<S: serde::Serialize>(summary: &S) -> Result<Value, SimFailure> {
     crate::finite::to_value(summary).map_err(|e| format!("the summary: {e}").into())

@@ -107,6 +107,18 @@ fn tumsim_case(
     prepared(case, file, overrides, |c| c.validate_in(dir))
 }
 
+/// The flight case of a file, overridden and validated (a sounding read relative to `dir`).
+fn flight_case(
+    text: &str,
+    file: &str,
+    dir: Option<&Path>,
+    overrides: &Overrides,
+) -> Result<edl_flight::FlightCase, StudyError> {
+    let case =
+        edl_flight::FlightCase::from_ron_str_in(text, file, dir).map_err(CaseFailure::from)?;
+    prepared(case, file, overrides, |c| c.validate_in(dir))
+}
+
 /// Validates a case file without running it (with the overrides applied, as `edl run`
 /// would); returns its kind and its static warnings.
 pub fn check_case(path: &Path, overrides: &Overrides) -> Result<CaseCheck, StudyError> {
@@ -120,6 +132,10 @@ pub fn check_case(path: &Path, overrides: &Overrides) -> Result<CaseCheck, Study
         CaseKind::TumSim => {
             // TumSim's warnings (a stop or report altitude never reached) need the run.
             tumsim_case(&text, &file, path.parent(), overrides)?;
+            Vec::new()
+        }
+        CaseKind::Flight => {
+            flight_case(&text, &file, path.parent(), overrides)?;
             Vec::new()
         }
     };
@@ -149,6 +165,10 @@ pub fn run_case_with(
         CaseKind::TumSim => {
             let case = tumsim_case(&text, &file, path.parent(), overrides)?;
             run_tumsim(&case, path.parent(), dir, &provenance, html_report)
+        }
+        CaseKind::Flight => {
+            let case = flight_case(&text, &file, path.parent(), overrides)?;
+            run_flight(&case, path.parent(), dir, &provenance, html_report)
         }
     }
 }
@@ -321,6 +341,54 @@ fn run_tumsim(
     let files = RunFiles {
         name: &case.name,
         simulator: "TumSim",
+        plots,
+        maps,
+        report: html_report.then_some(events),
+    };
+    write_outputs(
+        dir,
+        provenance,
+        summary,
+        |w| out.write_trajectory_csv(w),
+        |w| out.write_events_csv(w),
+        files,
+    )?;
+    Ok(CaseRun {
+        report: out.print_report(),
+        warnings,
+    })
+}
+
+/// A flight (edl-flight): the whole flight's trajectory (a column only where every row has a
+/// value: the plots and maps of ParSim's run over both phases, the hand-off marked as an
+/// event), its events and its summary.
+fn run_flight(
+    case: &edl_flight::FlightCase,
+    case_dir: Option<&Path>,
+    dir: &Path,
+    provenance: &Provenance,
+    html_report: bool,
+) -> Result<CaseRun, StudyError> {
+    let out = edl_flight::run_in(case, case_dir).map_err(RunError::from)?;
+    let summary = summary_value(out.summary(), dir)?;
+    let warnings = out.summary().descent.warnings.clone();
+    let series = |c: &str| out.series(c).and_then(|v| v.into_iter().collect());
+    let force_columns: Vec<String> = out
+        .trajectory_columns()
+        .into_iter()
+        .filter(|c| c.ends_with("_N"))
+        .collect();
+    let force_refs: Vec<&str> = force_columns.iter().map(String::as_str).collect();
+    let events: Vec<Marker> = out
+        .events()
+        .iter()
+        .map(|e| (event_label(&e.kind, &e.stage), e.time_s))
+        .collect();
+    let plots = parsim_plots(&case.name, &series, &force_refs, &events, &summary);
+    let maps = track_exports(&series, None, &case.name, provenance, dir)?;
+    let files = RunFiles {
+        name: &case.name,
+        simulator: "edl-flight (TumSim, then ParSim)",
         plots,
         maps,
         report: html_report.then_some(events),
