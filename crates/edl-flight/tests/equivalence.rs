@@ -40,10 +40,20 @@ fn a_drag_only_free_fall_reproduces_parsim() {
         assert_eq!((&x.kind, &x.stage), (&y.kind, &y.stage));
         let dt = (x.time_s - y.time_s).abs();
         worst = worst.max(dt);
-        assert!(dt < 1e-3, "{} {}: {} vs {} s", x.kind, x.stage, x.time_s, y.time_s);
+        assert!(
+            dt < 1e-3,
+            "{} {}: {} vs {} s",
+            x.kind,
+            x.stage,
+            x.time_s,
+            y.time_s
+        );
     }
     // the hand-off is the drogue's trigger, ParSim's first event after its release
     let dt = (out.handoff().time_s - pe[0].time_s).abs();
-    println!("{} events, worst time difference {worst:.3e} s, hand-off {dt:.3e} s", pe.len());
+    println!(
+        "{} events, worst time difference {worst:.3e} s, hand-off {dt:.3e} s",
+        pe.len()
+    );
     assert!(dt < 1e-3);
 }

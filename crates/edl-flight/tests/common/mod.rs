@@ -63,7 +63,10 @@ pub fn drag_only_twin(p: &ParSimCase, tol: f64) -> FlightCase {
                 },
             },
             aero: AeroModel::Drag {
-                reference_area_m2: p.body.reference_area_m2.unwrap_or(std::f64::consts::PI * d * d / 4.0),
+                reference_area_m2: p
+                    .body
+                    .reference_area_m2
+                    .unwrap_or(std::f64::consts::PI * d * d / 4.0),
                 cd: Coefficient::Table {
                     mach,
                     alpha_total_deg: vec![0.0, 180.0],
