@@ -101,6 +101,14 @@
 //! One trajectory, the events and the summary ([`output`]); the hand-off report and the
 //! deployment check ([`handoff`]).
 //!
+//! ## Validation
+//! `tests/continuity.rs` (the hand-off bit for bit), `tests/equivalence.rs` (a drag-only free
+//! fall reproduces ParSim's 3-D run: landing 4.5e-4 m apart, events within 1.3e-7 s; bars 0.1 m
+//! and 1e-3 s), `tests/stratos3.rs` (Stratos III against ParSim's α = 0 and α = 90 runs in the
+//! same wind). The Stratos III comparison and why the flight follows the α = 0 run (the modelled
+//! nose cone is statically stable nose first and settles so even after a tumbling release) are
+//! in the crate's README.
+//!
 //! ## Errors
 //! [`FlightError`]: the case ([`CaseError`]), either phase's run error, a landing before the
 //! hand-off, no hand-off within `integration.max_time_s`.

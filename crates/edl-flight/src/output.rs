@@ -105,6 +105,11 @@ impl FlightOutput {
         &self.summary
     }
 
+    /// The ParSim case the canopy phases ran ([`crate::phases`]).
+    pub fn descent_case(&self) -> &ParSimCase {
+        &self.descent_case
+    }
+
     /// The hand-off.
     pub fn handoff(&self) -> &Handoff {
         &self.summary.handoff

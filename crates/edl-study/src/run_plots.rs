@@ -11,10 +11,10 @@
 //!   red line (the one-pixel spike of a 190 s axis becomes readable); `ground_track.svg` when
 //!   the trajectory has `east_m`/`north_m` (a 3-D run): the track from the launch site at
 //!   equal scales with each stage's deployment point and the landing point, labelled.
-//! - TumSim: `altitude.svg`, `speed.svg`, `attitude.svg`: the total angle of attack, which
-//!   is also the angle between the parachute bay's normal and the flow: TumSim cases have no
-//!   bay normal, so it is the body's −x axis (the base, where a recovery bay opens) and
-//!   acos(n̂ · (−v̂_air)) = acos(x̂ · v̂_air) = α_total; `euler_angles.svg`: the 3-2-1 angles
+//! - TumSim: `altitude.svg`, `speed.svg`, `attitude.svg`: the total angle of attack and the
+//!   angle between the parachute bay's normal (`bay_normal_body`, default the base, −x, where
+//!   it equals α_total) and the flow, TumSim's column `bay_flow_angle_deg`;
+//!   `euler_angles.svg`: the 3-2-1 angles
 //!   relative to NED, yaw and roll unwrapped (a jump of more than 180° between samples is
 //!   taken as a wrap and removed by whole turns, so that a wrap is not drawn as a tumble);
 //!   `body_rates.svg` (Figs. 17–20).
@@ -251,11 +251,9 @@ pub fn tumsim_plots(name: &str, series: Series<'_>, events: &[Marker]) -> Vec<Na
         time_plot(
             series,
             "attitude.svg",
-            &title(
-                "total angle of attack = angle between the bay normal (−x, the base) and the flow",
-            ),
+            &title("total angle of attack and bay normal (bay_normal_body) to flow angle"),
             &alpha,
-            &["alpha_total_deg"],
+            &["alpha_total_deg", "bay_flow_angle_deg"],
             events,
         ),
         time_plot(

@@ -200,10 +200,10 @@ fn first_item(text: &str) -> &str {
         .map_or("", |t| &text[t.start..t.end])
 }
 
-/// A case text (`ParSimCase`, `TumSimCase`) without a top-level `budget` gets
+/// A case text (`ParSimCase`, `TumSimCase`, `FlightCase`) without a top-level `budget` gets
 /// `budget: (max_wall_time_s: W)` as its first field; other texts are returned unchanged.
 fn with_budget(text: &str, wall_s: f64) -> String {
-    if !matches!(first_item(text), "ParSimCase" | "TumSimCase") {
+    if !matches!(first_item(text), "ParSimCase" | "TumSimCase" | "FlightCase") {
         return text.to_string();
     }
     let s = scan::scan(text);
@@ -247,7 +247,7 @@ fn sources(root: &Path, wall_s: f64) -> Result<(Vec<Source>, Vec<Target>)> {
             .with_context(|| format!("reading {}", path.display()))?;
         let text = with_budget(&text, wall_s);
         let item = first_item(&text).to_string();
-        if !matches!(item.as_str(), "ParSimCase" | "TumSimCase" | "Study") {
+        if !matches!(item.as_str(), "ParSimCase" | "TumSimCase" | "FlightCase" | "Study") {
             continue; // the validation manifest
         }
         let rel = path
