@@ -148,6 +148,18 @@ impl FlightCase {
     pub fn validate(&self) -> Result<(), CaseError> {
         self.validate_own()?;
         let handoff = crate::phases::handoff_stop(self)?;
+        let release_m = self.free_fall.initial.altitude_m;
+        if let Some(h) = handoff.altitude_m.filter(|h| *h >= release_m) {
+            return Err(CaseError::invalid(
+                "stages[0].trigger",
+                h,
+                &format!(
+                    "the hand-off altitude must lie below the release (free_fall.initial.\
+                     altitude_m = {} m): the free fall ends falling through it",
+                    edl_core::limits::format_number(release_m)
+                ),
+            ));
+        }
         crate::phases::tumsim_case(self, &handoff)
             .validate()
             .map_err(|e| crate::phases::free_fall_field(e, self))?;

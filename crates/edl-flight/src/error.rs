@@ -12,12 +12,12 @@ pub enum FlightError {
     /// The case failed validation.
     #[error("invalid case: {0}")]
     Case(#[from] CaseError),
-    /// The 6DOF phase failed.
+    /// The 6DOF phase failed (boxed: the error stays small for the callers' `Result`s).
     #[error("free fall (TumSim): {0}")]
-    FreeFall(edl_tumsim::SimError),
-    /// The canopy phases failed.
+    FreeFall(Box<edl_tumsim::SimError>),
+    /// The canopy phases failed (boxed, as above).
     #[error("under the canopies (ParSim): {0}")]
-    Canopies(edl_parsim::SimError),
+    Canopies(Box<edl_parsim::SimError>),
     /// The body reached the ground before the hand-off event.
     #[error(
         "the body reached the ground at t = {} s, {} m/s, before the hand-off (stages[0].trigger)",

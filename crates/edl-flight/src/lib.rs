@@ -48,7 +48,8 @@
 //! ## The two phases
 //! - The 6DOF phase is TumSim's model (edl-tumsim's crate docs: ECI position and velocity,
 //!   attitude quaternion, inertial body rates; Euler's equations; the paper's aerodynamics).
-//! - The hand-off is the first stage's trigger: `AltitudeBelow` (falling through it, located
+//! - The hand-off is the first stage's trigger: `AltitudeBelow` (below the release altitude,
+//!   falling through it, located
 //!   by TumSim's event to 1e-10 s), `TimeAfterRelease` / `TimeAfterPrevious` (after the
 //!   release), or `FirstOf` them. Mach and dynamic-pressure triggers cannot end the free fall
 //!   (TumSim has no such event) and are rejected on the first stage; an attitude condition as
@@ -99,7 +100,8 @@
 //!
 //! ## Outputs
 //! One trajectory, the events and the summary ([`output`]); the hand-off report and the
-//! deployment check ([`handoff`]).
+//! deployment check ([`handoff`]). The summary's `warnings`: the flight's own before the run
+//! ([`phases::case_warnings`], also what `edl check` prints), then ParSim's and TumSim's.
 //!
 //! ## Validation
 //! `tests/continuity.rs` (the hand-off bit for bit), `tests/equivalence.rs` (a drag-only free

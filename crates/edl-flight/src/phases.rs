@@ -259,3 +259,24 @@ fn renamed(e: CaseError, rename: impl Fn(&str) -> String) -> CaseError {
         other => other,
     }
 }
+
+/// The warnings of a (valid) flight before it runs: ParSim's of the canopy phases
+/// ([`edl_parsim::case_warnings`], fields named in the flight file), and
+/// `descent_mass_replaced` when `descent_body.mass_kg` differs from `free_fall.body.mass_kg`
+/// (the one mass of the flight).
+pub fn case_warnings(case: &FlightCase) -> Vec<edl_core::warning::Warning> {
+    let mut out = edl_parsim::case_warnings(&parsim_case(case, None));
+    let (descent, free) = (case.descent_body.mass_kg, case.free_fall.body.mass_kg);
+    if descent != free {
+        out.push(edl_core::warning::Warning::new(
+            "descent_mass_replaced",
+            "descent_body.mass_kg",
+            format!(
+                "{} kg is replaced by free_fall.body.mass_kg = {} kg: one body, one mass",
+                edl_core::limits::format_number(descent),
+                edl_core::limits::format_number(free)
+            ),
+        ));
+    }
+    out
+}

@@ -48,7 +48,7 @@ pub fn run_shared(
     case.validate()?;
     let stop = handoff_stop(case)?;
     let free = edl_tumsim::run_shared(&tumsim_case(case, &stop), base_dir, soundings)
-        .map_err(FlightError::FreeFall)?;
+        .map_err(|e| FlightError::FreeFall(Box::new(e)))?;
     let Some(end) = free.events().last() else {
         return Err(FlightError::NoHandoff {
             time_s: 0.0,
@@ -82,10 +82,18 @@ pub fn run_shared(
     descent.budget.max_wall_time_s =
         (case.budget.max_wall_time_s - started.elapsed().as_secs_f64()).max(0.001);
     let canopies = edl_parsim::run_from_state(&descent, &start, base_dir, soundings)
-        .map_err(FlightError::Canopies)?;
+        .map_err(|e| FlightError::Canopies(Box::new(e)))?;
     let handoff = report(s, &start.place(&descent), &case.deployment_check);
     let mut summary = canopies.summary().clone();
     whole_flight_maxima(&mut summary, free.summary());
+    // ParSim's summary already holds its case warnings; the flight's own come first.
+    let mut warnings: Vec<_> = crate::phases::case_warnings(case)
+        .into_iter()
+        .filter(|w| !summary.warnings.contains(w))
+        .collect();
+    warnings.append(&mut summary.warnings);
+    warnings.extend(free.summary().warnings.iter().cloned());
+    summary.warnings = warnings;
     let flight = FlightSummary {
         flight_pass: summary.envelope_pass && handoff.deployment.pass,
         descent: summary,

@@ -135,8 +135,8 @@ pub fn check_case(path: &Path, overrides: &Overrides) -> Result<CaseCheck, Study
             Vec::new()
         }
         CaseKind::Flight => {
-            flight_case(&text, &file, path.parent(), overrides)?;
-            Vec::new()
+            let case = flight_case(&text, &file, path.parent(), overrides)?;
+            edl_flight::phases::case_warnings(&case)
         }
     };
     Ok(CaseCheck { kind, warnings })

@@ -247,7 +247,10 @@ fn sources(root: &Path, wall_s: f64) -> Result<(Vec<Source>, Vec<Target>)> {
             .with_context(|| format!("reading {}", path.display()))?;
         let text = with_budget(&text, wall_s);
         let item = first_item(&text).to_string();
-        if !matches!(item.as_str(), "ParSimCase" | "TumSimCase" | "FlightCase" | "Study") {
+        if !matches!(
+            item.as_str(),
+            "ParSimCase" | "TumSimCase" | "FlightCase" | "Study"
+        ) {
             continue; // the validation manifest
         }
         let rel = path
