@@ -71,9 +71,9 @@ fn errors_name_the_flight_file_field() {
             "stages[0].trigger",
         ),
         (
-            "diameter_m: 0.278",
-            "diameter_m: 0.0",
-            "descent_body.diameter_m",
+            "nose_radius_m: 0.015",
+            "nose_radius_m: 0.0",
+            "descent_body.nose_radius_m",
         ),
         (
             "latitude_deg: 36.85",
