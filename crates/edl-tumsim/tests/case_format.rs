@@ -202,7 +202,7 @@ fn run_validates_first() {
 fn csv_outputs_have_the_documented_columns() {
     let case = TumSimCase::from_ron_str(MINIMAL, "m.ron").unwrap_or_else(|e| panic!("{e}"));
     let out = edl_tumsim::run(&case).unwrap_or_else(|e| panic!("{e}"));
-    let expected = "time_s,latitude_deg,longitude_deg,altitude_m,velocity_north_m_s,velocity_east_m_s,velocity_down_m_s,speed_m_s,flight_path_angle_deg,heading_deg,yaw_deg,pitch_deg,roll_deg,p_deg_s,q_deg_s,r_deg_s,alpha_total_deg,aero_roll_deg,mach,dynamic_pressure_Pa,eci_x_m,eci_y_m,eci_z_m,eci_vx_m_s,eci_vy_m_s,eci_vz_m_s";
+    let expected = "time_s,latitude_deg,longitude_deg,altitude_m,velocity_north_m_s,velocity_east_m_s,velocity_down_m_s,speed_m_s,flight_path_angle_deg,heading_deg,yaw_deg,pitch_deg,roll_deg,p_deg_s,q_deg_s,r_deg_s,alpha_total_deg,aero_roll_deg,mach,dynamic_pressure_Pa,eci_x_m,eci_y_m,eci_z_m,eci_vx_m_s,eci_vy_m_s,eci_vz_m_s,bay_flow_angle_deg";
     assert_eq!(out.trajectory_columns().join(","), expected);
     let mut buf = Vec::new();
     out.write_trajectory_csv(&mut buf)
