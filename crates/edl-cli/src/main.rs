@@ -5,7 +5,7 @@
 //! failed after it started (or an output that could not be written).
 //!
 //! - `edl run CASE.ron --out DIR [--max-steps N] [--max-wall-time-s S] [--no-report]`: one
-//!   ParSim or TumSim case → trajectory.csv, events.csv, summary.json, SVG plots, report.html
+//!   ParSim, TumSim or flight case → trajectory.csv, events.csv, summary.json, SVG plots, report.html
 //!   (not with `--no-report`), a short report on stdout (its last line names the files
 //!   written) and the run's warnings on stderr. `--max-steps`/`--max-wall-time-s` override the case's
 //!   `budget` (also for every run of `edl study`).
@@ -45,7 +45,7 @@ struct Cli {
 enum Command {
     /// Print the US Standard Atmosphere 1976 as CSV over an altitude range.
     Atmosphere(atmosphere::AtmosphereArgs),
-    /// Run one case file (ParSim or TumSim) and write its outputs.
+    /// Run one case file (ParSim, TumSim or flight) and write its outputs.
     Run(cases::RunArgs),
     /// Validate case or study files without running them.
     Check(cases::CheckArgs),
