@@ -72,11 +72,11 @@ pub trait Gravitation {
 /// `PointMass(mu_m3_s2: 3.986004418e14)`,
 /// `J2(mu_m3_s2: 3.986004418e14, j2: 1.08262982e-3, radius_m: 6378137.0)`, `Wgs84Normal`.
 ///
-/// Unlike the other configuration enums this one is not (yet) `#[non_exhaustive]`: ParSim's
-/// and TumSim's case validation match it exhaustively, and the arm naming an unknown model
-/// belongs in those files' validation when they are next edited (issue 12).
+/// `#[non_exhaustive]` like the other configuration enums: the simulators' case validation
+/// rejects a model it does not know with a case error naming `gravity` and the variant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+#[non_exhaustive]
 pub enum GravityModel {
     /// Point mass `−μ r/|r|³`.
     PointMass {

@@ -196,7 +196,14 @@ impl FlightCase {
                      that rate; RotatingSphere takes any rate)",
                 ));
             }
-            _ => {}
+            EarthModel::Wgs84 | EarthModel::Spherical | EarthModel::RotatingSphere => {}
+            other => {
+                return Err(CaseError::invalid(
+                    "earth.model",
+                    format!("{other:?}"),
+                    "is not a planet this version of edl-flight supports",
+                ));
+            }
         }
         if self.stages.is_empty() {
             return Err(CaseError::invalid(

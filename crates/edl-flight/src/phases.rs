@@ -67,7 +67,8 @@ fn add_trigger(stop: &mut HandoffStop, trigger: &Trigger) -> Result<(), CaseErro
                 add_trigger(stop, t)?;
             }
         }
-        Trigger::MachBelow { .. } | Trigger::DynamicPressureBelow { .. } => {
+        // MachBelow, DynamicPressureBelow (and any trigger this crate does not know).
+        _ => {
             return Err(CaseError::invalid(
                 "stages[0].trigger",
                 format!("{trigger:?}"),
@@ -93,8 +94,9 @@ pub(crate) fn tumsim_case(case: &FlightCase, handoff: &HandoffStop) -> TumSimCas
                 mu_m3_s2: e.mu_m3_s2,
             },
         ),
-        // Flat is rejected by validation; the non-rotating sphere otherwise.
-        EarthModel::Spherical | EarthModel::Flat => (
+        // The non-rotating sphere; Flat and any model edl-flight does not know are rejected
+        // by validation before this is called.
+        _ => (
             TumEarth::Spherical {
                 radius_m: e.radius_m,
                 rotation_rad_s: 0.0,

@@ -24,7 +24,7 @@ use crate::case::ParSimCase;
 use crate::error::SimError;
 use crate::geometry::Geometry;
 use crate::model::{Air, CanopyAero, Model, PhaseConfig, RawRow, State};
-use crate::sim::{Budget, canopies_of, run_once};
+use crate::sim::{Budget, canopies_of, run_from};
 
 /// Stage step of the chain's coupling y_i = y(sample) + c·f_{i−1} \[s\].
 const COUPLING_S: f64 = 1e-6;
@@ -49,7 +49,7 @@ impl<'a> RhsFloor<'a> {
         case.validate()?;
         let air = crate::load_air(case, base_dir, &mut edl_atmos::SoundingFiles::new())?;
         let mut budget = Budget::start(&case.budget);
-        let data = run_once(case, air.clone(), 1.0, true, &mut budget)?;
+        let data = run_from(case, air.clone(), 1.0, true, &mut budget, None)?;
         Ok(RhsFloor {
             case,
             geo: Geometry::of(case),

@@ -269,6 +269,11 @@ fn gravity(g: &edl_core::gravity::GravityModel) -> R {
             within("earth.gravity.J2.radius_m", radius_m, EARTH_RADIUS)
         }
         GravityModel::Wgs84Normal => Ok(()),
+        other => Err(CaseError::invalid(
+            "earth.gravity",
+            format!("{other:?}"),
+            "is not a gravity model this version of edl-parsim supports",
+        )),
     }
 }
 

@@ -37,6 +37,9 @@ pub fn rust_run_seconds(
                 TypedCase::TumSim(c) => edl_tumsim::run_in(c, dir)
                     .map(|o| o.samples().len())
                     .map_err(|e| e.to_string()),
+                TypedCase::Flight(c) => edl_flight::run_in(c, dir)
+                    .map(|o| o.events().len())
+                    .map_err(|e| e.to_string()),
             };
             (start.elapsed().as_secs_f64(), ok)
         });

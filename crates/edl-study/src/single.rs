@@ -385,7 +385,7 @@ fn run_flight(
         .map(|e| (event_label(&e.kind, &e.stage), e.time_s))
         .collect();
     let plots = parsim_plots(&case.name, &series, &force_refs, &events, &summary);
-    let site = crate::study_geo::parsim_surface_and_site(out.descent_case()).1;
+    let site = crate::study_geo::parsim_surface_and_site(out.descent_case())?.1;
     let maps = track_exports(&series, Some(site), &case.name, provenance, dir)?;
     let files = RunFiles {
         name: &case.name,

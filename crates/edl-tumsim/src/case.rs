@@ -557,6 +557,13 @@ impl TumSimCase {
                 within("gravity.radius_m", radius_m, PLANET_RADIUS)?;
             }
             GravityModel::Wgs84Normal => {}
+            other => {
+                return Err(CaseError::invalid(
+                    "gravity",
+                    format!("{other:?}"),
+                    "is not a gravity model this version of edl-tumsim supports",
+                ));
+            }
         }
         // A sounding file is read when the run starts (relative to the case's folder with
         // `run_in`, to the working directory with `run`); the other models are checked here.
