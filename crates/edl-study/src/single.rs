@@ -274,6 +274,92 @@ fn summary_value<S: Serialize>(summary: &S, out: &Path) -> Result<serde_json::Va
     })
 }
 
+/// What a simulator's output gives the files of a single run (implemented for ParSim's,
+/// TumSim's and a flight's output), so that one function writes them.
+trait SimulatorOutput {
+    fn trajectory_csv(&self, w: &mut Vec<u8>) -> std::io::Result<()>;
+    fn events_csv(&self, w: &mut Vec<u8>) -> std::io::Result<()>;
+    fn printed_report(&self) -> String;
+}
+
+macro_rules! simulator_output {
+    ($($t:ty),*) => {$(
+        impl SimulatorOutput for $t {
+            fn trajectory_csv(&self, w: &mut Vec<u8>) -> std::io::Result<()> {
+                self.write_trajectory_csv(w)
+            }
+            fn events_csv(&self, w: &mut Vec<u8>) -> std::io::Result<()> {
+                self.write_events_csv(w)
+            }
+            fn printed_report(&self) -> String {
+                self.print_report()
+            }
+        }
+    )*};
+}
+simulator_output!(
+    edl_parsim::RunOutput,
+    edl_tumsim::RunOutput,
+    edl_flight::FlightOutput
+);
+
+/// Writes a run's files (summary.json, trajectory.csv, events.csv, plots, maps, report.html)
+/// and returns what `edl run` prints.
+fn finish_run(
+    out: &impl SimulatorOutput,
+    dir: &Path,
+    provenance: &Provenance,
+    summary: serde_json::Value,
+    files: RunFiles<'_>,
+    warnings: Vec<Warning>,
+) -> Result<CaseRun, StudyError> {
+    write_outputs(
+        dir,
+        provenance,
+        summary,
+        |w| out.trajectory_csv(w),
+        |w| out.events_csv(w),
+        files,
+    )?;
+    Ok(CaseRun {
+        report: out.printed_report(),
+        warnings,
+    })
+}
+
+/// The plots and track maps of a run with ParSim's trajectory columns (a ParSim run, or a
+/// flight over both of its phases): a force plot of every `*_N` column, the events marked,
+/// the ground track measured from `descent`'s launch site; and the files to write.
+#[allow(clippy::too_many_arguments)]
+fn descent_files<'a>(
+    name: &'a str,
+    simulator: &'a str,
+    series: &dyn Fn(&str) -> Option<Vec<f64>>,
+    columns: Vec<String>,
+    events: Vec<Marker>,
+    summary: &serde_json::Value,
+    descent: &edl_parsim::ParSimCase,
+    provenance: &Provenance,
+    dir: &Path,
+    html_report: bool,
+) -> Result<RunFiles<'a>, StudyError> {
+    let force_columns: Vec<&str> = columns
+        .iter()
+        .map(String::as_str)
+        .filter(|c| c.ends_with("_N"))
+        .collect();
+    let plots = parsim_plots(name, &series, &force_columns, &events, summary);
+    let site = crate::study_geo::parsim_surface_and_site(descent)?.1;
+    let maps = track_exports(series, Some(site), name, provenance, dir)?;
+    Ok(RunFiles {
+        name,
+        simulator,
+        plots,
+        maps,
+        report: html_report.then_some(events),
+    })
+}
+
 fn run_parsim(
     case: &edl_parsim::ParSimCase,
     case_dir: Option<&Path>,
@@ -283,41 +369,25 @@ fn run_parsim(
 ) -> Result<CaseRun, StudyError> {
     let out = edl_parsim::run_in(case, case_dir).map_err(RunError::from)?;
     let summary = summary_value(out.summary(), dir)?;
-    let warnings = out.summary().warnings.clone();
-    let series = |c: &str| out.series(c);
-    let force_columns: Vec<String> = out
-        .trajectory_columns()
-        .into_iter()
-        .filter(|c| c.ends_with("_N"))
-        .collect();
-    let force_refs: Vec<&str> = force_columns.iter().map(String::as_str).collect();
     let events: Vec<Marker> = out
         .events()
         .iter()
         .map(|e| (event_label(&e.kind, &e.stage), e.time_s))
         .collect();
-    let plots = parsim_plots(&case.name, &series, &force_refs, &events, &summary);
-    let site = crate::study_geo::parsim_surface_and_site(case)?.1;
-    let maps = track_exports(&series, Some(site), &case.name, provenance, dir)?;
-    let files = RunFiles {
-        name: &case.name,
-        simulator: "ParSim",
-        plots,
-        maps,
-        report: html_report.then_some(events),
-    };
-    write_outputs(
-        dir,
+    let files = descent_files(
+        &case.name,
+        "ParSim",
+        &|c: &str| out.series(c),
+        out.trajectory_columns(),
+        events,
+        &summary,
+        case,
         provenance,
-        summary,
-        |w| out.write_trajectory_csv(w),
-        |w| out.write_events_csv(w),
-        files,
+        dir,
+        html_report,
     )?;
-    Ok(CaseRun {
-        report: out.print_report(),
-        warnings,
-    })
+    let warnings = out.summary().warnings.clone();
+    finish_run(&out, dir, provenance, summary, files, warnings)
 }
 
 fn run_tumsim(
@@ -329,7 +399,6 @@ fn run_tumsim(
 ) -> Result<CaseRun, StudyError> {
     let out = edl_tumsim::run_in(case, case_dir).map_err(RunError::from)?;
     let summary = summary_value(out.summary(), dir)?;
-    let warnings = out.summary().warnings.clone();
     let series = |c: &str| out.series(c);
     let events: Vec<Marker> = out
         .events()
@@ -345,18 +414,8 @@ fn run_tumsim(
         maps,
         report: html_report.then_some(events),
     };
-    write_outputs(
-        dir,
-        provenance,
-        summary,
-        |w| out.write_trajectory_csv(w),
-        |w| out.write_events_csv(w),
-        files,
-    )?;
-    Ok(CaseRun {
-        report: out.print_report(),
-        warnings,
-    })
+    let warnings = out.summary().warnings.clone();
+    finish_run(&out, dir, provenance, summary, files, warnings)
 }
 
 /// A flight (edl-flight): the whole flight's trajectory (a column only where every row has a
@@ -371,39 +430,23 @@ fn run_flight(
 ) -> Result<CaseRun, StudyError> {
     let out = edl_flight::run_in(case, case_dir).map_err(RunError::from)?;
     let summary = summary_value(out.summary(), dir)?;
-    let warnings = out.summary().descent.warnings.clone();
-    let series = |c: &str| out.series(c).and_then(|v| v.into_iter().collect());
-    let force_columns: Vec<String> = out
-        .trajectory_columns()
-        .into_iter()
-        .filter(|c| c.ends_with("_N"))
-        .collect();
-    let force_refs: Vec<&str> = force_columns.iter().map(String::as_str).collect();
     let events: Vec<Marker> = out
         .events()
         .iter()
         .map(|e| (event_label(&e.kind, &e.stage), e.time_s))
         .collect();
-    let plots = parsim_plots(&case.name, &series, &force_refs, &events, &summary);
-    let site = crate::study_geo::parsim_surface_and_site(out.descent_case())?.1;
-    let maps = track_exports(&series, Some(site), &case.name, provenance, dir)?;
-    let files = RunFiles {
-        name: &case.name,
-        simulator: "edl-flight (TumSim, then ParSim)",
-        plots,
-        maps,
-        report: html_report.then_some(events),
-    };
-    write_outputs(
-        dir,
+    let files = descent_files(
+        &case.name,
+        "edl-flight (TumSim, then ParSim)",
+        &|c: &str| out.series(c).and_then(|v| v.into_iter().collect()),
+        out.trajectory_columns(),
+        events,
+        &summary,
+        out.descent_case(),
         provenance,
-        summary,
-        |w| out.write_trajectory_csv(w),
-        |w| out.write_events_csv(w),
-        files,
+        dir,
+        html_report,
     )?;
-    Ok(CaseRun {
-        report: out.print_report(),
-        warnings,
-    })
+    let warnings = out.summary().descent.warnings.clone();
+    finish_run(&out, dir, provenance, summary, files, warnings)
 }
