@@ -16,8 +16,8 @@
 //!
 //! Common to all (this file): the palette, the axis ranges ([`range_of`]: plotters loops for
 //! ever on an infinite range, so every axis goes through it), the SVG canvas
-//! ([`render_svg`]: white, rendered into a string, plotters' errors made text), the legend
-//! box ([`draw_legend`]), clouds of points ([`Dots`]), the provenance stamp and file names.
+//! (`render_svg`: white, rendered into a string, plotters' errors made text), the legend
+//! box (`draw_legend`), clouds of points ([`Dots`]), the provenance stamp and file names.
 //! Deterministic: the same data give the same bytes (no timestamps, fixed sizes, fixed
 //! colours).
 //!
@@ -95,7 +95,7 @@ pub(crate) fn draw_legend<'a, 'b: 'a>(
 }
 
 /// Clouds of points written as one SVG group each (module docs). A cloud is added with
-/// [`Dots::add`] where it belongs in the drawing order; [`render_svg`] puts it in place.
+/// `Dots::add` where it belongs in the drawing order; `render_svg` puts it in place.
 #[derive(Debug, Default)]
 pub struct Dots {
     /// (placeholder text, the group's SVG text) per cloud.
