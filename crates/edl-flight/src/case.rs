@@ -14,7 +14,7 @@ use edl_atmos::{AtmosphereModel, WindPerturbation, WindProfile};
 use edl_core::case_error::{CaseError, case_from_path, case_from_ron};
 use edl_core::limits::Bounds;
 use edl_parsim::{Earth, EarthModel, Integration, LaunchSite, Stage, Trigger};
-use edl_tumsim::case::{AeroModel, DEFAULT_BAY_NORMAL_BODY, Integrator};
+use edl_tumsim::case::{AeroModel, AttitudeHold, DEFAULT_BAY_NORMAL_BODY, Integrator};
 use serde::{Deserialize, Serialize};
 
 /// A complete flight: release, tumbling free fall (TumSim), hand-off, canopies (ParSim).
@@ -86,6 +86,11 @@ pub struct FreeFall {
     /// The parachute bay's outward normal in body axes (default `[-1, 0, 0]`, the base).
     #[serde(default = "default_bay_normal")]
     pub bay_normal_body: [f64; 3],
+    /// An attitude hand-off (TumSim's [`AttitudeHold`]): the free fall ends when the bay has
+    /// faced away from the flow for the stated time, or at the first stage's trigger if that
+    /// comes first (the back-up a deployment sensor has). Default none.
+    #[serde(default)]
+    pub attitude_handoff: Option<AttitudeHold>,
 }
 
 fn default_output_step() -> f64 {

@@ -20,6 +20,10 @@ use crate::case::DeploymentCheck;
 /// The state at the hand-off (the end of the free fall = the start of the canopy phases).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Handoff {
+    /// What ended the free fall: `trigger_altitude`, `trigger_time`, `trigger_mach`,
+    /// `trigger_dynamic_pressure` (the first stage's trigger) or `attitude`
+    /// (`free_fall.attitude_handoff`).
+    pub reason: String,
     /// Time after release \[s\].
     pub time_s: f64,
     /// Altitude \[m\].
@@ -101,7 +105,12 @@ pub(crate) fn inertial_state(end: &Sample) -> InertialState {
 }
 
 /// The hand-off report of the free fall's last sample `end` at `place`.
-pub(crate) fn report(end: &Sample, place: &GroundPlace, check: &DeploymentCheck) -> Handoff {
+pub(crate) fn report(
+    end: &Sample,
+    reason: &str,
+    place: &GroundPlace,
+    check: &DeploymentCheck,
+) -> Handoff {
     let s = inertial_state(end);
     let rates = [
         col(end, "p_deg_s"),
@@ -113,6 +122,7 @@ pub(crate) fn report(end: &Sample, place: &GroundPlace, check: &DeploymentCheck)
     let bay_flow_angle = limit_check(bay, check.max_bay_flow_angle_deg);
     let rate_check = limit_check(rate, check.max_rate_deg_s);
     Handoff {
+        reason: reason.to_string(),
         time_s: s.time_s,
         altitude_m: end.altitude_m(),
         latitude_deg: place.latitude_deg,

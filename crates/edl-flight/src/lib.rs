@@ -49,12 +49,15 @@
 //! - The 6DOF phase is TumSim's model (edl-tumsim's crate docs: ECI position and velocity,
 //!   attitude quaternion, inertial body rates; Euler's equations; the paper's aerodynamics).
 //! - The hand-off is the first stage's trigger: `AltitudeBelow` (below the release altitude,
-//!   falling through it, located
-//!   by TumSim's event to 1e-10 s), `TimeAfterRelease` / `TimeAfterPrevious` (after the
-//!   release), or `FirstOf` them. Mach and dynamic-pressure triggers cannot end the free fall
-//!   (TumSim has no such event) and are rejected on the first stage; an attitude condition as
-//!   the hand-off event is not available yet: the attitude is *reported* and *checked* at the
-//!   hand-off ([`handoff`]).
+//!   falling through it), `TimeAfterRelease` / `TimeAfterPrevious` (after the release),
+//!   `MachBelow`, `DynamicPressureBelow` (a downward crossing after the release: "after the
+//!   peak"), or `FirstOf` them, each located by TumSim's events to 1e-10 s; or, when
+//!   `free_fall.attitude_handoff` is given, the attitude condition if it comes first: the
+//!   angle between the bay normal and the air-relative flow at or below a value (and the
+//!   altitude at or below an arming altitude) without a break for a stated time, as a
+//!   deployment sensor decides, with the first stage's trigger as its back-up. The summary's
+//!   `handoff.reason` says which ended the free fall; the attitude is *reported* and
+//!   *checked* at the hand-off ([`handoff`]).
 //! - The canopy phases are ParSim's model (edl-parsim's crate docs), started at the hand-off
 //!   from TumSim's last ECI state; the first stage's trigger fires at that instant, the later
 //!   stages trigger as ParSim triggers them; `TimeAfterRelease` counts from the flight's
@@ -86,8 +89,9 @@
 //! | `free_fall.integrator` | TumSim's `integrator` | DOP853, 1e-10 | |
 //! | `free_fall.output_step_s` | s | 0.1 | TumSim's `output.output_step_s` |
 //! | `free_fall.bay_normal_body` | `(x, y, z)` body axes | `(-1, 0, 0)` (the base) | the bay's outward normal, length [0.001, 1000] |
+//! | `free_fall.attitude_handoff` | TumSim's [`edl_tumsim::case::AttitudeHold`]: `(max_bay_flow_angle_deg:` (0, 180]`, hold_s:` [0, 1e4] (default 0)`, armed_below_altitude_m:` optional`)` | none | the attitude hand-off (above) |
 //! | `descent_body` | ParSim's `body` | required | the body under the canopies |
-//! | `stages` | ParSim's stages | required, ≥ 1 | the first one's trigger is the hand-off (above) |
+//! | `stages` | ParSim's stages | required, ≥ 1 | the first one's trigger is the hand-off (above); a `MachBelow` or `DynamicPressureBelow` of it ends the free fall in TumSim's `stop.stop_mach_below` / `stop_dynamic_pressure_below_Pa` |
 //! | `deployment_check` | `(max_bay_flow_angle_deg:` (0, 180]`, max_rate_deg_s:` (0, 1e5]`)`, both optional | none | pass/fail at the hand-off |
 //! | `integration` | ParSim's `integration` | the paper's | the canopy phases; `max_time_s` bounds the whole flight |
 //! | `budget` | `(max_steps:, max_wall_time_s:)` | 2 000 000, 120 s | the whole flight's |

@@ -310,8 +310,8 @@ impl FlightOutput {
         let _ = writeln!(r, "Flight: {}", s.descent.case_name);
         let _ = writeln!(
             r,
-            "  hand-off at t = {:.3} s, {:.1} m, {:.2} m/s, Mach {:.3}, q {:.1} Pa",
-            h.time_s, h.altitude_m, h.speed_m_s, h.mach, h.dynamic_pressure_pa
+            "  hand-off ({}) at t = {:.3} s, {:.1} m, {:.2} m/s, Mach {:.3}, q {:.1} Pa",
+            h.reason, h.time_s, h.altitude_m, h.speed_m_s, h.mach, h.dynamic_pressure_pa
         );
         let _ = writeln!(
             r,

@@ -22,11 +22,13 @@
 //!   ECI = ECEF at t = 0 with the Earth turning about +z at ω; ParSim's release time
 //!   (`initial.time_s`) is 0, TumSim's start: one frame, one time origin.
 //!
-//! Hand-off triggers the free fall can stop on: `AltitudeBelow`, `TimeAfterRelease`,
-//! `TimeAfterPrevious` (after the release, for the first stage) and `FirstOf` of them (the
-//! highest altitude, the earliest time). TumSim has no Mach or dynamic-pressure stop event, so
-//! `MachBelow` and `DynamicPressureBelow` are rejected as the first stage's trigger (they remain
-//! available to the later stages).
+//! Hand-off triggers the free fall stops on (TumSim's `stop` fields): `AltitudeBelow`
+//! (`stop_altitude_m`), `TimeAfterRelease` and `TimeAfterPrevious` (after the release, for the
+//! first stage; `end_time_s`), `MachBelow` (`stop_mach_below`), `DynamicPressureBelow`
+//! (`stop_dynamic_pressure_below_Pa`) and `FirstOf` of them (the highest altitude, Mach number
+//! and dynamic pressure, the earliest time, and the first of those). Mach and dynamic pressure
+//! fire on a downward crossing after the release, as ParSim's do after arming ("after the
+//! peak"). `free_fall.attitude_handoff` is TumSim's `stop_attitude` beside them.
 
 use edl_core::case_error::CaseError;
 use edl_core::gravity::GravityModel;
@@ -36,13 +38,19 @@ use edl_tumsim::case::{EarthModel as TumEarth, Output, Stop};
 
 use crate::case::FlightCase;
 
-/// Where the free fall ends: falling through an altitude, at a time, or the first of both.
+/// Where the free fall ends: falling through an altitude, a Mach number or a dynamic
+/// pressure, at a time, or the first of them (the attitude condition is
+/// `free_fall.attitude_handoff`, beside these).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HandoffStop {
     /// Hand-off altitude \[m\] (falling through it).
     pub altitude_m: Option<f64>,
     /// Hand-off time after release \[s\].
     pub time_s: Option<f64>,
+    /// Hand-off Mach number (falling through it).
+    pub mach: Option<f64>,
+    /// Hand-off dynamic pressure \[Pa\] (falling through it).
+    pub dynamic_pressure_pa: Option<f64>,
 }
 
 /// The hand-off of a flight: its first stage's trigger as a stop of the free fall.
@@ -62,18 +70,28 @@ fn add_trigger(stop: &mut HandoffStop, trigger: &Trigger) -> Result<(), CaseErro
         Trigger::TimeAfterRelease { time_s } | Trigger::TimeAfterPrevious { time_s } => {
             stop.time_s = Some(stop.time_s.map_or(*time_s, |t| t.min(*time_s)));
         }
+        // Falling through the larger of two values comes first.
+        Trigger::MachBelow { mach } => {
+            stop.mach = Some(stop.mach.map_or(*mach, |m| m.max(*mach)));
+        }
+        Trigger::DynamicPressureBelow {
+            dynamic_pressure_pa,
+        } => {
+            let q = *dynamic_pressure_pa;
+            stop.dynamic_pressure_pa = Some(stop.dynamic_pressure_pa.map_or(q, |p| p.max(q)));
+        }
         Trigger::FirstOf { triggers } => {
             for t in triggers {
                 add_trigger(stop, t)?;
             }
         }
-        // MachBelow, DynamicPressureBelow (and any trigger this crate does not know).
+        // Any trigger this version of edl-flight does not know.
         _ => {
             return Err(CaseError::invalid(
                 "stages[0].trigger",
                 format!("{trigger:?}"),
-                "cannot end the free fall: the hand-off trigger must be an altitude or a time \
-                 (or FirstOf them); TumSim has no Mach or dynamic-pressure stop event",
+                "cannot end the free fall: the hand-off trigger must be an altitude, a time, a \
+                 Mach number or a dynamic pressure (or FirstOf them)",
             ));
         }
     }
@@ -123,6 +141,9 @@ pub(crate) fn tumsim_case(case: &FlightCase, handoff: &HandoffStop) -> TumSimCas
             end_time_s: handoff.time_s.map_or(max_time, |t| t.min(max_time)),
             ground_altitude_m: case.ground_altitude_m,
             stop_altitude_m: handoff.altitude_m,
+            stop_mach_below: handoff.mach,
+            stop_dynamic_pressure_below_pa: handoff.dynamic_pressure_pa,
+            stop_attitude: f.attitude_handoff,
         },
         integrator: f.integrator,
         output: Output {
@@ -201,7 +222,13 @@ pub(crate) fn free_fall_field(e: CaseError, case: &FlightCase) -> CaseError {
             "free_fall.output_step_s".to_string()
         } else if field == "stop.ground_altitude_m" {
             "ground_altitude_m".to_string()
-        } else if field == "stop.stop_altitude_m" || (field == "stop.end_time_s" && by_time) {
+        } else if let Some(rest) = field.strip_prefix("stop.stop_attitude") {
+            format!("free_fall.attitude_handoff{rest}")
+        } else if field == "stop.stop_altitude_m"
+            || field == "stop.stop_mach_below"
+            || field == "stop.stop_dynamic_pressure_below_Pa"
+            || (field == "stop.end_time_s" && by_time)
+        {
             "stages[0].trigger".to_string()
         } else if field == "stop.end_time_s" {
             "integration.max_time_s".to_string()

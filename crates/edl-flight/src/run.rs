@@ -1,8 +1,11 @@
 //! Running a flight: the free fall to the hand-off, the state handed over, the canopies.
 //!
 //! 1. The flight is validated ([`crate::FlightCase::validate`]).
-//! 2. TumSim runs the free fall ([`crate::phases`]) until the hand-off: falling through the
-//!    first stage's trigger altitude or reaching its time. A ground impact first is
+//! 2. TumSim runs the free fall ([`crate::phases`]) until the hand-off: the first stage's
+//!    trigger (falling through its altitude, Mach number or dynamic pressure, or reaching its
+//!    time) or the attitude condition `free_fall.attitude_handoff` held, whichever comes first
+//!    (`handoff.reason`: `trigger_altitude`, `trigger_time`, `trigger_mach`,
+//!    `trigger_dynamic_pressure`, `attitude`). A ground impact first is
 //!    [`FlightError::LandedBeforeHandoff`]; `integration.max_time_s` first,
 //!    [`FlightError::NoHandoff`].
 //! 3. The last state of the free fall, its ECI position and velocity as TumSim's integrator
@@ -56,12 +59,18 @@ pub fn run_shared(
         });
     };
     let s = &end.sample;
-    match end.kind {
-        EventKind::StopAltitude => {}
+    let reason = match end.kind {
+        EventKind::StopAltitude => "trigger_altitude",
+        EventKind::StopMach => "trigger_mach",
+        EventKind::StopDynamicPressure => "trigger_dynamic_pressure",
+        EventKind::StopAttitude => "attitude",
         EventKind::EndTime
             if stop
                 .time_s
-                .is_some_and(|t| t <= case.integration.max_time_s) => {}
+                .is_some_and(|t| t <= case.integration.max_time_s) =>
+        {
+            "trigger_time"
+        }
         EventKind::GroundImpact => {
             return Err(FlightError::LandedBeforeHandoff {
                 time_s: s.time_s(),
@@ -74,7 +83,7 @@ pub fn run_shared(
                 altitude_m: s.altitude_m(),
             });
         }
-    }
+    };
     let start = inertial_state(s);
     let mut descent = parsim_case(case, Some(start.time_s));
     let steps = free.summary().integrator_stats.steps();
@@ -83,7 +92,7 @@ pub fn run_shared(
         (case.budget.max_wall_time_s - started.elapsed().as_secs_f64()).max(0.001);
     let canopies = edl_parsim::run_from_state(&descent, &start, base_dir, soundings)
         .map_err(|e| FlightError::Canopies(Box::new(e)))?;
-    let handoff = report(s, &start.place(&descent), &case.deployment_check);
+    let handoff = report(s, reason, &start.place(&descent), &case.deployment_check);
     let mut summary = canopies.summary().clone();
     whole_flight_maxima(&mut summary, free.summary());
     // ParSim's summary already holds its case warnings; the flight's own come first.
@@ -92,7 +101,15 @@ pub fn run_shared(
         .filter(|w| !summary.warnings.contains(w))
         .collect();
     warnings.append(&mut summary.warnings);
-    warnings.extend(free.summary().warnings.iter().cloned());
+    // TumSim's `stop_*_not_reached`: the hand-off conditions that did not come first, as
+    // `handoff.reason` says.
+    warnings.extend(
+        free.summary()
+            .warnings
+            .iter()
+            .filter(|w| !(w.code.starts_with("stop_") && w.code.ends_with("_not_reached")))
+            .cloned(),
+    );
     summary.warnings = warnings;
     let flight = FlightSummary {
         flight_pass: summary.envelope_pass && handoff.deployment.pass,

@@ -62,7 +62,7 @@ fn errors_name_the_flight_file_field() {
         ),
         (
             "trigger: AltitudeBelow(altitude_m: 4000.0)",
-            "trigger: MachBelow(mach: 0.5)",
+            "trigger: MachBelow(mach: 0.0)",
             "stages[0].trigger",
         ),
         (
@@ -84,6 +84,17 @@ fn errors_name_the_flight_file_field() {
             "velocity_north_m_s: -240.41630560342622",
             "velocity_north_m_s: 1e300",
             "free_fall.initial.velocity_north_m_s",
+        ),
+        (
+            "bay_normal_body: (-1.0, 0.0, 0.0),",
+            "bay_normal_body: (-1.0, 0.0, 0.0),\n        attitude_handoff: (max_bay_flow_angle_deg: 190.0),",
+            "free_fall.attitude_handoff.max_bay_flow_angle_deg",
+        ),
+        (
+            "bay_normal_body: (-1.0, 0.0, 0.0),",
+            "bay_normal_body: (-1.0, 0.0, 0.0),\n        attitude_handoff: (max_bay_flow_angle_deg: 20.0, \
+             armed_below_altitude_m: -3e4),",
+            "free_fall.attitude_handoff.armed_below_altitude_m",
         ),
     ] {
         let (f, line) = rejected(from, to);

@@ -32,6 +32,14 @@
 //! [`crate::Solution::recorded`]; the first `Stop` event ends the integration, its step is cut
 //! there and handed to the observer as such.
 //!
+//! **Conditions held for a time.** An event function sees `(t, y)` only; a condition that must
+//! hold for a stated time (a sensor's "for 0.5 s") needs the time it began. The event set keeps
+//! it in a `Cell` and updates it in [`EventSet::observe_step`], which every accepted step calls
+//! before the functions are evaluated at its end: locating the condition's start inside the
+//! step there, the held-time function `g = min(t, t_end_of_hold) − t_begin − T` rises through
+//! zero exactly when the condition has held for `T` (tests/events.rs,
+//! `condition_held_for_a_time`).
+//!
 //! **Double sign changes.** Detection compares the signs at the two ends of a step only. If `g`
 //! changes sign twice within one step (a brief dip below an altitude, a Mach number that rises and
 //! falls again), the two crossings cancel and the event is missed. Bound the step with
@@ -105,6 +113,14 @@ pub trait EventSet<const N: usize> {
     fn direction(&self, index: usize) -> Direction;
     /// What to do when event `index` fires.
     fn action(&self, index: usize) -> EventAction;
+    /// Called with every accepted step, before the event functions are evaluated at its end.
+    /// The default does nothing. An event set whose functions depend on the path and not only
+    /// on `(t, y)` (a condition that must hold for a stated time) keeps that state in a `Cell`
+    /// and updates it here from the step's dense output, so that its functions are evaluated
+    /// at the step's end and located inside the step with the state the step produced. Not
+    /// called for rejected steps; a step cut at a `Stop` event has been seen whole.
+    #[inline]
+    fn observe_step(&self, _step: &DenseStep<'_, N>) {}
 }
 
 /// The empty event set.
@@ -205,6 +221,7 @@ impl EventTracker {
         stats: &mut Stats,
         observer: &mut O,
     ) -> Result<Option<EventHit<N>>, usize> {
+        events.observe_step(step);
         let n = self.g_prev.len();
         let mut any = false;
         for i in 0..n {

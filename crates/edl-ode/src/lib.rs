@@ -55,11 +55,13 @@
 //!
 //! **Events in short** (details in [`event`]): a crossing is detected by the sign of `g` at the
 //! two ends of each accepted step and located on the step's dense output to the event tolerance
-//! (Illinois regula falsi with bisection safeguard); the reported time lies just past the
+//! (Anderson–Björck regula falsi with bisection safeguard); the reported time lies just past the
 //! crossing, so a restart from the returned state does not fire the same event again. Several
 //! events in one step are handled in time order. A function that changes sign twice within one
 //! step is not seen: bound the step with [`Options::h_max`] (or the Rk4 step) below the
-//! shortest excursion that must not be missed.
+//! shortest excursion that must not be missed. A condition that must *hold for a time* before
+//! its event fires is a [`HeldCondition`], updated from each accepted step through
+//! [`EventSet::observe_step`].
 //!
 //! **Work counters** ([`Stats`]) follow Hairer's conventions (documented per method); the
 //! tests snapshot them, so that any change to a step-size controller shows.
@@ -91,6 +93,7 @@ mod dopri5;
 mod error;
 pub mod event;
 mod grid;
+mod held;
 pub mod linalg;
 mod options;
 mod power;
@@ -107,6 +110,7 @@ pub use dopri5::Dopri5;
 pub use error::OdeError;
 pub use event::{Direction, EventAction, EventHit, EventSet, NoEvents, StopReason};
 pub use grid::grid_times_in;
+pub use held::HeldCondition;
 pub use options::{
     DEADLINE_CHECK_INTERVAL, DEFAULT_EVENT_TOLERANCE_S, OdeSystem, Options, Tolerances,
 };

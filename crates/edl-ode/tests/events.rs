@@ -363,3 +363,95 @@ fn root_finder_on_convex_event_functions() {
     }
     assert!(total <= 48, "{total} iterations");
 }
+
+/// The harmonic oscillator x = cos t (x' = v, v' = −x) with a Stop event when a condition on x
+/// has held for `hold`: `x ≤ −0.5` (`below`) holds on [2π/3, 4π/3] + 2kπ, 2π/3 = 2.094 s at a
+/// time; `x ≥ −0.5` holds from the start to 2π/3 and then on [4π/3, 2π + 2π/3], 4π/3 at a time.
+struct Held {
+    held: edl_ode::HeldCondition,
+    below: bool,
+}
+
+impl Held {
+    fn new(hold: f64, below: bool) -> Self {
+        let events = Self {
+            held: edl_ode::HeldCondition::new(hold, 1e-12),
+            below,
+        };
+        events
+            .held
+            .start(0.0, &Vector2::new(1.0, 0.0), |t, y| events.condition(t, y));
+        events
+    }
+    fn condition(&self, _t: f64, y: &SVector<f64, 2>) -> f64 {
+        if self.below { y[0] + 0.5 } else { -0.5 - y[0] }
+    }
+}
+
+impl EventSet<2> for Held {
+    fn len(&self) -> usize {
+        1
+    }
+    fn value(&self, _i: usize, t: f64, _y: &SVector<f64, 2>) -> f64 {
+        self.held.value(t)
+    }
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Rising
+    }
+    fn action(&self, _i: usize) -> EventAction {
+        EventAction::Stop
+    }
+    fn observe_step(&self, step: &edl_ode::DenseStep<'_, 2>) {
+        self.held.observe(step, |t, y| self.condition(t, y));
+    }
+}
+
+#[test]
+fn condition_held_for_a_time() {
+    let third = 2.0 * PI / 3.0;
+    // Holds shorter than a step (0.01 s, 0.3 s), as long as several steps (1.5 s) and zero;
+    // from the start (x ≥ −0.5 for 1 s); longer than the first hold from the start, so reset
+    // at 2π/3 and held from 4π/3 (3 s); longer than any hold (2.2 s below: no event by 20 s).
+    for (below, hold, expected) in [
+        (true, 0.0, Some(third)),
+        (true, 0.01, Some(third + 0.01)),
+        (true, 0.3, Some(third + 0.3)),
+        (true, 1.5, Some(third + 1.5)),
+        (false, 1.0, Some(1.0)),
+        (false, 3.0, Some(2.0 * third + 3.0)),
+        (true, 2.2, None),
+    ] {
+        for (name, h_max) in [("free steps", None), ("h_max 0.05", Some(0.05))] {
+            let mut options = Options::new(1e-12, 1e-12);
+            if let Some(h) = h_max {
+                options = options.with_h_max(h);
+            }
+            let events = Held::new(hold, below);
+            let sol = Dopri5::new(options)
+                .integrate(
+                    &Harmonic,
+                    0.0,
+                    Vector2::new(1.0, 0.0),
+                    20.0,
+                    &events,
+                    |_| {},
+                )
+                .unwrap();
+            let label = format!("hold {hold} s, below {below} ({name})");
+            match (sol.stop, expected) {
+                (StopReason::Event(hit), Some(t)) => {
+                    // The hold's start is located to 1e-12 s on a dense output accurate to
+                    // about 1e-11.
+                    assert!(
+                        (hit.t - t).abs() < 1e-9,
+                        "{label}: fired at {} s, expected {t} s",
+                        hit.t
+                    );
+                    assert!(events.held.holding(), "{label}");
+                }
+                (StopReason::ReachedEnd, None) => assert_eq!(sol.t, 20.0),
+                (stop, _) => panic!("{label}: {stop:?}, expected {expected:?}"),
+            }
+        }
+    }
+}

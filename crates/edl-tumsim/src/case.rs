@@ -377,8 +377,9 @@ pub struct Initial {
     pub r_deg_s: f64,
 }
 
-/// End conditions. The run ends at the first of: ground impact, reaching `stop_altitude_m`
-/// (falling through it), `end_time_s`.
+/// End conditions. The run ends at the first of: ground impact, falling through
+/// `stop_altitude_m`, `stop_mach_below` or `stop_dynamic_pressure_below_Pa`, the attitude
+/// condition `stop_attitude` held for its time, `end_time_s`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Stop {
@@ -390,6 +391,38 @@ pub struct Stop {
     /// Optional altitude \[m\] at which the run ends when falling through it. Default none.
     #[serde(default)]
     pub stop_altitude_m: Option<f64>,
+    /// Optional Mach number at which the run ends when falling through it (a downward
+    /// crossing after the start, as ParSim's `MachBelow`). Default none.
+    #[serde(default)]
+    pub stop_mach_below: Option<f64>,
+    /// Optional dynamic pressure \[Pa\] at which the run ends when falling through it (a
+    /// downward crossing after the start, as ParSim's `DynamicPressureBelow`). Default none.
+    #[serde(default, rename = "stop_dynamic_pressure_below_Pa")]
+    pub stop_dynamic_pressure_below_pa: Option<f64>,
+    /// Optional attitude condition ([`AttitudeHold`]): the run ends when the parachute bay has
+    /// faced away from the flow for a stated time. Default none.
+    #[serde(default)]
+    pub stop_attitude: Option<AttitudeHold>,
+}
+
+/// An attitude condition held for a time, as a deployment sensor would decide: the angle
+/// between the parachute bay's outward normal (`bay_normal_body`) and the air-relative flow
+/// (the column `bay_flow_angle_deg`, [`crate::output`]) at or below `max_bay_flow_angle_deg`,
+/// and, when `armed_below_altitude_m` is given, the altitude at or below it, both without a
+/// break for `hold_s`. The start of the condition is located on the dense output to 1e-10 s
+/// ([`edl_ode::HeldCondition`]); a condition already met at the start has held since t = 0.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeHold {
+    /// Largest bay–flow angle \[deg\], (0, 180].
+    pub max_bay_flow_angle_deg: f64,
+    /// How long the condition must hold without a break \[s\], [0, 1e4].
+    #[serde(default)]
+    pub hold_s: f64,
+    /// The condition counts only at or below this altitude \[m\] (the sensor is armed there).
+    /// Default: everywhere.
+    #[serde(default)]
+    pub armed_below_altitude_m: Option<f64>,
 }
 
 /// Integrator choice (edl-ode). Tolerances are applied to every state component (ECI
@@ -674,6 +707,27 @@ impl TumSimCase {
         if let Some(h) = s.stop_altitude_m {
             within("stop.stop_altitude_m", h, ALTITUDE)?;
         }
+        if let Some(m) = s.stop_mach_below {
+            within("stop.stop_mach_below", m, STOP_MACH)?;
+        }
+        if let Some(q) = s.stop_dynamic_pressure_below_pa {
+            within(
+                "stop.stop_dynamic_pressure_below_Pa",
+                q,
+                STOP_DYNAMIC_PRESSURE,
+            )?;
+        }
+        if let Some(a) = &s.stop_attitude {
+            within(
+                "stop.stop_attitude.max_bay_flow_angle_deg",
+                a.max_bay_flow_angle_deg,
+                BAY_FLOW_ANGLE,
+            )?;
+            within("stop.stop_attitude.hold_s", a.hold_s, HOLD)?;
+            if let Some(h) = a.armed_below_altitude_m {
+                within("stop.stop_attitude.armed_below_altitude_m", h, ALTITUDE)?;
+            }
+        }
         // edl-atmos's US76 is an error outside −5 … 1000 km: the run would fail at the start
         // above it, or on the way down to a ground below it.
         // A sounding is US76 above its blending height (its bottom is checked by
@@ -890,8 +944,17 @@ pub mod limits {
     pub const PITCH: Bounds = Bounds::closed(-90.0, 90.0, "deg");
     /// `initial.longitude_deg`, `yaw_deg`, `roll_deg`.
     pub const ANGLE: Bounds = Bounds::closed(-360.0, 360.0, "deg");
-    /// `initial.altitude_m`, `stop.stop_altitude_m`, `output.report_altitudes_m`.
+    /// `initial.altitude_m`, `stop.stop_altitude_m`, `stop.stop_attitude.armed_below_altitude_m`,
+    /// `output.report_altitudes_m`.
     pub const ALTITUDE: Bounds = Bounds::closed(-2e4, 1e7, "m");
+    /// `stop.stop_mach_below` (ParSim's `MachBelow` range).
+    pub const STOP_MACH: Bounds = Bounds::above(0.0, 200.0, "");
+    /// `stop.stop_dynamic_pressure_below_Pa` (ParSim's `DynamicPressureBelow` range).
+    pub const STOP_DYNAMIC_PRESSURE: Bounds = Bounds::above(0.0, 1e8, "Pa");
+    /// `stop.stop_attitude.max_bay_flow_angle_deg`.
+    pub const BAY_FLOW_ANGLE: Bounds = Bounds::above(0.0, 180.0, "deg");
+    /// `stop.stop_attitude.hold_s`.
+    pub const HOLD: Bounds = Bounds::closed(0.0, 1e4, "s");
     /// The highest start of a `Flat` Earth case \[m\].
     pub const FLAT_TOP_M: f64 = 1e6;
     /// The top of US76 \[m\] (`initial.altitude_m` with `atmosphere: Us76`).

@@ -61,6 +61,9 @@
 //! | `stop.end_time_s` | s | required | [0.001, 1e6] |
 //! | `stop.ground_altitude_m` | m | 0 | [−20 000, 100 000] |
 //! | `stop.stop_altitude_m` | m | none | [−20 000, 1e7] |
+//! | `stop.stop_mach_below` | - | none | (0, 200]; ends the run falling through it |
+//! | `stop.stop_dynamic_pressure_below_Pa` | Pa | none | (0, 1e8]; ends the run falling through it |
+//! | `stop.stop_attitude` | `(max_bay_flow_angle_deg:, hold_s:, armed_below_altitude_m:)` ([`case::AttitudeHold`]) | none | (0, 180] deg, [0, 1e4] s (default 0), [−20 000, 1e7] m (default: everywhere); ends the run when the bay–flow angle has stayed at or below the limit (below the altitude) for `hold_s` |
 //! | `integrator` | `Dop853(rtol:, atol:, max_step_s:)` \| `Dopri5(..)` \| `Rk4(step_s:)` | DOP853, 1e-10, 1e-10 | rtol [1e-14, 0.1], atol [1e-14, 10], steps [1e-6, 1e4] s; RK4: `end_time_s / step_s` ≤ `budget.max_steps` |
 //! | `output.output_step_s` | s | 0.1 | [1e-6, 1e4], and ≥ `end_time_s` / 1e6 (the trajectory's size budget of 1e6 samples, [`MAX_TRAJECTORY_SAMPLES`]) |
 //! | `output.oscillation_windows[].start_s`, `end_s` | s | required | [0, 1e6], end after start |
@@ -104,6 +107,7 @@
 mod aero;
 pub mod case;
 pub mod error;
+mod events;
 pub mod model;
 pub mod output;
 mod run;

@@ -185,6 +185,12 @@ pub enum EventKind {
     GroundImpact,
     /// Falling through `stop.stop_altitude_m` (end of run).
     StopAltitude,
+    /// Falling through `stop.stop_mach_below` (end of run).
+    StopMach,
+    /// Falling through `stop.stop_dynamic_pressure_below_Pa` (end of run).
+    StopDynamicPressure,
+    /// `stop.stop_attitude` held for its time (end of run).
+    StopAttitude,
     /// `stop.end_time_s` reached (end of run).
     EndTime,
 }
@@ -197,6 +203,9 @@ impl EventKind {
             EventKind::AltitudeCrossing { altitude_m } => format!("altitude_{altitude_m}_m"),
             EventKind::GroundImpact => "ground_impact".into(),
             EventKind::StopAltitude => "stop_altitude".into(),
+            EventKind::StopMach => "stop_mach".into(),
+            EventKind::StopDynamicPressure => "stop_dynamic_pressure".into(),
+            EventKind::StopAttitude => "stop_attitude".into(),
             EventKind::EndTime => "end_time".into(),
         }
     }
@@ -309,7 +318,8 @@ pub struct Peak {
 pub struct Summary {
     /// Case name.
     pub name: String,
-    /// Why the run ended: `ground_impact`, `stop_altitude` or `end_time`.
+    /// Why the run ended: `ground_impact`, `stop_altitude`, `stop_mach`,
+    /// `stop_dynamic_pressure`, `stop_attitude` or `end_time`.
     pub end_reason: String,
     /// Maximum Earth-relative speed \[m/s\].
     pub max_speed_m_s: Peak,

@@ -1,11 +1,8 @@
 //! Running a case: validation, model construction, integration with events, sampling.
 //!
-//! Events (edl-ode, located to 1e-10 s on the dense output), by index:
-//! - 0: ground impact, altitude − `stop.ground_altitude_m` falls through 0 (Stop);
-//! - 1: `stop.stop_altitude_m` (if given), falling (Stop);
-//! - 2 and up: every `output.report_altitudes_m`, falling (Record).
-//!
-//! The end time ends the integration otherwise. Samples are taken at t = i · `output_step_s`
+//! Events ([`crate::events`]): ground impact, the stop altitude, Mach number, dynamic
+//! pressure and attitude condition that are given (each ends the run), the report altitudes
+//! (recorded). The end time ends the integration otherwise. Samples are taken at t = i · `output_step_s`
 //! (computed from i, never accumulated) on the integrator's dense output, plus the final state.
 //!
 //! Bounded work and finite outputs (DESIGN.md §5): the integrator's `max_steps` is
@@ -13,8 +10,9 @@
 //! between steps); the number of samples, at most `end_time_s / output_step_s + 2`, is checked
 //! against [`MAX_TRAJECTORY_SAMPLES`] before anything is allocated. Every sample, event and
 //! summary number is checked finite: the first that is not fails the run naming the column or
-//! field and the time ([`SimError::NonFinite`]). Warnings: `stop_altitude_not_reached` (a
-//! `stop.stop_altitude_m` the run never fell through) and `report_altitude_not_crossed`.
+//! field and the time ([`SimError::NonFinite`]). Warnings: `stop_altitude_not_reached`,
+//! `stop_mach_not_reached`, `stop_dynamic_pressure_not_reached`, `stop_attitude_not_reached` (a
+//! stop condition given that did not end the run) and `report_altitude_not_crossed`.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -23,14 +21,12 @@ use edl_core::finite::first_non_finite;
 use edl_core::limits::format_number;
 use edl_core::warning::Warning;
 
-use edl_ode::{
-    Direction, Dop853, Dopri5, EventAction, EventSet, OdeError, Options, Rk4, Solution, Solver,
-    StopReason,
-};
+use edl_ode::{Dop853, Dopri5, OdeError, Options, Rk4, Solution, Solver};
 
 use crate::case::{Integrator, TumSimCase};
 use crate::error::SimError;
-use crate::model::{Model, N, State};
+use crate::events::{Events, Watch};
+use crate::model::{Model, N};
 use crate::output::{COLUMNS, Event, EventKind, RunOutput, Sample, summarize};
 
 /// Most trajectory samples of one run (1 000 000, about 270 MB): a case whose
@@ -46,45 +42,6 @@ const STATE_NAMES: [&str; N] = [
     "r_x_m", "r_y_m", "r_z_m", "v_x_m_s", "v_y_m_s", "v_z_m_s", "q_w", "q_x", "q_y", "q_z",
     "p_rad_s", "q_rad_s", "r_rad_s",
 ];
-
-struct Events<'a> {
-    model: &'a Model,
-    ground_m: f64,
-    stop_m: Option<f64>,
-    report_m: &'a [f64],
-}
-
-impl Events<'_> {
-    fn altitude_of(&self, index: usize) -> f64 {
-        match index {
-            0 => self.ground_m,
-            1 => self.stop_m.unwrap_or(f64::NEG_INFINITY),
-            k => self.report_m[k - 2],
-        }
-    }
-}
-
-impl EventSet<N> for Events<'_> {
-    fn len(&self) -> usize {
-        2 + self.report_m.len()
-    }
-    fn value(&self, index: usize, t: f64, y: &State) -> f64 {
-        if index == 1 && self.stop_m.is_none() {
-            return 1.0;
-        }
-        self.model.altitude(t, y) - self.altitude_of(index)
-    }
-    fn direction(&self, _index: usize) -> Direction {
-        Direction::Falling
-    }
-    fn action(&self, index: usize) -> EventAction {
-        if index < 2 {
-            EventAction::Stop
-        } else {
-            EventAction::Record
-        }
-    }
-}
 
 /// Options of the adaptive integrators: the tolerances, the step limit if any, the budget.
 fn adaptive_options(
@@ -167,12 +124,7 @@ fn run_validated(
     }
     let model = Model::new(case, base_dir, soundings)?;
     let y0 = model.initial_state(case);
-    let events = Events {
-        model: &model,
-        ground_m: case.stop.ground_altitude_m,
-        stop_m: case.stop.stop_altitude_m,
-        report_m: &case.output.report_altitudes_m,
-    };
+    let events = Events::new(&model, case, &y0);
     let budget = &case.budget;
     let max_steps = usize::try_from(budget.max_steps).unwrap_or(usize::MAX);
     // A wall time beyond what `Instant` can represent is no limit.
@@ -307,19 +259,23 @@ fn run_validated(
         sample: samples[0],
     });
     for hit in &solution.recorded {
-        if hit.index >= 2 {
+        if let Watch::ReportAltitude(k) = events.watch(hit.index) {
             ev.push(Event {
                 kind: EventKind::AltitudeCrossing {
-                    altitude_m: case.output.report_altitudes_m[hit.index - 2],
+                    altitude_m: case.output.report_altitudes_m[k],
                 },
                 sample: model.sample(hit.t, &hit.y),
             });
         }
     }
-    let end_kind = match solution.stop {
-        StopReason::Event(hit) if hit.index == 0 => EventKind::GroundImpact,
-        StopReason::Event(_) => EventKind::StopAltitude,
-        StopReason::ReachedEnd => EventKind::EndTime,
+    let end_kind = match events.ended_by(&solution.stop) {
+        Some(Watch::Ground) => EventKind::GroundImpact,
+        Some(Watch::StopAltitude) => EventKind::StopAltitude,
+        Some(Watch::StopMach) => EventKind::StopMach,
+        Some(Watch::StopDynamicPressure) => EventKind::StopDynamicPressure,
+        Some(Watch::StopAttitude) => EventKind::StopAttitude,
+        // Report altitudes are recorded, never stop; the end time.
+        Some(Watch::ReportAltitude(_)) | None => EventKind::EndTime,
     };
     ev.push(Event {
         kind: end_kind,
@@ -336,7 +292,7 @@ fn run_validated(
         &case.output.oscillation_windows,
         solution.stats,
     );
-    summary.warnings = run_warnings(case, &solution);
+    summary.warnings = run_warnings(case, &solution, &events);
     if let Some((path, _)) = first_non_finite(&summary) {
         return Err(SimError::NonFinite {
             quantity: format!("summary field {path}"),
@@ -381,23 +337,72 @@ fn first_non_finite_sample(samples: &[Sample]) -> Option<SimError> {
     None
 }
 
-/// Warnings of a finished run: a stop altitude never reached, report altitudes never crossed.
-fn run_warnings(case: &TumSimCase, solution: &Solution<N>) -> Vec<Warning> {
+/// Warnings of a finished run: a stop condition given that did not end the run, report
+/// altitudes never crossed.
+fn run_warnings(case: &TumSimCase, solution: &Solution<N>, events: &Events<'_>) -> Vec<Warning> {
+    let end = events.ended_by(&solution.stop);
     let mut out = Vec::new();
-    let stopped = matches!(solution.stop, StopReason::Event(hit) if hit.index == 1);
-    if let (Some(h), false) = (case.stop.stop_altitude_m, stopped) {
-        out.push(Warning::new(
+    let s = &case.stop;
+    for (watch, given, code, field) in [
+        (
+            Watch::StopAltitude,
+            s.stop_altitude_m.map(|h| {
+                format!(
+                    "falling through the stop altitude of {} m",
+                    format_number(h)
+                )
+            }),
             "stop_altitude_not_reached",
             "stop.stop_altitude_m",
-            format!(
-                "the run ended at t = {} s without falling through the stop altitude of {} m",
-                format_number(solution.t),
-                format_number(h)
-            ),
-        ));
+        ),
+        (
+            Watch::StopMach,
+            s.stop_mach_below
+                .map(|m| format!("falling through Mach {}", format_number(m))),
+            "stop_mach_not_reached",
+            "stop.stop_mach_below",
+        ),
+        (
+            Watch::StopDynamicPressure,
+            s.stop_dynamic_pressure_below_pa.map(|q| {
+                format!(
+                    "the dynamic pressure falling through {} Pa",
+                    format_number(q)
+                )
+            }),
+            "stop_dynamic_pressure_not_reached",
+            "stop.stop_dynamic_pressure_below_Pa",
+        ),
+        (
+            Watch::StopAttitude,
+            s.stop_attitude.map(|a| {
+                format!(
+                    "the bay–flow angle staying at or below {} deg for {} s",
+                    format_number(a.max_bay_flow_angle_deg),
+                    format_number(a.hold_s)
+                )
+            }),
+            "stop_attitude_not_reached",
+            "stop.stop_attitude",
+        ),
+    ] {
+        if let (Some(condition), false) = (given, end == Some(watch)) {
+            out.push(Warning::new(
+                code,
+                field,
+                format!(
+                    "the run ended at t = {} s without {condition}",
+                    format_number(solution.t)
+                ),
+            ));
+        }
     }
     for (i, h) in case.output.report_altitudes_m.iter().enumerate() {
-        if !solution.recorded.iter().any(|hit| hit.index == i + 2) {
+        if !solution
+            .recorded
+            .iter()
+            .any(|hit| events.watch(hit.index) == Watch::ReportAltitude(i))
+        {
             out.push(Warning::new(
                 "report_altitude_not_crossed",
                 format!("output.report_altitudes_m[{i}]"),

@@ -116,3 +116,88 @@ fn wind_carries_the_body_downwind() {
     // Near the ground the terminal-velocity body moves with nearly the local wind (5 m/s).
     assert!(ve > 4.0 && ve < 8.0, "east velocity at impact {ve}");
 }
+
+/// The drag sphere thrown down at 400 m/s from 3000 m, faster than its terminal speed (about
+/// 190 m/s): it slows, and its Mach number and dynamic pressure fall through the stop values.
+/// Its attitude never changes (drag only, no moments) and its base stays 90° from the vertical
+/// flow, so an attitude condition "bay–flow angle ≤ 95°" holds from the start.
+fn thrown_down(stop: &str) -> TumSimCase {
+    let text = format!(
+        r#"TumSimCase(
+    earth: Wgs84,
+    body: (mass_kg: 14.5939029, inertia_kg_m2: (ixx: 4.88094, iyy: 4.88094, izz: 4.88094)),
+    aero: Drag(reference_area_m2: 0.0182415, cd: Constant(0.47)),
+    initial: (latitude_deg: 45.0, longitude_deg: 10.0, altitude_m: 3000.0, velocity_down_m_s: 400.0),
+    stop: (end_time_s: 200.0, {stop}),
+    output: (output_step_s: 0.01),
+)"#
+    );
+    TumSimCase::from_ron_str(&text, "thrown.ron").unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn mach_dynamic_pressure_and_attitude_stops() {
+    let run = |stop: &str| edl_tumsim::run(&thrown_down(stop)).unwrap_or_else(|e| panic!("{e}"));
+    // Falling through Mach 0.8: located to 1e-10 s, so the Mach number there is 0.8 to 1e-6;
+    // the dynamic-pressure stop, not reached first, is a warning.
+    let out = run("stop_mach_below: 0.8, stop_dynamic_pressure_below_Pa: 1000.0");
+    let s = out.summary();
+    assert_eq!(s.end_reason, "stop_mach");
+    assert_eq!(
+        out.events().last().map(|e| &e.kind),
+        Some(&EventKind::StopMach)
+    );
+    assert!((s.end.mach - 0.8).abs() < 1e-6, "{}", s.end.mach);
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.code == "stop_dynamic_pressure_not_reached")
+    );
+    assert!(!s.warnings.iter().any(|w| w.code == "stop_mach_not_reached"));
+    // Every sample before the stop is faster than Mach 0.8 (a single downward crossing).
+    assert!(
+        out.samples()
+            .iter()
+            .all(|x| x.get("mach").unwrap() >= 0.8 - 1e-9)
+    );
+
+    let out = run("stop_dynamic_pressure_below_Pa: 40000.0");
+    let s = out.summary();
+    assert_eq!(s.end_reason, "stop_dynamic_pressure");
+    let q = out
+        .samples()
+        .last()
+        .and_then(|x| x.get("dynamic_pressure_Pa"))
+        .unwrap();
+    assert!((q / 40000.0 - 1.0).abs() < 1e-9, "{q}");
+
+    // Held from t = 0 for 2 s: the run ends at 2 s (to the event tolerance).
+    let out = run("stop_attitude: (max_bay_flow_angle_deg: 95.0, hold_s: 2.0)");
+    let s = out.summary();
+    assert_eq!(s.end_reason, "stop_attitude");
+    assert!((s.end.time_s - 2.0).abs() < 1e-9, "{}", s.end.time_s);
+    // Never met (90° > 80°): the run goes on to the ground, with a warning.
+    let out = run("stop_attitude: (max_bay_flow_angle_deg: 80.0, hold_s: 2.0)");
+    assert_eq!(out.summary().end_reason, "ground_impact");
+    assert!(
+        out.summary()
+            .warnings
+            .iter()
+            .any(|w| w.code == "stop_attitude_not_reached")
+    );
+    // Armed below 2000 m: held from the crossing of 2000 m, the end 0.5 s later.
+    let out = run(
+        "stop_attitude: (max_bay_flow_angle_deg: 95.0, hold_s: 0.5, armed_below_altitude_m: 2000.0)",
+    );
+    let t_2000 = out
+        .samples()
+        .windows(2)
+        .find(|w| w[1].altitude_m() <= 2000.0 && w[0].altitude_m() > 2000.0)
+        .map(|w| (w[0].time_s(), w[1].time_s()))
+        .expect("fell through 2000 m");
+    let began = out.summary().end.time_s - 0.5;
+    assert!(
+        began >= t_2000.0 && began <= t_2000.1,
+        "{began} not in {t_2000:?}"
+    );
+}

@@ -94,6 +94,7 @@ pub fn drag_only_twin(p: &ParSimCase, tol: f64) -> FlightCase {
             },
             output_step_s: 0.1,
             bay_normal_body: [-1.0, 0.0, 0.0],
+            attitude_handoff: None,
         },
         descent_body: p.body.clone(),
         stages: p.stages.clone(),

@@ -11,10 +11,11 @@ the minimum is the least disturbed run). The Rust side gives two times: `simulat
 trajectory columns, events and summary as Rust data, the same work `edl.run` does before
 converting to numpy arrays and dicts). The overhead is edl.run / in_memory - 1.
 
-Run as a script (`python tests/test_speed.py`) it prints the figures of benches/README.md.
-As tests, the issue's bars (overhead <= 5 %, us76 <= 50 ms) are asserted when
-EDL_SPEED_BARS=1; otherwise (CI on a shared machine) bounds four times as loose catch
-regressions without failing on a busy machine.
+A benchmark, not a test: `python benches/speed.py` (in the virtual environment after
+`maturin develop --release`) prints the figures of benches/README.md ("Python bindings"). It is
+not collected by pytest (CI runs `pytest tests`): a wall-clock bar fails on a busy machine
+whatever the code does. With EDL_SPEED_BARS=1 it also asserts the issue's bars (overhead
+<= 5 %, us76 over 10^6 altitudes <= 50 ms) and exits non-zero when one is missed.
 """
 
 import os
@@ -61,18 +62,6 @@ def us76_seconds(repeats=30, n=1_000_000):
     return best
 
 
-def test_python_overhead_of_a_run():
-    py, simulate, memory = run_overhead()
-    overhead = py / memory - 1
-    assert overhead <= (0.05 if STRICT else 0.20), (py, memory, overhead)
-    assert simulate < py
-
-
-def test_us76_over_a_million_altitudes():
-    seconds = us76_seconds()
-    assert seconds <= (0.050 if STRICT else 0.200), seconds
-
-
 if __name__ == "__main__":
     py, simulate, memory = run_overhead(repeats=1000)
     print(f"Stratos III (stratos3_alpha0.ron), min of 1000 interleaved runs:")
@@ -87,3 +76,8 @@ if __name__ == "__main__":
         (lambda s: (edl.us76(z), time.perf_counter() - s)[1])(time.perf_counter()) for _ in range(50)
     )
     print(f"edl.us76 over 1e6 altitudes (0 to 86 km), min of 50: {best * 1e3:.1f} ms")
+    if STRICT:
+        overhead = py / memory - 1
+        assert overhead <= 0.05, f"overhead {100 * overhead:.1f} % > 5 %"
+        assert seconds <= 0.050, f"us76 {seconds * 1e3:.1f} ms > 50 ms"
+        print("bars met: overhead <= 5 %, us76 <= 50 ms")
