@@ -994,6 +994,14 @@ fn within(field: &str, v: f64, bounds: Bounds) -> Result<(), CaseError> {
     bounds.check(v).map_err(|reason| invalid(field, v, &reason))
 }
 
+/// [`within`] for element `k` of the list `field`: the path `field[k]` is formatted only for
+/// an error (validation runs before every run, and a coefficient table has hundreds of values).
+fn within_element(field: &str, k: usize, v: f64, bounds: Bounds) -> Result<(), CaseError> {
+    bounds
+        .check(v)
+        .map_err(|reason| invalid(&format!("{field}[{k}]"), v, &reason))
+}
+
 /// An edl-atmos validation error as a case error under `prefix` (`atmosphere`, `wind`).
 fn atmos_error(prefix: &str, whole: &str, e: &edl_atmos::AtmosError) -> CaseError {
     match e.parameter() {
@@ -1140,7 +1148,7 @@ fn strictly_increasing(field: &str, x: &[f64], bounds: Bounds) -> Result<(), Cas
         ));
     }
     for (k, v) in x.iter().enumerate() {
-        within(&format!("{field}[{k}]"), *v, bounds)?;
+        within_element(field, k, *v, bounds)?;
         if k > 0 && *v <= x[k - 1] {
             return Err(invalid(
                 &format!("{field}[{k}]"),
@@ -1183,14 +1191,16 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                     ),
                 ));
             }
+            let values_field = format!("{field}.values");
             for (k, v) in values.iter().enumerate() {
-                within(&format!("{field}.values[{k}]"), *v, COEFFICIENT)?;
+                within_element(&values_field, k, *v, COEFFICIENT)?;
             }
             Ok(())
         }
         Coefficient::Series { mach, c0, c2, c4 } => {
             strictly_increasing(&format!("{field}.mach"), mach, MACH)?;
             for (name, terms, optional) in [("c0", c0, false), ("c2", c2, true), ("c4", c4, true)] {
+                let terms_field = format!("{field}.{name}");
                 if optional && terms.is_empty() {
                     continue;
                 }
@@ -1202,7 +1212,7 @@ pub(crate) fn validate_coefficient(field: &str, c: &Coefficient) -> Result<(), C
                     ));
                 }
                 for (k, v) in terms.iter().enumerate() {
-                    within(&format!("{field}.{name}[{k}]"), *v, COEFFICIENT)?;
+                    within_element(&terms_field, k, *v, COEFFICIENT)?;
                 }
             }
             Ok(())
