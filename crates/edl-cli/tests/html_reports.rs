@@ -194,6 +194,7 @@ fn every_examples_report_loads_in_a_browser() {
     for (case, extra) in [
         ("stratos3_wind", Some("Envelope checks")),
         ("stratos3_tumsim", None),
+        ("payload_attitude_handoff", Some("Hand-off")),
     ] {
         let out = dir.join(case);
         let file = ex.join(format!("{case}.ron"));

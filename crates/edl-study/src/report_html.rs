@@ -4,8 +4,9 @@
 //! Every plot is inlined as SVG (the `<?xml …?>` prolog, if any, dropped); the styles are one
 //! inline `<style>` with a print section (A4, no shadows, a plot never split across pages).
 //! Sections: the title (the case's or study's name); a summary table; the envelope checks
-//! coloured pass (green) or fail (red) with their margins; the events (run) or the analysis
-//! tables (study: statistics of the key metrics with labels and units, the probability of each
+//! coloured pass (green) or fail (red) with their margins; for a flight the hand-off (what
+//! ended the free fall, the state and attitude then, the deployment check); the events (run) or
+//! the analysis tables (study: statistics of the key metrics with labels and units, the probability of each
 //! violation with its 95 % Wilson interval, the optimum of a grid, the landing spread); the
 //! warnings; what was left out and why; every plot; and the provenance (edl version, git
 //! revision, input hash, seed). Text is escaped (`&`, `<`, `>`, `"`); numbers go through
@@ -242,6 +243,61 @@ fn envelope_rows(summary: &serde_json::Value) -> Vec<(Option<bool>, Vec<String>)
     rows
 }
 
+/// The hand-off of a flight's summary (`handoff`, edl-flight): what ended the free fall, the
+/// state and attitude then, and the deployment check's rows (check, value, limit, margin,
+/// pass). `None` for a summary without a hand-off.
+fn handoff_rows(
+    summary: &serde_json::Value,
+) -> Option<(
+    Vec<(Option<bool>, Vec<String>)>,
+    Vec<(Option<bool>, Vec<String>)>,
+)> {
+    let h = summary.get("handoff")?.as_object()?;
+    let num = |k: &str| h.get(k).and_then(serde_json::Value::as_f64);
+    let mut state = vec![(
+        None,
+        vec![
+            "ended by".to_string(),
+            h.get("reason")
+                .and_then(|r| r.as_str())
+                .unwrap_or("–")
+                .replace('_', " "),
+        ],
+    )];
+    for key in [
+        "time_s",
+        "altitude_m",
+        "speed_m_s",
+        "mach",
+        "dynamic_pressure_Pa",
+        "bay_flow_angle_deg",
+        "alpha_total_deg",
+        "rate_deg_s",
+    ] {
+        if let Some(x) = num(key) {
+            state.push((None, vec![with_unit(key), fmt_sig(x)]));
+        }
+    }
+    let mut checks = Vec::new();
+    let deployment = h.get("deployment").and_then(|d| d.as_object());
+    for (check, c) in deployment.into_iter().flatten() {
+        let Some(c) = c.as_object() else { continue };
+        let value = |k: &str| c.get(k).and_then(serde_json::Value::as_f64);
+        let pass = c.get("pass").and_then(serde_json::Value::as_bool);
+        checks.push((
+            pass,
+            vec![
+                check.replace('_', " "),
+                value("value").map_or("–".into(), fmt_sig),
+                value("limit").map_or("–".into(), |l| format!("≤ {}", fmt_sig(l))),
+                value("margin").map_or("–".into(), fmt_sig),
+                if pass == Some(true) { "pass" } else { "fail" }.to_string(),
+            ],
+        ));
+    }
+    Some((state, checks))
+}
+
 /// The report of a single run (module docs), from its summary (with provenance), its events
 /// (label, time \[s\]) and the plots written into `dir`.
 pub fn run_report(
@@ -271,6 +327,16 @@ pub fn run_report(
             &["stage", "check", "value", "allowed", "margin", "status"],
             &envelope,
         );
+    }
+    if let Some((state, checks)) = handoff_rows(summary) {
+        page.h2("Hand-off");
+        page.table(&["quantity", "value"], &state);
+        if !checks.is_empty() {
+            page.table(
+                &["deployment check", "value", "allowed", "margin", "status"],
+                &checks,
+            );
+        }
     }
     page.h2("Events");
     let rows: Vec<(Option<bool>, Vec<String>)> = events
