@@ -198,8 +198,11 @@ fn summary_numbers(summary: &serde_json::Value) -> Vec<(String, f64)> {
     out
 }
 
+/// The rows of a table: each with its pass/fail colour (none: uncoloured) and its cells.
+type Rows = Vec<(Option<bool>, Vec<String>)>;
+
 /// The envelope checks of a ParSim summary: (stage, check, value, limits, margin, pass).
-fn envelope_rows(summary: &serde_json::Value) -> Vec<(Option<bool>, Vec<String>)> {
+fn envelope_rows(summary: &serde_json::Value) -> Rows {
     let mut rows = Vec::new();
     for stage in summary
         .get("stages")
@@ -246,12 +249,7 @@ fn envelope_rows(summary: &serde_json::Value) -> Vec<(Option<bool>, Vec<String>)
 /// The hand-off of a flight's summary (`handoff`, edl-flight): what ended the free fall, the
 /// state and attitude then, and the deployment check's rows (check, value, limit, margin,
 /// pass). `None` for a summary without a hand-off.
-fn handoff_rows(
-    summary: &serde_json::Value,
-) -> Option<(
-    Vec<(Option<bool>, Vec<String>)>,
-    Vec<(Option<bool>, Vec<String>)>,
-)> {
+fn handoff_rows(summary: &serde_json::Value) -> Option<(Rows, Rows)> {
     let h = summary.get("handoff")?.as_object()?;
     let num = |k: &str| h.get(k).and_then(serde_json::Value::as_f64);
     let mut state = vec![(
@@ -315,7 +313,7 @@ pub fn run_report(
     };
     let mut page = Page::new(&title);
     page.h2("Summary");
-    let rows: Vec<(Option<bool>, Vec<String>)> = summary_numbers(summary)
+    let rows: Rows = summary_numbers(summary)
         .into_iter()
         .map(|(k, x)| (None, vec![with_unit(&k), fmt_sig(x)]))
         .collect();
@@ -339,7 +337,7 @@ pub fn run_report(
         }
     }
     page.h2("Events");
-    let rows: Vec<(Option<bool>, Vec<String>)> = events
+    let rows: Rows = events
         .iter()
         .map(|(l, t)| (None, vec![l.clone(), fmt_sig(*t)]))
         .collect();
@@ -410,7 +408,7 @@ pub fn study_report(
         ],
     );
     page.h2("Envelope checks and constraints");
-    let rows: Vec<(Option<bool>, Vec<String>)> = a
+    let rows: Rows = a
         .violations
         .iter()
         .map(|(label, k, n)| {
@@ -445,7 +443,7 @@ pub fn study_report(
         &rows,
     );
     page.h2("Key metrics");
-    let rows: Vec<(Option<bool>, Vec<String>)> = key_metrics(spec, table)
+    let rows: Rows = key_metrics(spec, table)
         .into_iter()
         .filter_map(|k| {
             let st = a.statistics.get(k).cloned().flatten()?;
@@ -476,7 +474,7 @@ pub fn study_report(
         match a.optimum {
             Some(i) => {
                 let row = &table.rows[i];
-                let mut rows: Vec<(Option<bool>, Vec<String>)> = table
+                let mut rows: Rows = table
                     .parameters
                     .iter()
                     .zip(&row.inputs)
