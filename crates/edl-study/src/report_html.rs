@@ -201,6 +201,37 @@ fn summary_numbers(summary: &serde_json::Value) -> Vec<(String, f64)> {
 /// The rows of a table: each with its pass/fail colour (none: uncoloured) and its cells.
 type Rows = Vec<(Option<bool>, Vec<String>)>;
 
+/// One limit check (ParSim's `LimitCheck` or `RangeCheck` as JSON: `value`, `limit` or
+/// `min`/`max`, `margin`, `pass`): its pass flag and the cells check, value, allowed, margin,
+/// status.
+fn check_row(
+    check: &str,
+    c: &serde_json::Map<String, serde_json::Value>,
+) -> (Option<bool>, Vec<String>) {
+    let num = |k: &str| c.get(k).and_then(serde_json::Value::as_f64);
+    let pass = c.get("pass").and_then(serde_json::Value::as_bool);
+    let limits = match (num("limit"), num("min"), num("max")) {
+        (Some(l), _, _) => format!("≤ {}", fmt_sig(l)),
+        (None, Some(a), Some(b)) => format!("[{}, {}]", fmt_sig(a), fmt_sig(b)),
+        _ => "–".to_string(),
+    };
+    let status = match pass {
+        Some(true) => "pass",
+        Some(false) => "fail",
+        None => "–",
+    };
+    (
+        pass,
+        vec![
+            check.replace('_', " "),
+            num("value").map_or("–".into(), fmt_sig),
+            limits,
+            num("margin").map_or("–".into(), fmt_sig),
+            status.to_string(),
+        ],
+    )
+}
+
 /// The envelope checks of a ParSim summary: (stage, check, value, limits, margin, pass).
 fn envelope_rows(summary: &serde_json::Value) -> Rows {
     let mut rows = Vec::new();
@@ -219,28 +250,9 @@ fn envelope_rows(summary: &serde_json::Value) -> Rows {
         };
         for (check, c) in env {
             let Some(c) = c.as_object() else { continue };
-            let num = |k: &str| c.get(k).and_then(serde_json::Value::as_f64);
-            let pass = c.get("pass").and_then(serde_json::Value::as_bool);
-            let limits = match (num("limit"), num("min"), num("max")) {
-                (Some(l), _, _) => format!("≤ {}", fmt_sig(l)),
-                (None, Some(a), Some(b)) => format!("[{}, {}]", fmt_sig(a), fmt_sig(b)),
-                _ => "–".to_string(),
-            };
-            rows.push((
-                pass,
-                vec![
-                    name.to_string(),
-                    check.replace('_', " "),
-                    num("value").map_or("–".into(), fmt_sig),
-                    limits,
-                    num("margin").map_or("–".into(), fmt_sig),
-                    match pass {
-                        Some(true) => "pass".into(),
-                        Some(false) => "fail".into(),
-                        None => "–".into(),
-                    },
-                ],
-            ));
+            let (pass, mut cells) = check_row(check, c);
+            cells.insert(0, name.to_string());
+            rows.push((pass, cells));
         }
     }
     rows
@@ -276,23 +288,13 @@ fn handoff_rows(summary: &serde_json::Value) -> Option<(Rows, Rows)> {
             state.push((None, vec![with_unit(key), fmt_sig(x)]));
         }
     }
-    let mut checks = Vec::new();
-    let deployment = h.get("deployment").and_then(|d| d.as_object());
-    for (check, c) in deployment.into_iter().flatten() {
-        let Some(c) = c.as_object() else { continue };
-        let value = |k: &str| c.get(k).and_then(serde_json::Value::as_f64);
-        let pass = c.get("pass").and_then(serde_json::Value::as_bool);
-        checks.push((
-            pass,
-            vec![
-                check.replace('_', " "),
-                value("value").map_or("–".into(), fmt_sig),
-                value("limit").map_or("–".into(), |l| format!("≤ {}", fmt_sig(l))),
-                value("margin").map_or("–".into(), fmt_sig),
-                if pass == Some(true) { "pass" } else { "fail" }.to_string(),
-            ],
-        ));
-    }
+    let checks = h
+        .get("deployment")
+        .and_then(|d| d.as_object())
+        .into_iter()
+        .flatten()
+        .filter_map(|(check, c)| Some(check_row(check, c.as_object()?)))
+        .collect();
     Some((state, checks))
 }
 
