@@ -319,12 +319,20 @@ fn json_numbers(v: &Value, path: &str, numeric: &mut BTreeSet<String>, nulls: &m
             }
         }
         Value::String(s) => {
-            if s.parse::<f64>().is_ok_and(|x| !x.is_finite()) {
+            if spells_non_finite(s) {
                 nulls.push(format!("{path} = \"{s}\""));
             }
         }
         Value::Bool(_) => {}
     }
+}
+
+/// A string that spells a non-finite float (`inf`, `-Infinity`, `NaN`, ...), as a writer that
+/// formats a float into text makes it. Not a digit string whose exponent overflows: a hash such
+/// as `0477680e18267225` parses as infinity but is no number.
+fn spells_non_finite(s: &str) -> bool {
+    let word = s.trim().trim_start_matches(['+', '-']).to_ascii_lowercase();
+    matches!(word.as_str(), "inf" | "infinity" | "nan")
 }
 
 fn files_under(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
@@ -632,6 +640,12 @@ mod tests {
             found.non_finite[0],
             "summary.json: non-finite string at .a = \"-inf\""
         );
+        // A hash whose digits happen to read as an overflowing float is not a number.
+        std::fs::write(
+            dir.join("summary.json"),
+            r#"{"a": 1.0, "h": "0477680e18267225"}"#,
+        )?;
+        assert!(scan_outputs(&dir, &numeric, None).non_finite.is_empty());
         assert_eq!(
             non_finite_words("a\nspeed inf m/s\nNaNx"),
             ["line 2: speed inf m/s"]
