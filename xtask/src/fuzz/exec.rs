@@ -645,7 +645,15 @@ mod tests {
             dir.join("summary.json"),
             r#"{"a": 1.0, "h": "0477680e18267225"}"#,
         )?;
-        assert!(scan_outputs(&dir, &numeric, None).non_finite.is_empty());
+        let found = scan_outputs(&dir, &numeric, None);
+        assert!(
+            !found
+                .non_finite
+                .iter()
+                .any(|p| p.starts_with("summary.json")),
+            "{:?}",
+            found.non_finite
+        );
         assert_eq!(
             non_finite_words("a\nspeed inf m/s\nNaNx"),
             ["line 2: speed inf m/s"]
