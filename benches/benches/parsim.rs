@@ -18,13 +18,16 @@
 //! input formed from the previous evaluation's output). Target: the α = 0 run ≤ 1.4× its floor.
 //! Before the samples the bench prints each run's evaluations and a rough ratio run / floor
 //! (best of 5 rounds of 100 of each, wall clock, whatever the load of the moment).
+//! `<run>_integrator_floor` times [`RhsFloor::integrate_phases`]: the run's phases integrated
+//! by Dopri5 with the run's options and nothing else (no events, no recorder, no rows): what
+//! the integration costs before anything is reported.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use edl_parsim::{ParSimCase, RhsFloor, run, run_in};
+use edl_parsim::{ParSimCase, RhsFloor, run, run_in, run_summary_in};
 
 fn examples() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples")
@@ -74,22 +77,33 @@ fn run_and_floor(
         Ok(o) => o.summary().landing.drift_m,
         Err(_) => f64::NAN,
     };
-    let (t_run, t_floor) = (
+    let integrate = || floor.integrate_phases().map_or(f64::NAN, |(_, y)| y[3]);
+    let (t_run, t_floor, t_integrator) = (
         best_time(one_run),
         best_time(|| floor.chain(black_box(n))[3]),
+        best_time(integrate),
     );
     println!(
         "{name}: {n} RHS; run {:.1} µs, floor {:.1} µs ({:.1} ns an evaluation), \
-         run / floor = {:.2}",
+         integrator floor {:.1} µs; run / floor = {:.2}, integrator floor / floor = {:.2}",
         t_run * 1e6,
         t_floor * 1e6,
         t_floor * 1e9 / n as f64,
-        t_run / t_floor
+        t_integrator * 1e6,
+        t_run / t_floor,
+        t_integrator / t_floor
     );
     group.bench_function(name, |b| b.iter(one_run));
+    group.bench_function(format!("{name}_summary_only"), |b| {
+        b.iter(|| match run_summary_in(black_box(case), Some(dir)) {
+            Ok(s) => s.landing.drift_m,
+            Err(_) => f64::NAN,
+        })
+    });
     group.bench_function(format!("{name}_rhs_floor"), |b| {
         b.iter(|| floor.chain(black_box(n)))
     });
+    group.bench_function(format!("{name}_integrator_floor"), |b| b.iter(integrate));
 }
 
 fn stratos3(c: &mut Criterion) {

@@ -12,19 +12,25 @@
 //! y_i = y(sample) + c·f_{i−1} with c = 1e-6 s (a tiny stage step), so that the chain cannot be
 //! overlapped by the processor beyond what a step's stages allow.
 //!
+//! The integrator's floor ([`RhsFloor::integrate_phases`]) is the run's integration with
+//! nothing around it: each phase integrated by Dopri5 with the run's options (tolerances, step
+//! limit, initial step) from the run's state at the phase's start to the time its event was
+//! located, without event functions, recorder, maxima or rows. What a run costs beyond it is
+//! the price of what the run reports.
+//!
 //! The set-up ([`RhsFloor::new`]: validation, loading the atmosphere and wind, one run to record
 //! the samples) is outside what [`RhsFloor::chain`] does; the chain builds the models of the
 //! run's phases (one per phase, as the run does) and evaluates.
 
 use std::path::Path;
 
-use edl_ode::OdeSystem;
+use edl_ode::{Dopri5, NoEvents, OdeSystem, Solver};
 
 use crate::case::ParSimCase;
 use crate::error::SimError;
 use crate::geometry::Geometry;
 use crate::model::{Air, CanopyAero, Model, PhaseConfig, RawRow, State};
-use crate::sim::{Budget, canopies_of, run_from};
+use crate::sim::{Budget, PhaseSpan, canopies_of, phase_options, run_from};
 
 /// Stage step of the chain's coupling y_i = y(sample) + c·f_{i−1} \[s\].
 const COUPLING_S: f64 = 1e-6;
@@ -39,6 +45,7 @@ pub struct RhsFloor<'a> {
     mass_kg: f64,
     configs: Vec<PhaseConfig>,
     samples: Vec<RawRow>,
+    spans: Vec<PhaseSpan>,
     rhs_evaluations: u64,
 }
 
@@ -58,6 +65,7 @@ impl<'a> RhsFloor<'a> {
             mass_kg: case.body.mass_kg,
             configs: data.configs,
             samples: data.rows,
+            spans: data.spans,
             rhs_evaluations: data.summary.stats.rhs_evaluations,
         })
     }
@@ -67,10 +75,9 @@ impl<'a> RhsFloor<'a> {
         self.rhs_evaluations
     }
 
-    /// `n` dependent right-hand-side evaluations along the trajectory; returns the last one.
-    pub fn chain(&self, n: u64) -> [f64; 6] {
-        let models: Vec<Model<'_>> = self
-            .configs
+    /// The models of the run's phases, one per configuration.
+    fn models(&self) -> Vec<Model<'_>> {
+        self.configs
             .iter()
             .map(|c| {
                 Model::new(
@@ -82,7 +89,32 @@ impl<'a> RhsFloor<'a> {
                     c,
                 )
             })
-            .collect();
+            .collect()
+    }
+
+    /// The integrator's floor (module documentation): every phase integrated as the run
+    /// integrates it, without events or recording; returns the right-hand-side evaluations
+    /// and the state at the last phase's end (`None` if an integration fails).
+    pub fn integrate_phases(&self) -> Option<(u64, [f64; 6])> {
+        let models = self.models();
+        let ig = &self.case.integration;
+        let mut evaluations = 0;
+        let mut y = State::zeros();
+        for s in &self.spans {
+            let model = models.get(s.config as usize)?;
+            let options = phase_options(ig, s.h_max, s.h_initial, s.t1 - s.t0);
+            let sol = Dopri5::new(options)
+                .integrate(model, s.t0, s.y0, s.t1, &NoEvents, |_| {})
+                .ok()?;
+            evaluations += sol.stats.rhs_evaluations;
+            y = sol.y;
+        }
+        Some((evaluations, [y[0], y[1], y[2], y[3], y[4], y[5]]))
+    }
+
+    /// `n` dependent right-hand-side evaluations along the trajectory; returns the last one.
+    pub fn chain(&self, n: u64) -> [f64; 6] {
+        let models = self.models();
         let m = self.samples.len() as u64;
         let mut f = State::zeros();
         if m == 0 || models.is_empty() {
@@ -141,5 +173,32 @@ mod tests {
         let speed = (last[0] * last[0] + last[1] * last[1] + last[2] * last[2]).sqrt();
         assert!((speed - landing).abs() < 1e-5, "{speed} vs {landing}");
         assert_eq!(floor.chain(0), [0.0; 6]);
+    }
+
+    /// The integrator's floor makes the run's steps: its evaluations are the run's, but for
+    /// the last step of each phase (which reaches the event's time instead of locating it),
+    /// and it ends where the run lands.
+    #[test]
+    fn the_integrator_floor_retraces_the_run() {
+        let case = stratos3();
+        let floor = match RhsFloor::new(&case, None) {
+            Ok(f) => f,
+            Err(e) => panic!("{e}"),
+        };
+        let Some((evaluations, y)) = floor.integrate_phases() else {
+            panic!("the floor's integration failed");
+        };
+        let run_evaluations = floor.rhs_evaluations();
+        let phases = floor.spans.len() as u64;
+        assert!(
+            evaluations.abs_diff(run_evaluations) <= 6 * phases,
+            "{evaluations} vs {run_evaluations} over {phases} phases"
+        );
+        // the run's landing is located on its last step's interpolant, the floor's is that
+        // step's end: the same state to the interpolant's error (1.2e-8 m, 1.7e-8 m/s seen)
+        let landing = floor.samples.last().map(|s| s.y).unwrap_or_default();
+        for (i, (a, b)) in y.iter().zip(landing.iter()).enumerate() {
+            assert!((a - b).abs() < 1e-6, "component {i}: {a} vs {b}");
+        }
     }
 }

@@ -106,9 +106,38 @@ fn quantity_name(case: &ParSimCase, k: usize) -> String {
 pub(crate) struct RunData {
     pub rows: Vec<RawRow>,
     pub configs: Vec<PhaseConfig>,
+    /// The integrations of the phases, when the rows are kept (for [`crate::RhsFloor`]).
+    pub spans: Vec<PhaseSpan>,
     pub phases: Vec<String>,
     pub events: Vec<Event>,
     pub summary: Summary,
+}
+
+/// One phase's integration as the run made it: its configuration (index into
+/// [`RunData::configs`]), start, end (the event or timer that ended it) and step options.
+#[derive(Clone, Debug)]
+pub(crate) struct PhaseSpan {
+    pub config: u32,
+    pub t0: f64,
+    pub y0: State,
+    pub t1: f64,
+    pub h_max: f64,
+    pub h_initial: Option<f64>,
+}
+
+/// Dopri5's options of a phase: the case's tolerances scaled by [`TOLERANCE_SCALE`].
+pub(crate) fn phase_options(
+    ig: &crate::case::Integration,
+    h_max: f64,
+    h_initial: Option<f64>,
+    t_span: f64,
+) -> Options<6> {
+    let options =
+        Options::<6>::new(TOLERANCE_SCALE * ig.rtol, TOLERANCE_SCALE * ig.atol).with_h_max(h_max);
+    match h_initial {
+        Some(h) => options.with_h_initial(h.min(h_max).min(t_span).max(1e-9)),
+        None => options,
+    }
 }
 
 /// Runs the (validated) case in the resolved atmosphere `air` with the body mass multiplied by
@@ -169,6 +198,7 @@ pub(crate) fn run_from(
     let ground = case.ground_altitude_m;
     let landing_state: State;
     let mut h_initial: Option<f64> = None;
+    let mut spans = Vec::new();
     loop {
         sim.theta_ref = rec.theta_reference(&sim.geo);
         rec.phase = sim.label();
@@ -199,14 +229,11 @@ pub(crate) fn run_from(
                 reached: sim.reached_at(rec.last),
             });
         }
-        let mut options = Options::<6>::new(TOLERANCE_SCALE * ig.rtol, TOLERANCE_SCALE * ig.atol)
-            .with_h_max(h_max)
+        let options = phase_options(ig, h_max, h_initial, t_end - sim.t)
             .with_max_steps(usize::try_from(remaining).unwrap_or(usize::MAX))
             .with_deadline(budget.deadline);
-        if let Some(h) = h_initial {
-            options = options.with_h_initial(h.min(h_max).min(t_end - sim.t).max(1e-9));
-        }
         let mut solver = Dopri5::new(options);
+        let (phase_t0, phase_y0, phase_h_initial) = (sim.t, sim.y, h_initial);
         let conds = sim.conds.clone();
         let events = Events {
             model: &model,
@@ -299,6 +326,19 @@ pub(crate) fn run_from(
         sim.t = sol.t;
         sim.y = sol.y;
         sim.theta_ref = rec.theta_reference(&sim.geo);
+        if keep_rows {
+            spans.push(PhaseSpan {
+                config: rec.config,
+                t0: phase_t0,
+                y0: phase_y0,
+                t1: match &sol.stop {
+                    StopReason::Event(hit) => hit.t,
+                    StopReason::ReachedEnd => sol.t,
+                },
+                h_max,
+                h_initial: phase_h_initial,
+            });
+        }
         match sol.stop {
             StopReason::Event(hit) => {
                 sim.t = hit.t;
@@ -510,6 +550,7 @@ pub(crate) fn run_from(
     Ok(RunData {
         rows: rec.rows,
         configs: sim.configs,
+        spans,
         phases: sim.phases,
         events: sim.events,
         summary,
