@@ -115,6 +115,10 @@ pub struct DeploymentCheck {
 
 /// Range of `deployment_check.max_bay_flow_angle_deg`.
 pub const BAY_FLOW_ANGLE: Bounds = Bounds::above(0.0, 180.0, "deg");
+/// Range of `descent_body.mass_kg`, ParSim's `body.mass_kg` range: the value is replaced by
+/// `free_fall.body.mass_kg` (one body, one mass, with a warning), but a mass no body has is
+/// still an input error.
+pub const DESCENT_MASS: Bounds = Bounds::closed(1e-3, 1e6, "kg");
 /// Range of `deployment_check.max_rate_deg_s`.
 pub const RATE: Bounds = Bounds::above(0.0, 1e5, "deg/s");
 
@@ -217,6 +221,10 @@ impl FlightCase {
                 "must hold at least one stage: the first one's trigger ends the free fall",
             ));
         }
+        let m = self.descent_body.mass_kg;
+        DESCENT_MASS
+            .check(m)
+            .map_err(|reason| CaseError::invalid("descent_body.mass_kg", m, &reason))?;
         let c = &self.deployment_check;
         for (field, limit, bounds) in [
             (

@@ -75,6 +75,12 @@ fn errors_name_the_flight_file_field() {
             "nose_radius_m: 0.0",
             "descent_body.nose_radius_m",
         ),
+        // replaced by the free fall's mass, but still no mass a body has (mutation suite)
+        (
+            "descent_body: (\n        mass_kg: 16.0",
+            "descent_body: (\n        mass_kg: inf",
+            "descent_body.mass_kg",
+        ),
         (
             "latitude_deg: 36.85",
             "latitude_deg: 95.0",

@@ -409,6 +409,89 @@ pub enum Trigger {
         /// The triggers (at least one).
         triggers: Vec<Trigger>,
     },
+    /// A barometric altimeter's filtered reading at or below a value, at one of its samples
+    /// ([`crate::sensor`]: noise, first-order lag, sample rate); fires at once if its first
+    /// sample, at arming, is already there.
+    BarometricBelow {
+        /// Altitude \[m\] the filtered reading must reach.
+        altitude_m: f64,
+        /// The altimeter.
+        #[serde(default)]
+        sensor: BaroSensor,
+    },
+    /// `delay_s` after a barometric altimeter detects apogee: the first sample whose filtered
+    /// reading is below the previous one ([`crate::sensor`]).
+    AfterApogee {
+        /// Time from the detection to the trigger \[s\] (default 0).
+        #[serde(default)]
+        delay_s: f64,
+        /// The altimeter.
+        #[serde(default)]
+        sensor: BaroSensor,
+    },
+}
+
+/// A barometric altimeter as a trigger sees it ([`crate::sensor`]): the true altitude plus
+/// Gaussian noise, sampled at a fixed rate from the moment its stage is armed, through a
+/// first-order lag. The defaults are an ideal sensor sampled at 100 Hz.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaroSensor {
+    /// Standard deviation of each sample's noise \[m\] (default 0).
+    #[serde(default)]
+    pub noise_m: f64,
+    /// Time constant τ of the first-order lag \[s\] (default 0: no lag).
+    #[serde(default)]
+    pub lag_s: f64,
+    /// Samples per second \[Hz\] (default 100).
+    #[serde(default = "default_sample_rate")]
+    pub sample_rate_hz: f64,
+    /// Seed of the noise (default 0): the same seed, the same noise, bit for bit. A whole
+    /// number in [0, 2⁶⁴); a number with a fraction (what a study's draw from a continuous
+    /// distribution gives, e.g. `Uniform(low: 0, high: 1e9)`) is rounded down.
+    #[serde(default, deserialize_with = "whole_seed")]
+    pub seed: u64,
+}
+
+fn default_sample_rate() -> f64 {
+    100.0
+}
+
+/// A seed from a whole number, or from a non-negative number rounded down ([`BaroSensor::seed`]).
+fn whole_seed<'de, D: serde::Deserializer<'de>>(d: D) -> Result<u64, D::Error> {
+    struct Seed;
+    impl serde::de::Visitor<'_> for Seed {
+        type Value = u64;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a seed: a number in [0, 2^64), rounded down")
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<u64, E> {
+            Ok(v)
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<u64, E> {
+            u64::try_from(v).map_err(|_| E::invalid_value(serde::de::Unexpected::Signed(v), &self))
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<u64, E> {
+            // 2^64 as f64 is exact; `as` saturates, so the range is checked first
+            if (0.0..18_446_744_073_709_551_616.0).contains(&v) {
+                Ok(v.floor() as u64)
+            } else {
+                Err(E::invalid_value(serde::de::Unexpected::Float(v), &self))
+            }
+        }
+    }
+    d.deserialize_any(Seed)
+}
+
+impl Default for BaroSensor {
+    fn default() -> Self {
+        BaroSensor {
+            noise_m: 0.0,
+            lag_s: 0.0,
+            sample_rate_hz: default_sample_rate(),
+            seed: 0,
+        }
+    }
 }
 
 /// Opening (inflation) models; equations in [`crate::opening`].

@@ -289,10 +289,17 @@
 //! `max_time_s`; after `initial.time_s`; at once if armed later), `TimeAfterPrevious(time_s:)`
 //! (the same range; after the previous stage's trigger), `MachBelow(mach:)` ((0, 200]) and
 //! `DynamicPressureBelow(dynamic_pressure_Pa:)` ((0, 1e8] Pa) (a downward crossing after
-//! arming: "after the peak"), `FirstOf(triggers: [..])` (at least one). A trigger that can never
-//! fire (an altitude at or below the ground, a time at or beyond `max_time_s`, an empty
-//! `FirstOf`) is a validation error; a trigger above the initial altitude is allowed (it fires
-//! when armed).
+//! arming: "after the peak"), `FirstOf(triggers: [..])` (at least one). A barometric altimeter
+//! ([`sensor`]: noise, first-order lag, sample rate, sampled from arming) fires
+//! `BarometricBelow(altitude_m:, sensor:)` (the altitude as `AltitudeBelow`) at its first
+//! filtered reading at or below the altitude, and `AfterApogee(delay_s:, sensor:)` (the delay as
+//! `time_s`) that long after its first reading below the previous one; `sensor: (noise_m:` [0,
+//! 1e4] m, default 0`, lag_s:` [0, 1000] s, default 0`, sample_rate_hz:` (0, 1e4] Hz, default
+//! 100, and at most 1e8 samples over `max_time_s``, seed:` any u64, default 0`)`; the summary
+//! gives the filtered reading that fired as `stages[i].trigger_sensor_altitude_m`. A trigger
+//! that can never fire (an altitude at or below the ground, a time at or beyond `max_time_s`, an
+//! empty `FirstOf`) is a validation error; a trigger above the initial altitude is allowed (it
+//! fires when armed).
 //!
 //! Inflation ([`Inflation`]; equations in [`opening`]): `Instant`;
 //! `Paper(inflation_time_s:` [0.001, 1000] s`, shock_load_factor:` [1, 10]`)`;
@@ -449,15 +456,16 @@ mod model;
 pub mod opening;
 mod output;
 mod recorder;
+pub mod sensor;
 mod sim;
 mod stages;
 mod validate;
 mod warnings;
 
 pub use case::{
-    AlphaTable, AtmosphereSpelling, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2, DEFAULT_EARTH_RADIUS_M,
-    DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial, Integration, LaunchSite,
-    Overinflation, ParSimCase, Range, Stage, Trigger,
+    AlphaTable, AtmosphereSpelling, BaroSensor, Body, BodyDrag, DEFAULT_EARTH_MU_M3_S2,
+    DEFAULT_EARTH_RADIUS_M, DEFAULT_FLAT_G_M_S2, Earth, EarthModel, Envelope, Inflation, Initial,
+    Integration, LaunchSite, Overinflation, ParSimCase, Range, Stage, Trigger,
 };
 pub use error::{CaseError, Location, SimError, StateReached};
 pub use floor::RhsFloor;

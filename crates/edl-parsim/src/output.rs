@@ -179,6 +179,10 @@ pub struct StageSummary {
     pub deployed: bool,
     /// State at the trigger (deployment command); `None` if never deployed.
     pub deploy: Option<StateAt>,
+    /// A barometric trigger's filtered reading at the sample that fired it \[m\] (absent for
+    /// the other triggers; [`crate::sensor`]): beside `deploy.altitude_m`, the sensor's error.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trigger_sensor_altitude_m: Option<f64>,
     /// State at line stretch.
     pub line_stretch: Option<StateAt>,
     /// State at full open (end of inflation / fill).

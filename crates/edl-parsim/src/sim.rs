@@ -178,6 +178,7 @@ pub(crate) fn run_from(
         rt: vec![StageRt::default(); n],
         timers: Vec::new(),
         conds: Vec::new(),
+        sensors: Default::default(),
         events: Vec::new(),
         phases: Vec::new(),
         theta_ref: theta0,
@@ -239,6 +240,7 @@ pub(crate) fn run_from(
             model: &model,
             ground,
             conds: &conds,
+            sensors: &sim.sensors,
         };
         let mut last_h = 0.0;
         let result = solver.integrate(&model, sim.t, sim.y, t_end, &events, |s| {
@@ -466,6 +468,7 @@ pub(crate) fn run_from(
             name: s.name.clone(),
             deployed,
             deploy: rt.trigger,
+            trigger_sensor_altitude_m: rt.sensor_reading,
             line_stretch: rt.line_stretch,
             full_open: rt.full_open,
             line_length_m: s.line_length_m,

@@ -4,13 +4,16 @@
 //! over-inflation, the release of the previous stage, and the event log with the full state
 //! at each of them.
 
-use crate::case::{Inflation, ParSimCase, Trigger};
+use std::cell::RefCell;
+
+use crate::case::{BaroSensor, Inflation, ParSimCase, Trigger};
 use crate::error::{SimError, StateReached};
 use crate::events::Cond;
 use crate::geometry::Geometry;
 use crate::model::{Air, CanopyAero, Diag, Model, PhaseConfig, Shock, State};
 use crate::opening::AreaLaw;
 use crate::output::{Event, StateAt};
+use crate::sensor::{Detect, SensorRun};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Timer {
@@ -23,6 +26,8 @@ pub(crate) enum Timer {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct StageRt {
     pub(crate) trigger: Option<StateAt>,
+    /// The filtered reading of the barometric sensor that fired the trigger.
+    pub(crate) sensor_reading: Option<f64>,
     pub(crate) line_stretch: Option<StateAt>,
     pub(crate) full_open: Option<StateAt>,
     pub(crate) released: Option<f64>,
@@ -50,6 +55,8 @@ pub(crate) struct Sim<'c> {
     pub(crate) rt: Vec<StageRt>,
     pub(crate) timers: Vec<(f64, Timer)>,
     pub(crate) conds: Vec<Cond>,
+    /// The armed stage's barometric sensors (its conditions `Cond::Sensor(i)`).
+    pub(crate) sensors: RefCell<Vec<SensorRun>>,
     pub(crate) events: Vec<Event>,
     pub(crate) phases: Vec<String>,
     pub(crate) theta_ref: f64,
@@ -195,6 +202,12 @@ impl<'c> Sim<'c> {
                 times: vec![],
                 conds: vec![Cond::DynamicPressure(*dynamic_pressure_pa)],
             },
+            Trigger::BarometricBelow { altitude_m, sensor } => {
+                self.arm_sensor(sensor, Detect::Below(*altitude_m))
+            }
+            Trigger::AfterApogee { delay_s, sensor } => {
+                self.arm_sensor(sensor, Detect::Apogee { delay_s: *delay_s })
+            }
             Trigger::FirstOf { triggers } => {
                 let mut times = vec![];
                 let mut conds = vec![];
@@ -209,6 +222,24 @@ impl<'c> Sim<'c> {
                 }
                 Armed::Later { times, conds }
             }
+        }
+    }
+
+    /// A sensor armed now: its first sample is the current state; it fires now if that
+    /// sample satisfies its logic, else at an event.
+    fn arm_sensor(&self, sensor: &BaroSensor, detect: Detect) -> Armed {
+        let mut run = SensorRun::new(sensor, detect, self.t);
+        let altitude = self.model().altitude(&self.y);
+        run.advance(self.t, |_| altitude);
+        let now = run.fire_at().is_some_and(|t| t <= self.t);
+        let mut sensors = self.sensors.borrow_mut();
+        sensors.push(run);
+        if now {
+            return Armed::Now;
+        }
+        Armed::Later {
+            times: vec![],
+            conds: vec![Cond::Sensor(sensors.len() - 1)],
         }
     }
 
@@ -237,8 +268,18 @@ impl<'c> Sim<'c> {
 
     pub(crate) fn fire(&mut self, k: usize) -> Result<(), SimError> {
         self.rt[k].trigger = Some(self.state_at());
+        // the sensor that fired: the one whose firing time is now
+        let t = self.t;
+        self.rt[k].sensor_reading = self
+            .sensors
+            .get_mut()
+            .iter()
+            .filter(|s| s.fire_at().is_some_and(|at| (at - t).abs() <= 1e-9))
+            .map(SensorRun::filtered_m)
+            .next();
         self.event("trigger", Some(k));
         self.conds.clear();
+        self.sensors.get_mut().clear();
         self.timers.retain(|(_, x)| *x != Timer::Trigger(k));
         let delay = self.case.stages[k].delay_s;
         if delay == 0.0 {

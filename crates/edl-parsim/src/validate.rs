@@ -83,6 +83,12 @@ pub(crate) const STAGE_DIAMETER: Bounds = Bounds::closed(0.01, 200.0, "m");
 pub(crate) const CD0: Bounds = Bounds::closed(1e-3, 10.0, "");
 /// Time triggers (also below `integration.max_time_s`).
 pub(crate) const TRIGGER_TIME: Bounds = Bounds::closed(0.0, 1e6, "s");
+/// A barometric sensor's `noise_m` (one standard deviation).
+pub(crate) const SENSOR_NOISE: Bounds = Bounds::closed(0.0, 1e4, "m");
+/// A barometric sensor's `lag_s` (first-order time constant).
+pub(crate) const SENSOR_LAG: Bounds = Bounds::closed(0.0, 1e3, "s");
+/// A barometric sensor's `sample_rate_hz` (also at most 1e8 samples over `max_time_s`).
+pub(crate) const SENSOR_RATE: Bounds = Bounds::above(0.0, 1e4, "Hz");
 /// `MachBelow(mach:)`.
 pub(crate) const TRIGGER_MACH: Bounds = Bounds::above(0.0, 200.0, "");
 /// `DynamicPressureBelow(dynamic_pressure_Pa:)` and the envelopes' q.
@@ -179,33 +185,17 @@ fn envelope(field: &str, e: &Envelope) -> R {
 fn trigger(field: &str, t: &Trigger, case: &ParSimCase) -> R {
     let t_max = case.integration.max_time_s;
     match t {
-        Trigger::AltitudeBelow { altitude_m } => {
-            let f = format!("{field}.altitude_m");
-            within(&f, *altitude_m, ALTITUDE)?;
-            if *altitude_m <= case.ground_altitude_m {
-                return Err(CaseError::invalid(
-                    f,
-                    altitude_m,
-                    &format!(
-                        "can never fire: the run ends on the ground first (ground_altitude_m = {})",
-                        format_number(case.ground_altitude_m)
-                    ),
-                ));
-            }
-        }
+        Trigger::AltitudeBelow { altitude_m } => trigger_altitude(field, *altitude_m, case)?,
         Trigger::TimeAfterRelease { time_s } | Trigger::TimeAfterPrevious { time_s } => {
-            let f = format!("{field}.time_s");
-            within(&f, *time_s, TRIGGER_TIME)?;
-            if *time_s >= t_max {
-                return Err(CaseError::invalid(
-                    f,
-                    time_s,
-                    &format!(
-                        "can never fire: not before integration.max_time_s = {} s",
-                        format_number(t_max)
-                    ),
-                ));
-            }
+            trigger_time(&format!("{field}.time_s"), *time_s, t_max)?;
+        }
+        Trigger::BarometricBelow { altitude_m, sensor } => {
+            trigger_altitude(field, *altitude_m, case)?;
+            baro_sensor(&format!("{field}.sensor"), sensor, t_max)?;
+        }
+        Trigger::AfterApogee { delay_s, sensor } => {
+            trigger_time(&format!("{field}.delay_s"), *delay_s, t_max)?;
+            baro_sensor(&format!("{field}.sensor"), sensor, t_max)?;
         }
         Trigger::MachBelow { mach } => {
             within(&format!("{field}.mach"), *mach, TRIGGER_MACH)?;
@@ -231,6 +221,62 @@ fn trigger(field: &str, t: &Trigger, case: &ParSimCase) -> R {
                 trigger(&format!("{field}.triggers[{i}]"), t, case)?;
             }
         }
+    }
+    Ok(())
+}
+
+/// A trigger altitude: in range and above the ground.
+fn trigger_altitude(field: &str, altitude_m: f64, case: &ParSimCase) -> R {
+    let f = format!("{field}.altitude_m");
+    within(&f, altitude_m, ALTITUDE)?;
+    if altitude_m <= case.ground_altitude_m {
+        return Err(CaseError::invalid(
+            f,
+            altitude_m,
+            &format!(
+                "can never fire: the run ends on the ground first (ground_altitude_m = {})",
+                format_number(case.ground_altitude_m)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A trigger time (or delay): in range and before `integration.max_time_s`.
+fn trigger_time(field: &str, time_s: f64, t_max: f64) -> R {
+    within(field, time_s, TRIGGER_TIME)?;
+    if time_s >= t_max {
+        return Err(CaseError::invalid(
+            field,
+            time_s,
+            &format!(
+                "can never fire: not before integration.max_time_s = {} s",
+                format_number(t_max)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A barometric sensor: noise, lag and rate in range, and its samples over the run within
+/// [`crate::sensor::MAX_SENSOR_SAMPLES`].
+fn baro_sensor(field: &str, s: &crate::case::BaroSensor, t_max: f64) -> R {
+    within(&format!("{field}.noise_m"), s.noise_m, SENSOR_NOISE)?;
+    within(&format!("{field}.lag_s"), s.lag_s, SENSOR_LAG)?;
+    let f = format!("{field}.sample_rate_hz");
+    within(&f, s.sample_rate_hz, SENSOR_RATE)?;
+    let max_rate = crate::sensor::MAX_SENSOR_SAMPLES / t_max;
+    if s.sample_rate_hz > max_rate {
+        return Err(CaseError::invalid(
+            f,
+            s.sample_rate_hz,
+            &format!(
+                "must be at most {} Hz: {} samples at the most over integration.max_time_s = {} s",
+                format_number(max_rate),
+                format_number(crate::sensor::MAX_SENSOR_SAMPLES),
+                format_number(t_max)
+            ),
+        ));
     }
     Ok(())
 }
@@ -603,7 +649,13 @@ fn fires_at_release(t: &Trigger, case: &ParSimCase) -> bool {
         Trigger::TimeAfterRelease { time_s } | Trigger::TimeAfterPrevious { time_s } => {
             *time_s == 0.0
         }
-        Trigger::MachBelow { .. } | Trigger::DynamicPressureBelow { .. } => false,
+        // the first sample of an ideal sensor is the release altitude itself
+        Trigger::BarometricBelow { altitude_m, sensor } => {
+            sensor.noise_m == 0.0 && *altitude_m >= case.initial.altitude_m
+        }
+        Trigger::MachBelow { .. }
+        | Trigger::DynamicPressureBelow { .. }
+        | Trigger::AfterApogee { .. } => false,
         Trigger::FirstOf { triggers } => triggers.iter().any(|t| fires_at_release(t, case)),
     }
 }

@@ -97,7 +97,9 @@ pub(crate) fn has_altitude_condition(trigger: &Trigger) -> bool {
 /// altitude at which it is true in a descent.
 fn highest_altitude(trigger: &Trigger) -> Option<f64> {
     match trigger {
-        Trigger::AltitudeBelow { altitude_m } => Some(*altitude_m),
+        Trigger::AltitudeBelow { altitude_m } | Trigger::BarometricBelow { altitude_m, .. } => {
+            Some(*altitude_m)
+        }
         Trigger::FirstOf { triggers } => triggers
             .iter()
             .filter_map(highest_altitude)
