@@ -92,7 +92,7 @@ fn bench(c: &mut Criterion) {
         let feasible = landing
             .as_ref()
             .map(|l| {
-                (0..table.rows.len())
+                (0..table.len())
                     .filter(|&i| {
                         let z = l.row_zones[i];
                         z.landed && z.in_recovery && !z.in_keep_out
@@ -103,7 +103,7 @@ fn bench(c: &mut Criterion) {
         let a = Analysis {
             statistics: Vec::new(),
             violations: Vec::new(),
-            failures: (0, table.rows.len()),
+            failures: (0, table.len()),
             feasible,
             optimum: None,
             sensitivity: Vec::new(),

@@ -75,7 +75,7 @@ fn run(study: &Study, threads: usize, dir: &std::path::Path) -> usize {
         },
         None,
     ) {
-        Ok(outcome) => outcome.table.rows.len(),
+        Ok(outcome) => outcome.table.len(),
         Err(e) => panic!("{e}"),
     }
 }

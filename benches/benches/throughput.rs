@@ -122,7 +122,7 @@ fn ensembles() -> Vec<Ensemble> {
                     ..edl_study::RunOptions::default()
                 };
                 match edl_study::in_memory::run_study_in_memory(&study, &options, None, None) {
-                    Ok(data) => data.table.rows.len() as f64,
+                    Ok(data) => data.table.len() as f64,
                     Err(e) => panic!("{e}"),
                 }
             }),

@@ -268,9 +268,9 @@ pub fn study(args: &StudyArgs) -> ExitCode {
     }
     match result {
         Ok(outcome) => {
-            let rows = &outcome.table.rows;
-            let failed = rows.iter().filter(|r| !r.is_ok()).count();
-            let warned = rows.iter().filter(|r| r.warnings > 0).count();
+            let table = &outcome.table;
+            let failed = table.rows().filter(|r| !r.is_ok()).count();
+            let warned = table.rows().filter(|r| r.warnings > 0).count();
             let what = if options.runs.is_some() {
                 "shard"
             } else {
@@ -278,7 +278,7 @@ pub fn study(args: &StudyArgs) -> ExitCode {
             };
             say(&format!(
                 "{what}: {} runs, {failed} failed, {warned} with warnings; outputs in {}",
-                rows.len(),
+                table.len(),
                 out.display()
             ));
             if let Some(a) = &outcome.analysis {
@@ -286,15 +286,15 @@ pub fn study(args: &StudyArgs) -> ExitCode {
                     say(&format!(
                         "feasible: {} of {} grid points",
                         a.feasible.len(),
-                        rows.len()
+                        table.len()
                     ));
                     if let Some(i) = a.optimum {
-                        let row = &rows[i];
+                        let row = table.row(i);
                         let inputs: Vec<String> = outcome
                             .table
                             .parameters
                             .iter()
-                            .zip(&row.inputs)
+                            .zip(row.inputs)
                             .enumerate()
                             .map(|(j, (p, x))| match outcome.table.label(j, *x) {
                                 Some(text) => format!("{p} = \"{text}\""),

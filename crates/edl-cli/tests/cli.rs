@@ -5,6 +5,9 @@ use std::process::{Command, Output};
 
 mod common;
 use common::{code, edl, examples, temp};
+#[path = "../../edl-study/tests/support/output_dirs.rs"]
+mod output_dirs;
+use output_dirs::assert_same_files;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -154,21 +157,6 @@ fn small_study(dir: &Path, parameter: &str) -> PathBuf {
     path
 }
 
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap())
-        .map(|e| {
-            (
-                e.file_name().to_string_lossy().into_owned(),
-                std::fs::read(e.path()).unwrap(),
-            )
-        })
-        .collect();
-    v.sort();
-    v
-}
-
 #[test]
 fn study_shards_and_merge() {
     let dir = temp("edl-cli", "study");
@@ -205,12 +193,7 @@ fn study_shards_and_merge() {
     let merged = dir.join("merged");
     let o = edl(&["study", "merge", s(&c), s(&a), s(&b), "--out", s(&merged)]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    let (x, y) = (files(&single), files(&merged));
-    assert_eq!(x.len(), y.len());
-    for ((n1, d1), (n2, d2)) in x.iter().zip(&y) {
-        assert_eq!(n1, n2);
-        assert!(d1 == d2, "{n1} differs");
-    }
+    assert_same_files(&single, &merged);
     let o = edl(&["study", "merge", s(&a), s(&c), "--out", s(&dir.join("gap"))]);
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     let o = edl(&[

@@ -165,40 +165,37 @@ fn parameter_column(table: &ResultTable, j: usize, inputs: &[f64]) -> Column {
 
 fn runs_dict<'py>(py: Python<'py>, table: &ResultTable) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let rows = &table.rows;
+    let rows = || table.rows();
     d.set_item(
         "index",
-        integers(py, rows.iter().map(|r| r.index as i64).collect()),
+        integers(py, rows().map(|r| r.index as i64).collect()),
     )?;
     for (j, name) in table.parameters.iter().enumerate() {
-        let inputs: Vec<f64> = rows.iter().map(|r| r.inputs[j]).collect();
+        let inputs: Vec<f64> = rows().map(|r| r.inputs[j]).collect();
         crate::columns::set_column(&d, name, parameter_column(table, j, &inputs))?;
     }
     for (k, name) in table.metrics.iter().enumerate() {
-        let v: Vec<f64> = rows
-            .iter()
-            .map(|r| r.values[k].unwrap_or(f64::NAN))
-            .collect();
+        let v: Vec<f64> = rows().map(|r| r.value(k).unwrap_or(f64::NAN)).collect();
         d.set_item(name, numbers(py, v))?;
     }
     d.set_item(
         "warnings",
-        integers(py, rows.iter().map(|r| r.warnings as i64).collect()),
+        integers(py, rows().map(|r| r.warnings as i64).collect()),
     )?;
     d.set_item(
         "status",
-        texts(py, rows.iter().map(|r| r.status.clone()).collect())?,
+        texts(py, rows().map(|r| r.status.as_str().to_string()).collect())?,
     )?;
     d.set_item(
         "error",
-        texts(py, rows.iter().map(|r| r.error.clone()).collect())?,
+        texts(py, rows().map(|r| r.error.to_string()).collect())?,
     )?;
     Ok(d)
 }
 
 fn nominal_dict<'py>(py: Python<'py>, table: &ResultTable) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    let row = &table.nominal;
+    let row = table.nominal();
     d.set_item("index", row.index)?;
     for (j, name) in table.parameters.iter().enumerate() {
         match table.label(j, row.inputs[j]) {
@@ -207,11 +204,11 @@ fn nominal_dict<'py>(py: Python<'py>, table: &ResultTable) -> PyResult<Bound<'py
         }
     }
     for (k, name) in table.metrics.iter().enumerate() {
-        d.set_item(name, row.values[k])?;
+        d.set_item(name, row.value(k))?;
     }
     d.set_item("warnings", row.warnings)?;
     d.set_item("status", row.status.as_str())?;
-    d.set_item("error", row.error.as_str())?;
+    d.set_item("error", row.error)?;
     Ok(d)
 }
 
@@ -358,8 +355,8 @@ fn result<'py>(
             .and_then(|a| a.landing.as_ref())
             .map(|l| crate::json::to_python(py, &l.to_json(provenance)).map(Bound::unbind))
             .transpose()?,
-        feasible: analysis.map(|a| a.feasible.iter().map(|&i| table.rows[i].index).collect()),
-        optimum: analysis.and_then(|a| a.optimum.map(|i| table.rows[i].index)),
+        feasible: analysis.map(|a| a.feasible.iter().map(|&i| table.row(i).index).collect()),
+        optimum: analysis.and_then(|a| a.optimum.map(|i| table.row(i).index)),
         parameters: table.parameters.clone(),
         metrics: table.metrics.clone(),
         runs: runs.unbind(),

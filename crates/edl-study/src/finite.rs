@@ -57,6 +57,27 @@ pub fn to_string_pretty<T: Serialize + ?Sized>(value: &T) -> Result<String, NonF
         .map_err(|e| NonFinite(e.to_string()))
 }
 
+/// Why an output streamed into a file (runs.csv, landing.geojson) could not be written.
+#[derive(Debug)]
+pub enum WriteError {
+    /// A value would be a non-finite number (the message names where).
+    NotFinite(String),
+    /// The file could not be written.
+    Io(std::io::Error),
+}
+
+impl WriteError {
+    /// The study error of writing `path`.
+    pub fn at(self, path: &std::path::Path) -> crate::error::StudyError {
+        match self {
+            WriteError::NotFinite(m) => {
+                crate::error::StudyError::non_finite(Some(path.to_path_buf()), None, m)
+            }
+            WriteError::Io(e) => crate::error::StudyError::io(path, e),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::collections::BTreeMap;

@@ -14,7 +14,11 @@
 //! shape; cutting an ellipse in two would make one zone two features. No output holds a
 //! non-finite number ([`crate::finite`]).
 
-use geojson::{Feature, FeatureCollection, Geometry, GeometryValue, JsonObject};
+use std::io::Write;
+
+use geojson::{Feature, Geometry, GeometryValue};
+
+use crate::finite::WriteError;
 
 use crate::map_features::{MapFeature, Shape};
 
@@ -32,36 +36,60 @@ fn geometry(shape: &Shape) -> Geometry {
 }
 
 /// The GeoJSON text of `features` (compact, one line), with the provenance line as a foreign
-/// member; Err names a non-finite value (checked on the collection before it is written).
+/// member; Err names a non-finite value ([`write_geojson`] into memory).
 pub fn to_geojson(features: Vec<MapFeature>, provenance: &str) -> Result<String, String> {
-    let features: Vec<Feature> = features
-        .into_iter()
-        .map(|f| {
-            let mut properties = f.properties;
-            properties.insert("name".to_string(), serde_json::Value::from(f.name));
-            Feature {
-                bbox: None,
-                geometry: Some(geometry(&f.shape)),
-                id: None,
-                properties: Some(properties),
-                foreign_members: None,
-            }
-        })
-        .collect();
-    let mut members = JsonObject::new();
-    members.insert("edl_provenance".to_string(), serde_json::json!(provenance));
-    let fc = FeatureCollection {
+    let mut out = Vec::new();
+    write_geojson(&mut out, features, provenance).map_err(|e| match e {
+        WriteError::NotFinite(m) => m,
+        WriteError::Io(e) => e.to_string(),
+    })?;
+    String::from_utf8(out).map_err(|e| e.to_string())
+}
+
+/// The geojson crate's feature of one map feature.
+fn to_feature(f: MapFeature) -> Feature {
+    let mut properties = f.properties;
+    properties.insert("name".to_string(), serde_json::Value::from(f.name));
+    Feature {
         bbox: None,
-        features,
-        foreign_members: Some(members),
-    };
-    if let Some((path, v)) = edl_core::finite::first_non_finite(&fc) {
-        return Err(format!(
-            "`{path}` is {}: a non-finite number cannot be written to JSON",
-            edl_core::limits::format_number(v)
-        ));
+        geometry: Some(geometry(&f.shape)),
+        id: None,
+        properties: Some(properties),
+        foreign_members: None,
     }
-    serde_json::to_string(&fc).map_err(|e| e.to_string())
+}
+
+/// Writes the FeatureCollection of `features` into `out`, one feature at a time (taken from
+/// the iterator, serialised, dropped), with the provenance line as the foreign member
+/// `edl_provenance`: the bytes serde_json gives the whole collection
+/// (`{"type":"FeatureCollection","features":[…],"edl_provenance":"…"}`). Each feature is
+/// checked for a non-finite number before it is written; the error names its path in the
+/// collection (`[1][k]…`: the collection is a map whose second entry holds the features).
+pub fn write_geojson(
+    out: &mut dyn Write,
+    features: impl IntoIterator<Item = MapFeature>,
+    provenance: &str,
+) -> Result<(), WriteError> {
+    let json = |e: serde_json::Error| WriteError::Io(e.into());
+    out.write_all(br#"{"type":"FeatureCollection","features":["#)
+        .map_err(WriteError::Io)?;
+    for (k, f) in features.into_iter().enumerate() {
+        let feature = to_feature(f);
+        if let Some((path, v)) = edl_core::finite::first_non_finite(&feature) {
+            return Err(WriteError::NotFinite(format!(
+                "`[1][{k}]{path}` is {}: a non-finite number cannot be written to JSON",
+                edl_core::limits::format_number(v)
+            )));
+        }
+        if k > 0 {
+            out.write_all(b",").map_err(WriteError::Io)?;
+        }
+        serde_json::to_writer(&mut *out, &feature).map_err(json)?;
+    }
+    out.write_all(br#"],"edl_provenance":"#)
+        .map_err(WriteError::Io)?;
+    serde_json::to_writer(&mut *out, provenance).map_err(json)?;
+    out.write_all(b"}").map_err(WriteError::Io)
 }
 
 #[cfg(test)]
@@ -89,7 +117,17 @@ mod tests {
             shape: Shape::Polygons(vec![square]),
             ..f.clone()
         };
-        let text = to_geojson(vec![f, g], "edl test").unwrap();
+        let text = to_geojson(vec![f.clone(), g.clone()], "edl test").unwrap();
+        // The streamed text is what serde_json gives the whole collection.
+        let whole = geojson::FeatureCollection {
+            bbox: None,
+            features: vec![to_feature(f.clone()), to_feature(g.clone())],
+            foreign_members: Some(geojson::JsonObject::from_iter([(
+                "edl_provenance".to_string(),
+                serde_json::json!("edl test"),
+            )])),
+        };
+        assert_eq!(text, serde_json::to_string(&whole).unwrap());
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["type"], "FeatureCollection");
         assert_eq!(v["edl_provenance"], "edl test");
@@ -116,6 +154,15 @@ mod tests {
             shape: Shape::Point([f64::NAN, 0.0]),
             properties: serde_json::Map::new(),
         };
-        assert!(to_geojson(vec![bad], "p").is_err());
+        // A non-finite number is named by its path in the collection, as a check of the
+        // whole collection names it.
+        let e = to_geojson(vec![f.clone(), bad.clone()], "p").unwrap_err();
+        let whole = geojson::FeatureCollection {
+            bbox: None,
+            features: vec![to_feature(f), to_feature(bad)],
+            foreign_members: None,
+        };
+        let (path, _) = edl_core::finite::first_non_finite(&whole).unwrap();
+        assert!(e.starts_with(&format!("`{path}` is NaN")), "{e} / {path}");
     }
 }

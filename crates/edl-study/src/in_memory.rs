@@ -23,8 +23,8 @@
 //!   text's hash;
 //! - a study from a value: the value is deserialised as a [`StudyFile`], written as RON and
 //!   loaded by [`load_study_text`] (the loader of study files); a study is run in memory by
-//!   [`run_study_in_memory`]: [`Study::run_nominal_checked`], [`execute_runs`] (with the
-//!   cancellation flag), [`study_table`] and [`crate::output::analyse_with`], as
+//!   [`run_study_in_memory`]: [`Study::run_nominal_checked`], [`execute_table`] (with the
+//!   cancellation flag) and [`crate::output::analyse_with`], as
 //!   [`crate::load::run_study_until`] does before writing.
 //!
 //! Errors of a case are [`CaseProblem`]s: the message the command line prints, and its file,
@@ -39,7 +39,7 @@ use serde_json::Value;
 
 use crate::error::{CaseFailure, RunError, StudyError};
 use crate::load::{
-    CaseKind, Overrides, RunOptions, detect_case_kind, execute_runs, load_study_text, study_table,
+    CaseKind, Overrides, RunOptions, detect_case_kind, execute_table, load_study_text,
 };
 use crate::output::Analysis;
 use crate::spec::StudyFile;
@@ -665,8 +665,7 @@ pub fn run_study_in_memory(
     options.check(study)?;
     let range = options.runs.clone().unwrap_or(0..study.len());
     let nominal = study.run_nominal_checked()?;
-    let records = execute_runs(study, options.threads, range, progress, cancel)?;
-    let table = study_table(study, &nominal, &records);
+    let table = execute_table(study, &nominal, options.threads, range, progress, cancel)?;
     // the same geography as `run_study` (zones, launch site, surface), without the nominal
     // track (only the files and the map draw it)
     let analysis = match options.runs {

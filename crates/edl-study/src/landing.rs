@@ -91,8 +91,8 @@ pub struct LandingAnalysis {
     pub row_zones: Vec<RowZones>,
 }
 
-fn point_of(row: &Row, lat: usize, lon: usize) -> Option<LandingPoint> {
-    match (row.values[lat], row.values[lon]) {
+fn point_of(row: Row<'_>, lat: usize, lon: usize) -> Option<LandingPoint> {
+    match (row.value(lat), row.value(lon)) {
         (Some(la), Some(lo)) if row.is_ok() => Some(LandingPoint {
             run: row.index,
             latitude_deg: la,
@@ -116,18 +116,17 @@ impl LandingAnalysis {
         let lat = table.metric_index(LATITUDE_METRIC)?;
         let lon = table.metric_index(LONGITUDE_METRIC)?;
         let (rows, points): (Vec<usize>, Vec<LandingPoint>) = table
-            .rows
-            .iter()
+            .rows()
             .enumerate()
             .filter_map(|(i, r)| point_of(r, lat, lon).map(|p| (i, p)))
             .unzip();
-        let nominal = point_of(&table.nominal, lat, lon);
+        let nominal = point_of(table.nominal(), lat, lon);
         let e = geo.ellipsoid;
         let (dispersion, membership) = rayon::join(
             || Dispersion::compute(&points, e, probabilities),
             || membership(&points, &geo.zones, &e),
         );
-        let mut row_zones = vec![RowZones::default(); table.rows.len()];
+        let mut row_zones = vec![RowZones::default(); table.len()];
         for (k, &pos) in rows.iter().enumerate() {
             let (rec, keep) = &membership[k];
             row_zones[pos] = RowZones {

@@ -17,6 +17,7 @@ use edl_core::tangent_plane::TangentPlane;
 use crate::error::StudyError;
 use crate::landing_map::{MapEllipse, MapInput, MapZone, landing_map};
 use crate::map_features::{MAX_EXPORTED_POINTS, MapFeature, study_features};
+use crate::output::files::write_atomic_with;
 use crate::output::{Analysis, Context, write_atomic};
 use crate::study_geo::{DEFAULT_COLOR_METRIC, StudyGeo};
 use crate::table::ResultTable;
@@ -47,12 +48,12 @@ pub fn write(
         .map_err(|e| StudyError::non_finite(Some(path.clone()), None, e))?;
     write_atomic(&path, json.as_bytes())?;
 
-    let mut feasible = vec![false; table.rows.len()];
+    let mut feasible = vec![false; table.len()];
     for &i in &a.feasible {
         feasible[i] = true;
     }
-    let violates: Vec<bool> = (0..table.rows.len())
-        .map(|i| !ctx.spec.constraints.is_empty() && table.rows[i].is_ok() && !feasible[i])
+    let violates: Vec<bool> = (0..table.len())
+        .map(|i| !ctx.spec.constraints.is_empty() && table.row(i).is_ok() && !feasible[i])
         .collect();
     let estimate =
         landing.points.len().min(MAX_EXPORTED_POINTS) * (600 + 40 * table.parameters.len());
@@ -61,13 +62,14 @@ pub fn write(
             "landing.geojson and landing.kml left out: about {estimate} bytes, above the budget of {MAX_EXPORT_BYTES}"
         ));
     } else {
-        let (features, left_out) = study_features(table, landing, geo, &violates);
+        let shown = landing.points.len().min(MAX_EXPORTED_POINTS);
         let kml_left_out = landing.points.len().saturating_sub(MAX_KML_POINTS);
         if kml_left_out > 0 {
             notes.push(format!(
                 "landing.kml holds the first {MAX_KML_POINTS} landing points; {kml_left_out} more are in landing.geojson or runs.csv"
             ));
         }
+        let left_out = landing.points.len() - shown;
         if left_out > 0 {
             notes.push(format!(
                 "landing.geojson and landing.kml hold the first {MAX_EXPORTED_POINTS} landing points; {left_out} more are in runs.csv"
@@ -78,29 +80,32 @@ pub fn write(
         } else {
             format!("{}: landing dispersion", ctx.spec.name)
         };
-        // The exports and the map are independent: built in parallel (the KML first, then the
-        // GeoJSON taking the features over).
-        let (texts, map) = rayon::join(
+        // The exports and the map are independent: built in parallel. The GeoJSON is streamed
+        // into its file feature by feature; the KML (Google Earth is slow beyond some 10 000
+        // placemarks: the first MAX_KML_POINTS landing points, then the other features) is
+        // built in memory.
+        let geojson_path = dir.join("landing.geojson");
+        let (exports, map) = rayon::join(
             || {
-                // Google Earth is slow beyond some 10 000 placemarks: the KML holds the first
-                // MAX_KML_POINTS landing points (the features begin with the points).
-                let points = landing.points.len().min(MAX_EXPORTED_POINTS);
-                let kml_features: Vec<&MapFeature> = features
-                    .iter()
-                    .enumerate()
-                    .filter(|(k, _)| *k < MAX_KML_POINTS || *k >= points)
-                    .map(|(_, f)| f)
-                    .collect();
-                let kml = crate::kml::to_kml(&kml_features, &title, &line);
-                (crate::geojson::to_geojson(features, &line), kml)
+                let geojson = write_atomic_with(&geojson_path, &mut |w| {
+                    let features = study_features(table, landing, geo, &violates, shown);
+                    crate::geojson::write_geojson(w, features, &line)
+                        .map_err(|e| e.at(&geojson_path))
+                });
+                let kml_features: Vec<MapFeature> =
+                    study_features(table, landing, geo, &violates, MAX_KML_POINTS.min(shown))
+                        .collect();
+                let refs: Vec<&MapFeature> = kml_features.iter().collect();
+                (geojson, crate::kml::to_kml(&refs, &title, &line))
             },
             || map_input(ctx, table, a, geo).and_then(|m| landing_map(&m)),
         );
-        for (name, text) in [("landing.geojson", texts.0), ("landing.kml", texts.1)] {
-            let path = dir.join(name);
-            let text = text.map_err(|e| StudyError::non_finite(Some(path.clone()), None, e))?;
-            write_atomic(&path, text.as_bytes())?;
-        }
+        exports.0?;
+        let path = dir.join("landing.kml");
+        let kml = exports
+            .1
+            .map_err(|e| StudyError::non_finite(Some(path.clone()), None, e))?;
+        write_atomic(&path, kml.as_bytes())?;
         return finish(dir, &line, map, notes);
     }
     let map = map_input(ctx, table, a, geo).and_then(|m| landing_map(&m));
@@ -158,7 +163,7 @@ fn map_input(
         .take(crate::plots::LANDING_POINTS)
         .map(|(p, &pos)| {
             let (e, n) = to_plane(p.longitude_deg, p.latitude_deg);
-            let v = ck.and_then(|k| table.rows[pos].values[k]).unwrap_or(0.0);
+            let v = ck.and_then(|k| table.row(pos).value(k)).unwrap_or(0.0);
             (e, n, v)
         })
         .collect();

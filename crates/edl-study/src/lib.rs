@@ -8,6 +8,7 @@
 //! - [`study`]: a loaded study and its parallel execution (rayon; run i depends only on
 //!   (seed, i)); [`load`]: reading files, running a study into a directory, shards.
 //! - [`table`], [`stats`], [`output`], [`plots`]: results, statistics, sensitivity, report;
+//!   [`columns`]: what a table keeps per run (inputs and metric values as `f64`, no names);
 //!   [`error`] and [`merge_error`]: what can go wrong (typed, with the values at fault).
 //! - Landing dispersion: [`landing`] (the analysis of a study's landing points),
 //!   [`dispersion`] (mean, covariance, ellipses, CEP), [`zones`] (recovery and keep-out zones,
@@ -22,7 +23,8 @@
 //!
 //! The data flow of a study (DESIGN.md §3): study.ron → base case (serialised to a JSON value)
 //! and sampler → for run i: override the parameters of the base value by path, deserialise and
-//! validate the typed case, run it, flatten its summary into metrics → rows in index order →
+//! validate the typed case, run it, flatten its summary into metrics, reduced on the worker to
+//! the nominal run's columns → rows in index order →
 //! runs.csv, statistics.csv, violations.csv, sensitivity.csv, summary.md, SVG plots.
 //!
 //! # Example
@@ -52,17 +54,18 @@
 //! let table = &results.table;
 //! let speed = table.metric_index("landing.speed_m_s").unwrap();
 //! let drag_area_m2 = 0.8 * 1.5 + 0.5 * std::f64::consts::PI * 0.075 * 0.075;
-//! for row in &table.rows {
+//! for row in table.rows() {
 //!     let mass_kg = row.inputs[0];
 //!     let terminal_m_s = (2.0 * mass_kg * 9.80665 / (1.225 * drag_area_m2)).sqrt();
-//!     let landing_m_s = row.values[speed].unwrap();
+//!     let landing_m_s = row.value(speed).unwrap();
 //!     assert!((landing_m_s - terminal_m_s).abs() < 1e-5 * terminal_m_s); // default rtol 5e-5
 //! }
-//! assert_eq!(table.rows.len(), 3);
+//! assert_eq!(table.len(), 3);
 //! # Ok::<(), edl_study::StudyError>(())
 //! ```
 #![warn(missing_docs)]
 
+pub mod columns;
 pub mod dispersion;
 pub mod dist;
 pub mod error;

@@ -25,7 +25,7 @@ use crate::provenance::Provenance;
 use crate::sim::Simulator;
 use crate::spec::{Base, StudyFile};
 use crate::study::{RunRecord, Study};
-use crate::table::ResultTable;
+use crate::table::{ResultTable, Schema, TableBuilder};
 
 /// Which simulator a case file is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -454,8 +454,14 @@ pub fn run_study_until(
     let nominal = study.run_nominal_checked()?;
     let geo = crate::study_geo::StudyGeo::prepare(study, &nominal, true)?;
     let staging = crate::staging::Staging::begin(dir)?;
-    let records = execute_runs(study, options.threads, range.clone(), progress, cancel)?;
-    let table = study_table(study, &nominal, &records);
+    let table = execute_table(
+        study,
+        &nominal,
+        options.threads,
+        range.clone(),
+        progress,
+        cancel,
+    )?;
     let dir_of_study = Path::new(&study.file).parent().map(Path::to_path_buf);
     let provenance = Provenance::new(study.text.as_bytes(), study.seed(), dir_of_study.as_deref());
     let ctx = Context {
@@ -485,25 +491,21 @@ pub fn run_study_until(
     })
 }
 
-/// The indexed runs `range` of a study on `threads` workers ([`with_threads`]), checking
-/// `cancel` between chunks of runs when given ([`Study::execute_until`]).
-pub fn execute_runs(
+/// The indexed runs `range` of a study on `threads` workers ([`with_threads`]) as a table with
+/// its nominal run: each run is reduced to the nominal run's metric columns on the worker that
+/// ran it ([`Schema::compact`]) and appended in index order ([`TableBuilder`], room reserved
+/// for the whole range), so a run's metric names never outlive it. `cancel`, when given, is
+/// checked between chunks of runs ([`Study::execute_chunks`]): once set, the result is
+/// [`StudyError::Interrupted`]. Parameter names and the strings of string parameters come
+/// from the study.
+pub fn execute_table(
     study: &Study,
+    nominal: &RunRecord,
     threads: Option<usize>,
     range: Range<usize>,
     progress: Option<&(dyn Fn() + Sync)>,
     cancel: Option<&AtomicBool>,
-) -> Result<Vec<RunRecord>, StudyError> {
-    with_threads(threads, || match cancel {
-        Some(flag) => study.execute_until(range, progress, flag),
-        None => Some(study.execute(range, progress)),
-    })?
-    .ok_or(StudyError::Interrupted)
-}
-
-/// The result table of a study's nominal run and indexed runs (parameter names and the
-/// strings of string parameters from the study).
-pub fn study_table(study: &Study, nominal: &RunRecord, records: &[RunRecord]) -> ResultTable {
+) -> Result<ResultTable, StudyError> {
     let parameters: Vec<String> = study
         .parameters()
         .iter()
@@ -514,5 +516,18 @@ pub fn study_table(study: &Study, nominal: &RunRecord, records: &[RunRecord]) ->
         .iter()
         .map(|p| p.labels().map(<[String]>::to_vec))
         .collect();
-    ResultTable::build(parameters, nominal, records).with_labels(labels)
+    let schema = Schema::of(nominal);
+    let mut builder = TableBuilder::new(parameters, &schema, nominal, range.len());
+    let reduce = |r: RunRecord| schema.compact(&r);
+    let done = with_threads(threads, || {
+        study.execute_chunks(range, progress, cancel, &reduce, &mut |chunk| {
+            for run in &chunk {
+                builder.push(run);
+            }
+        })
+    })?;
+    if !done {
+        return Err(StudyError::Interrupted);
+    }
+    Ok(builder.finish().with_labels(labels))
 }

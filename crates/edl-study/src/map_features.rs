@@ -16,6 +16,7 @@
 use serde_json::{Map, Value, json};
 
 use crate::dispersion::Dispersion;
+use crate::dispersion::LandingPoint;
 use crate::landing::LandingAnalysis;
 use crate::study_geo::{StudyGeo, Track};
 use crate::table::{ResultTable, Row};
@@ -142,12 +143,12 @@ fn feature(
 }
 
 /// The status of a landed run (module docs).
-pub fn landing_style(table: &ResultTable, row: &Row, violates: bool) -> Style {
+pub fn landing_style(table: &ResultTable, row: Row<'_>, violates: bool) -> Style {
     let failed_check = table
         .checks
         .iter()
-        .zip(&row.values)
-        .any(|(c, v)| *c && *v == Some(0.0));
+        .zip(row.values())
+        .any(|(c, v)| *c && v == Some(0.0));
     if failed_check || violates {
         Style::LandingViolation
     } else if row.warnings > 0 {
@@ -165,44 +166,69 @@ fn status_word(s: Style) -> &'static str {
     }
 }
 
-/// The features of a study (module docs); `violates[i]` tells whether row i violates a
-/// constraint of the study. Returns the features and how many landing points were left out.
-pub fn study_features(
-    table: &ResultTable,
-    landing: &LandingAnalysis,
+/// The features of a study (module docs), made one at a time as they are taken: the landing
+/// points of the first `max_points` landed runs, then the others. `violates[i]` tells whether
+/// row i violates a constraint of the study. A 100 000-point export is written without its
+/// features ever being held together ([`crate::geojson::write_geojson`]).
+pub fn study_features<'a>(
+    table: &'a ResultTable,
+    landing: &'a LandingAnalysis,
     geo: &StudyGeo,
-    violates: &[bool],
-) -> (Vec<MapFeature>, usize) {
+    violates: &'a [bool],
+    max_points: usize,
+) -> impl Iterator<Item = MapFeature> + 'a {
     let speed = table.metric_index("landing.speed_m_s");
-    let mut out = Vec::new();
-    let shown = landing.points.len().min(MAX_EXPORTED_POINTS);
-    for (p, &pos) in landing.points.iter().zip(&landing.rows).take(shown) {
-        let row = &table.rows[pos];
-        let style = landing_style(table, row, violates.get(pos).copied().unwrap_or(false));
-        let mut pr = props(vec![
-            ("run", json!(p.run)),
-            ("status", json!(status_word(style))),
-            ("warnings", json!(row.warnings)),
-        ]);
-        if let Some(v) = speed.and_then(|k| row.values[k]) {
-            pr.insert("landing_speed_m_s".into(), json!(v));
-        }
-        for (j, name) in table.parameters.iter().enumerate() {
-            let x = row.inputs[j];
-            let v = match table.label(j, x) {
-                Some(text) => json!(text),
-                None => json!(x),
-            };
-            pr.insert(name.clone(), v);
-        }
-        out.push(feature(
-            FOLDER_LANDINGS,
-            format!("run {}", p.run),
-            style,
-            Shape::Point([p.longitude_deg, p.latitude_deg]),
-            pr,
-        ));
+    let points = landing
+        .points
+        .iter()
+        .zip(&landing.rows)
+        .take(max_points)
+        .map(move |(p, &pos)| {
+            let violation = violates.get(pos).copied().unwrap_or(false);
+            landing_feature(table, table.row(pos), p, speed, violation)
+        });
+    points.chain(other_features(landing, geo))
+}
+
+/// The feature of landing point `p`, of the run at `row` of the table (`violates`: whether
+/// the run violates a constraint of the study).
+fn landing_feature(
+    table: &ResultTable,
+    row: Row<'_>,
+    p: &LandingPoint,
+    speed: Option<usize>,
+    violates: bool,
+) -> MapFeature {
+    let style = landing_style(table, row, violates);
+    let mut pr = props(vec![
+        ("run", json!(p.run)),
+        ("status", json!(status_word(style))),
+        ("warnings", json!(row.warnings)),
+    ]);
+    if let Some(v) = speed.and_then(|k| row.value(k)) {
+        pr.insert("landing_speed_m_s".into(), json!(v));
     }
+    for (j, name) in table.parameters.iter().enumerate() {
+        let x = row.inputs[j];
+        let v = match table.label(j, x) {
+            Some(text) => json!(text),
+            None => json!(x),
+        };
+        pr.insert(name.clone(), v);
+    }
+    feature(
+        FOLDER_LANDINGS,
+        format!("run {}", p.run),
+        style,
+        Shape::Point([p.longitude_deg, p.latitude_deg]),
+        pr,
+    )
+}
+
+/// The features after the landing points: the nominal landing, the dispersion, the zones and
+/// the flight.
+fn other_features(landing: &LandingAnalysis, geo: &StudyGeo) -> Vec<MapFeature> {
+    let mut out = Vec::new();
     if let Some(n) = &landing.nominal {
         out.push(feature(
             FOLDER_DISPERSION,
@@ -244,7 +270,7 @@ pub fn study_features(
         }
     }
     out.extend(flight_features(geo.launch_site, geo.track.as_ref()));
-    (out, landing.points.len() - shown)
+    out
 }
 
 fn dispersion_features(d: &Dispersion) -> Vec<MapFeature> {

@@ -112,7 +112,7 @@ pub fn limits(ctx: &Context<'_>, table: &ResultTable, metric: &str) -> Vec<(Stri
         let name = format!("{stage}.envelope.max_force.limit");
         if let Some(x) = table
             .metric_index(&name)
-            .and_then(|k| table.nominal.values[k])
+            .and_then(|k| table.nominal().value(k))
         {
             out.push((format!("envelope limit {} N", fmt_sig(x)), x, true));
         }
@@ -211,13 +211,12 @@ fn metric_plots(
             line,
         )?;
     }
-    let ok: Vec<&Row> = table
-        .rows
-        .iter()
-        .filter(|r| r.is_ok() && r.values[k].is_some())
+    let ok: Vec<Row<'_>> = table
+        .rows()
+        .filter(|r| r.is_ok() && r.value(k).is_some())
         .take(SCATTER_POINTS)
         .collect();
-    let y: Vec<f64> = ok.iter().filter_map(|r| r.values[k]).collect();
+    let y: Vec<f64> = ok.iter().filter_map(|r| r.value(k)).collect();
     // Every numeric input: those of the fit by |ρ|, then the others in table order.
     let mut chosen = inputs_by_influence(analysis, k, |&(_, _, _, rho, _)| rho);
     let rest: Vec<usize> = (0..table.parameters.len())
@@ -274,15 +273,15 @@ fn grid_heat_map(
     }
     axes.sort_unstable();
     let (ja, jb) = (axes[0], axes[1]);
-    let at: &Row = analysis.optimum.map_or(&table.nominal, |i| &table.rows[i]);
-    let slice: Vec<usize> = (0..table.rows.len())
+    let at: Row<'_> = analysis.optimum.map_or(table.nominal(), |i| table.row(i));
+    let slice: Vec<usize> = (0..table.len())
         .filter(|&i| {
             (0..table.parameters.len())
-                .all(|j| j == ja || j == jb || table.rows[i].inputs[j] == at.inputs[j])
+                .all(|j| j == ja || j == jb || table.row(i).inputs[j] == at.inputs[j])
         })
         .collect();
     let distinct = |j: usize| {
-        let mut v: Vec<f64> = slice.iter().map(|&i| table.rows[i].inputs[j]).collect();
+        let mut v: Vec<f64> = slice.iter().map(|&i| table.row(i).inputs[j]).collect();
         v.sort_by(f64::total_cmp);
         v.dedup();
         v
@@ -291,7 +290,7 @@ fn grid_heat_map(
     let mut z = vec![None; xs.len() * ys.len()];
     let mut feasible = vec![false; xs.len() * ys.len()];
     for &i in &slice {
-        let r = &table.rows[i];
+        let r = table.row(i);
         let (Some(ix), Some(iy)) = (
             xs.iter().position(|&x| x == r.inputs[ja]),
             ys.iter().position(|&y| y == r.inputs[jb]),
@@ -299,12 +298,12 @@ fn grid_heat_map(
             continue;
         };
         let cell = iy * xs.len() + ix;
-        z[cell] = if r.is_ok() { r.values[k] } else { None };
+        z[cell] = if r.is_ok() { r.value(k) } else { None };
         feasible[cell] = analysis.feasible.binary_search(&i).is_ok();
     }
-    let optimum = analysis.optimum.map(|i| &table.rows[i]);
+    let optimum = analysis.optimum.map(|i| table.row(i));
     let optimum_text = optimum
-        .and_then(|r| r.values[k])
+        .and_then(|r| r.value(k))
         .map(|v| format!("optimum: {}", fmt_sig(v)));
     let title = format!(
         "{}: {} over the grid",
@@ -376,15 +375,14 @@ pub fn write_plots(
         table.metric_index("landing.north_m"),
     ) {
         let points: Vec<(f64, f64)> = table
-            .rows
-            .iter()
+            .rows()
             .filter(|r| r.is_ok())
-            .filter_map(|r| Some((r.values[ke]?, r.values[kn]?)))
+            .filter_map(|r| Some((r.value(ke)?, r.value(kn)?)))
             .take(LANDING_POINTS)
             .collect();
         if !points.is_empty() {
-            let nominal = match (table.nominal.values[ke], table.nominal.values[kn]) {
-                (Some(e), Some(n)) if table.nominal.is_ok() => {
+            let nominal = match (table.nominal().value(ke), table.nominal().value(kn)) {
+                (Some(e), Some(n)) if table.nominal().is_ok() => {
                     vec![("nominal landing".to_string(), e, n)]
                 }
                 _ => Vec::new(),

@@ -449,7 +449,7 @@ pub fn study_report(
         .into_iter()
         .filter_map(|k| {
             let st = a.statistics.get(k).cloned().flatten()?;
-            let nominal = table.nominal.values[k].map_or("–".into(), fmt_sig);
+            let nominal = table.nominal().value(k).map_or("–".into(), fmt_sig);
             Some((
                 None,
                 vec![
@@ -475,14 +475,14 @@ pub fn study_report(
         page.h2("Optimum");
         match a.optimum {
             Some(i) => {
-                let row = &table.rows[i];
+                let row = table.row(i);
                 let mut rows: Rows = table
                     .parameters
                     .iter()
-                    .zip(&row.inputs)
+                    .zip(row.inputs)
                     .map(|(p, x)| (None, vec![with_unit(p), fmt_sig(*x)]))
                     .collect();
-                if let Some(x) = table.metric_index(o.metric()).and_then(|k| row.values[k]) {
+                if let Some(x) = table.metric_index(o.metric()).and_then(|k| row.value(k)) {
                     rows.push((Some(true), vec![with_unit(o.metric()), fmt_sig(x)]));
                 }
                 page.p(&format!(
@@ -505,7 +505,9 @@ pub fn study_report(
     page.h2("Warnings and notes");
     let mut notes = vec![format!(
         "{} of {all} runs had warnings ({} in all); the nominal run had {}.",
-        a.warnings.0, a.warnings.1, table.nominal.warnings
+        a.warnings.0,
+        a.warnings.1,
+        table.nominal().warnings
     )];
     notes.extend(a.notes.iter().cloned());
     page.list(&notes, "notes");

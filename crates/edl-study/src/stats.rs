@@ -12,6 +12,10 @@
 //!   solved by SVD of the n × p design matrix (nalgebra), robust to collinear inputs (a
 //!   constant input gets coefficient 0). R² = 1 − SS_res/SS_tot tells how linear the model is
 //!   (SRCs are meaningful when R² is near 1; Saltelli et al., *Global Sensitivity Analysis*, 2008).
+//!   The outputs are solved a block at a time against one SVD, with the same bits as one
+//!   solve of them all ([`src_with`]), so a study's metrics are never copied into one matrix.
+
+use std::borrow::Cow;
 
 use nalgebra::DMatrix;
 
@@ -172,6 +176,39 @@ fn standardize(column: &[f64]) -> Option<Vec<f64>> {
 /// SRCs of every output column on every input column (all columns of equal length n > p + 1).
 /// Constant inputs get 0; constant outputs get all-zero coefficients and R² = 0.
 pub fn src(inputs: &[Vec<f64>], outputs: &[Vec<f64>]) -> Option<SrcFit> {
+    src_with(inputs, outputs.len(), &|k| {
+        Cow::Borrowed(outputs[k].as_slice())
+    })
+}
+
+/// Output columns solved together by [`src_with`].
+const OUTPUT_BLOCK: usize = 8;
+
+/// The blocks of `active` outputs that [`src_with`] solves together: blocks of
+/// [`OUTPUT_BLOCK`], the last one taking the rest (8 to 15 outputs), or all of them when there
+/// are fewer than 16. nalgebra multiplies through matrixmultiply when every dimension exceeds
+/// its SMALL_DIM (5), element by element in the same order whatever the other columns: with no
+/// block of 5 or fewer beside others, the bits are those of one solve of every output.
+fn output_blocks(active: &[usize]) -> Vec<&[usize]> {
+    let mut blocks = Vec::new();
+    let mut rest = active;
+    while rest.len() >= 2 * OUTPUT_BLOCK {
+        let (block, tail) = rest.split_at(OUTPUT_BLOCK);
+        blocks.push(block);
+        rest = tail;
+    }
+    blocks.push(rest);
+    blocks
+}
+
+/// [`src`] of the `m` outputs that `output` gives (each asked for when it is needed, so that
+/// only a block of standardised outputs is held at once: a study's metric columns are not
+/// copied).
+pub fn src_with<'a>(
+    inputs: &[Vec<f64>],
+    m: usize,
+    output: &(dyn Fn(usize) -> Cow<'a, [f64]> + Sync),
+) -> Option<SrcFit> {
     let n = inputs.first()?.len();
     let p = inputs.len();
     if n < p + 2 {
@@ -179,7 +216,6 @@ pub fn src(inputs: &[Vec<f64>], outputs: &[Vec<f64>]) -> Option<SrcFit> {
     }
     let std_inputs: Vec<Option<Vec<f64>>> = inputs.iter().map(|c| standardize(c)).collect();
     let used: Vec<usize> = (0..p).filter(|&j| std_inputs[j].is_some()).collect();
-    let m = outputs.len();
     let mut coefficients = vec![vec![0.0; p]; m];
     let mut r_squared = vec![0.0; m];
     if used.is_empty() {
@@ -191,35 +227,42 @@ pub fn src(inputs: &[Vec<f64>], outputs: &[Vec<f64>]) -> Option<SrcFit> {
     let x = DMatrix::from_fn(n, used.len(), |i, k| {
         std_inputs[used[k]].as_ref().map_or(0.0, |c| c[i])
     });
-    let std_outputs: Vec<Option<Vec<f64>>> = outputs.iter().map(|c| standardize(c)).collect();
-    let active: Vec<usize> = (0..m).filter(|&k| std_outputs[k].is_some()).collect();
+    drop(std_inputs);
+    let active: Vec<usize> = (0..m)
+        .filter(|&k| standardize(&output(k)).is_some())
+        .collect();
     if active.is_empty() {
         return Some(SrcFit {
             coefficients,
             r_squared,
         });
     }
-    let y = DMatrix::from_fn(n, active.len(), |i, k| {
-        std_outputs[active[k]].as_ref().map_or(0.0, |c| c[i])
-    });
     let svd = x.clone().svd(true, true);
-    let beta = svd.solve(&y, 1e-12).ok()?;
-    let fitted = &x * &beta;
-    for (col, &k) in active.iter().enumerate() {
-        let mut ss_res = 0.0;
-        let mut ss_tot = 0.0;
-        for i in 0..n {
-            ss_res += (y[(i, col)] - fitted[(i, col)]).powi(2);
-            ss_tot += y[(i, col)].powi(2);
-        }
-        r_squared[k] = if ss_tot > 0.0 {
-            (1.0 - ss_res / ss_tot).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        for (row, &j) in used.iter().enumerate() {
-            let b = beta[(row, col)];
-            coefficients[k][j] = if b.is_finite() { b } else { 0.0 };
+    for block in output_blocks(&active) {
+        let std_outputs: Vec<Option<Vec<f64>>> =
+            block.iter().map(|&k| standardize(&output(k))).collect();
+        let y = DMatrix::from_fn(n, block.len(), |i, k| {
+            std_outputs[k].as_ref().map_or(0.0, |c| c[i])
+        });
+        drop(std_outputs);
+        let beta = svd.solve(&y, 1e-12).ok()?;
+        let fitted = &x * &beta;
+        for (col, &k) in block.iter().enumerate() {
+            let mut ss_res = 0.0;
+            let mut ss_tot = 0.0;
+            for i in 0..n {
+                ss_res += (y[(i, col)] - fitted[(i, col)]).powi(2);
+                ss_tot += y[(i, col)].powi(2);
+            }
+            r_squared[k] = if ss_tot > 0.0 {
+                (1.0 - ss_res / ss_tot).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            for (row, &j) in used.iter().enumerate() {
+                let b = beta[(row, col)];
+                coefficients[k][j] = if b.is_finite() { b } else { 0.0 };
+            }
         }
     }
     Some(SrcFit {
@@ -293,6 +336,38 @@ mod tests {
             0.8,
             epsilon = 1e-14
         );
+    }
+
+    /// What [`src_with`] relies on: a column of a product is the same, bit for bit, whether
+    /// the product has that block of columns or all of them (every block wider than 5), and
+    /// the blocks cover the outputs in order.
+    #[test]
+    fn blocked_products_have_the_bits_of_the_whole() {
+        let (n, p, m) = (500, 11, 29);
+        let x = DMatrix::from_fn(n, p, |i, j| ((i * 7 + j * 13) as f64 * 0.618_034).sin());
+        let beta = DMatrix::from_fn(p, m, |j, k| ((j * 5 + k * 3) as f64 * 0.754_878).cos());
+        let whole = &x * &beta;
+        let active: Vec<usize> = (0..m).collect();
+        let blocks = output_blocks(&active);
+        assert_eq!(
+            blocks.iter().map(|b| b.len()).collect::<Vec<_>>(),
+            [8, 8, 13]
+        );
+        assert_eq!(blocks.concat(), active);
+        for block in blocks {
+            let part = &x * beta.columns(block[0], block.len());
+            for (c, &k) in block.iter().enumerate() {
+                for i in 0..n {
+                    assert_eq!(
+                        part[(i, c)].to_bits(),
+                        whole[(i, k)].to_bits(),
+                        "({i}, {k})"
+                    );
+                }
+            }
+        }
+        assert_eq!(output_blocks(&active[..15]).len(), 1);
+        assert_eq!(output_blocks(&active[..16]).len(), 2);
     }
 
     #[test]

@@ -553,6 +553,17 @@ impl Study {
         range: Range<usize>,
         progress: Option<&(dyn Fn() + Sync)>,
     ) -> Vec<RunRecord> {
+        self.execute_reduced(range, progress, &|r| r)
+    }
+
+    /// [`Study::execute`] with each record handed to `reduce` on the worker that ran it: what
+    /// comes back, in index order, is what `reduce` keeps of each run.
+    fn execute_reduced<T: Send>(
+        &self,
+        range: Range<usize>,
+        progress: Option<&(dyn Fn() + Sync)>,
+        reduce: &(dyn Fn(RunRecord) -> T + Sync),
+    ) -> Vec<T> {
         range
             .into_par_iter()
             .map_init(
@@ -563,12 +574,12 @@ impl Study {
                     if let Some(p) = progress {
                         p();
                     }
-                    RunRecord {
+                    reduce(RunRecord {
                         index: i,
                         inputs,
                         outcome,
                         warnings,
-                    }
+                    })
                 },
             )
             .collect()
@@ -585,18 +596,37 @@ impl Study {
         progress: Option<&(dyn Fn() + Sync)>,
         cancel: &std::sync::atomic::AtomicBool,
     ) -> Option<Vec<RunRecord>> {
-        let chunk = CANCEL_CHUNK_PER_THREAD * rayon::current_num_threads().max(1);
         let mut records = Vec::with_capacity(range.len());
+        self.execute_chunks(range, progress, Some(cancel), &|r| r, &mut |chunk| {
+            records.extend(chunk)
+        })
+        .then_some(records)
+    }
+
+    /// Runs `range` in chunks of [`CANCEL_CHUNK_PER_THREAD`] runs per worker thread: each run
+    /// is handed to `reduce` on its worker, and each chunk's results go to `sink` in index
+    /// order, so what is held at once beyond what `sink` keeps is one chunk. `cancel`, when
+    /// given, is checked before each chunk; the result is false if it was set (the runs not
+    /// yet started are skipped), true when every run was done.
+    pub fn execute_chunks<T: Send>(
+        &self,
+        range: Range<usize>,
+        progress: Option<&(dyn Fn() + Sync)>,
+        cancel: Option<&std::sync::atomic::AtomicBool>,
+        reduce: &(dyn Fn(RunRecord) -> T + Sync),
+        sink: &mut dyn FnMut(Vec<T>),
+    ) -> bool {
+        let chunk = CANCEL_CHUNK_PER_THREAD * rayon::current_num_threads().max(1);
         let mut start = range.start;
         while start < range.end {
-            if cancel.load(std::sync::atomic::Ordering::Relaxed) {
-                return None;
+            if cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
+                return false;
             }
             let end = range.end.min(start.saturating_add(chunk));
-            records.extend(self.execute(start..end, progress));
+            sink(self.execute_reduced(start..end, progress, reduce));
             start = end;
         }
-        Some(records)
+        true
     }
 
     /// Runs the nominal case and checks the constraint, objective and key-metric names against

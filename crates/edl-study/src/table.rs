@@ -18,40 +18,89 @@
 //!
 //! Metric columns: the nominal run's metrics in summary order, then any metric that only other
 //! runs produced, sorted by name (a pure function of the set of names, so shards agree).
+//!
+//! The table keeps its runs compactly ([`crate::columns`]): a [`Row`] is a view of one run,
+//! built on demand. A study fills the table as its runs complete ([`TableBuilder`], fed by
+//! [`Schema::compact`] on the workers). runs.csv is written when the table is complete, not
+//! while the runs complete: its header holds every metric any run produced, known only after
+//! the last run. It is streamed to the file in batches of rows formatted in parallel, so the
+//! text of the whole file is never held in memory.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
 use rayon::prelude::*;
 
+pub use crate::columns::{ABSENT, CompactRun, Schema, Status, is_absent};
+
+use crate::columns::Runs;
 use crate::error::StudyError;
+use crate::finite::WriteError;
 use crate::merge_error::{MergeError, RowProblem};
 use crate::metrics::Metric;
 use crate::sim::RunFailure;
 use crate::study::{Outcome, RunRecord};
 
-/// One row of the table.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Row {
+/// One row of the table: a view of one run.
+#[derive(Clone, Copy)]
+pub struct Row<'a> {
     /// Run index.
     pub index: usize,
     /// Parameter values.
-    pub inputs: Vec<f64>,
-    /// Metric values (None: absent).
-    pub values: Vec<Option<f64>>,
+    pub inputs: &'a [f64],
     /// Number of warnings of the run.
     pub warnings: usize,
     /// `ok`, `invalid` or `failed`.
-    pub status: String,
+    pub status: Status,
     /// Error message (empty when ok).
-    pub error: String,
+    pub error: &'a str,
+    runs: &'a Runs,
+    position: usize,
 }
 
-impl Row {
+impl<'a> Row<'a> {
+    fn of(runs: &'a Runs, position: usize) -> Self {
+        Row {
+            index: runs.index(position),
+            inputs: runs.inputs(position),
+            warnings: runs.warnings(position),
+            status: runs.status(position),
+            error: runs.error(position),
+            runs,
+            position,
+        }
+    }
+
     /// Whether the run finished.
     pub fn is_ok(&self) -> bool {
-        self.status == "ok"
+        self.status == Status::Ok
+    }
+
+    /// The value of metric `k` (None: absent).
+    pub fn value(&self, k: usize) -> Option<f64> {
+        (k < self.runs.metrics())
+            .then(|| self.runs.cell(self.position, k))
+            .filter(|x| !is_absent(*x))
+    }
+
+    /// The values of every metric, in column order (None: absent).
+    pub fn values(&self) -> impl Iterator<Item = Option<f64>> + 'a {
+        let (runs, position) = (self.runs, self.position);
+        (0..runs.metrics()).map(move |k| Some(runs.cell(position, k)).filter(|x| !is_absent(*x)))
+    }
+}
+
+impl std::fmt::Debug for Row<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Row")
+            .field("index", &self.index)
+            .field("inputs", &self.inputs)
+            .field("values", &self.values().collect::<Vec<_>>())
+            .field("warnings", &self.warnings)
+            .field("status", &self.status)
+            .field("error", &self.error)
+            .finish()
     }
 }
 
@@ -67,10 +116,10 @@ pub struct ResultTable {
     pub metrics: Vec<String>,
     /// Whether each metric is a pass/fail check.
     pub checks: Vec<bool>,
-    /// The nominal run.
-    pub nominal: Row,
+    /// The nominal run (one row).
+    nominal: Runs,
     /// The indexed runs, in index order.
-    pub rows: Vec<Row>,
+    runs: Runs,
 }
 
 /// Formats a number in shortest round-trip form (Ryū; non-finite values as Rust prints them:
@@ -91,86 +140,102 @@ fn fmt_num(buf: &mut ryu::Buffer, x: f64) -> &str {
     }
 }
 
-fn to_row(record: &RunRecord, names: &[String], column: &HashMap<&str, usize>) -> Row {
-    let mut values = vec![None; names.len()];
-    let (status, error) = match &record.outcome {
-        Outcome::Ok(metrics) => {
-            for (position, m) in metrics.iter().enumerate() {
-                // Runs usually list their metrics in the nominal's order: try that first.
-                let c = match names.get(position) {
-                    Some(n) if *n == m.name => Some(position),
-                    _ => column.get(m.name.as_str()).copied(),
-                };
-                if let Some(c) = c {
-                    values[c] = Some(m.value);
-                }
-            }
-            ("ok".to_string(), String::new())
+/// A table filled run by run, in index order (see the module docs).
+#[derive(Debug)]
+pub struct TableBuilder {
+    parameters: Vec<String>,
+    metrics: Vec<String>,
+    checks: Vec<bool>,
+    /// The number of the schema's (the nominal's) metrics; extra metrics follow.
+    schema_width: usize,
+    /// The column of each extra metric.
+    extra: HashMap<String, usize>,
+    capacity: usize,
+    nominal: Runs,
+    runs: Runs,
+}
+
+impl TableBuilder {
+    /// An empty table with the columns of `schema` (the nominal run's, [`Schema::of`]) and
+    /// room for `capacity` runs (a study knows how many: nothing is reallocated).
+    pub fn new(
+        parameters: Vec<String>,
+        schema: &Schema,
+        nominal: &RunRecord,
+        capacity: usize,
+    ) -> Self {
+        let width = schema.names().len();
+        let mut nominal_runs = Runs::with_capacity(parameters.len(), width, 1);
+        nominal_runs.push(&schema.compact(nominal));
+        TableBuilder {
+            runs: Runs::with_capacity(parameters.len(), width, capacity),
+            nominal: nominal_runs,
+            metrics: schema.names().to_vec(),
+            checks: schema.checks().to_vec(),
+            schema_width: width,
+            extra: HashMap::new(),
+            capacity,
+            parameters,
         }
-        Outcome::Failed(f) => (f.status().to_string(), f.message().to_string()),
-    };
-    Row {
-        index: record.index,
-        inputs: record.inputs.clone(),
-        values,
-        warnings: record.warnings,
-        status,
-        error,
+    }
+
+    /// Appends the next run (runs come in index order).
+    pub fn push(&mut self, run: &CompactRun) {
+        self.runs.push(run);
+        for m in &run.extras {
+            let k = match self.extra.get(m.name.as_str()) {
+                Some(&k) => k,
+                None => {
+                    let k = self.metrics.len();
+                    self.metrics.push(m.name.clone());
+                    self.checks.push(false);
+                    self.runs.add_column(self.capacity);
+                    self.nominal.add_column(1);
+                    self.extra.insert(m.name.clone(), k);
+                    k
+                }
+            };
+            self.checks[k] |= m.is_check;
+            self.runs.set_last(k, m.value);
+        }
+    }
+
+    /// The complete table: the extra metrics' columns ordered by name.
+    pub fn finish(mut self) -> ResultTable {
+        let start = self.schema_width;
+        let mut order: Vec<usize> = (0..self.metrics.len() - start).collect();
+        order.sort_by(|&a, &b| self.metrics[start + a].cmp(&self.metrics[start + b]));
+        let metrics: Vec<String> = order
+            .iter()
+            .map(|&j| self.metrics[start + j].clone())
+            .collect();
+        let checks: Vec<bool> = order.iter().map(|&j| self.checks[start + j]).collect();
+        self.metrics.truncate(start);
+        self.metrics.extend(metrics);
+        self.checks.truncate(start);
+        self.checks.extend(checks);
+        self.runs.reorder_columns(start, &order);
+        self.nominal.reorder_columns(start, &order);
+        ResultTable {
+            labels: vec![None; self.parameters.len()],
+            parameters: self.parameters,
+            metrics: self.metrics,
+            checks: self.checks,
+            nominal: self.nominal,
+            runs: self.runs,
+        }
     }
 }
 
 impl ResultTable {
     /// Builds the table from the nominal run and the indexed runs (in index order).
     pub fn build(parameters: Vec<String>, nominal: &RunRecord, records: &[RunRecord]) -> Self {
-        let mut metrics: Vec<String> = Vec::new();
-        let mut checks: Vec<bool> = Vec::new();
-        let mut seen: HashMap<String, usize> = HashMap::new();
-        if let Outcome::Ok(ms) = &nominal.outcome {
-            for m in ms {
-                if !seen.contains_key(&m.name) {
-                    seen.insert(m.name.clone(), metrics.len());
-                    metrics.push(m.name.clone());
-                    checks.push(m.is_check);
-                }
-            }
-        }
-        let mut extra: BTreeMap<&str, bool> = BTreeMap::new();
-        let nominal_count = metrics.len();
+        let schema = Schema::of(nominal);
+        let mut builder = TableBuilder::new(parameters, &schema, nominal, records.len());
         for r in records {
-            if let Outcome::Ok(ms) = &r.outcome {
-                for (position, m) in ms.iter().enumerate() {
-                    // Most runs list the nominal's metrics in its order: no lookup needed.
-                    let known = (position < nominal_count && metrics[position] == m.name)
-                        || seen.contains_key(&m.name);
-                    if !known {
-                        let e = extra.entry(m.name.as_str()).or_insert(false);
-                        *e |= m.is_check;
-                    }
-                }
-            }
+            builder.push(&schema.compact(r));
         }
-        for (name, check) in extra {
-            metrics.push(name.to_string());
-            checks.push(check);
-        }
-        let column: HashMap<&str, usize> = metrics
-            .iter()
-            .enumerate()
-            .map(|(i, m)| (m.as_str(), i))
-            .collect();
-        let rows = records
-            .par_iter()
-            .map(|r| to_row(r, &metrics, &column))
-            .collect();
-        let nominal = to_row(nominal, &metrics, &column);
-        Self {
-            labels: vec![None; parameters.len()],
-            parameters,
-            metrics,
-            checks,
-            nominal,
-            rows,
-        }
+        builder.finish()
     }
 
     /// The same table with the strings of its string-valued parameters (one entry per
@@ -180,6 +245,44 @@ impl ResultTable {
             self.labels = labels;
         }
         self
+    }
+
+    /// Number of indexed runs.
+    pub fn len(&self) -> usize {
+        self.runs.len()
+    }
+
+    /// Whether the table has no indexed run.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The indexed run at `position` (0-based, in index order).
+    ///
+    /// # Panics
+    /// When `position >= len()`.
+    pub fn row(&self, position: usize) -> Row<'_> {
+        Row::of(&self.runs, position)
+    }
+
+    /// The indexed runs, in index order.
+    pub fn rows(&self) -> impl ExactSizeIterator<Item = Row<'_>> + '_ {
+        (0..self.len()).map(|i| self.row(i))
+    }
+
+    /// The nominal run.
+    pub fn nominal(&self) -> Row<'_> {
+        Row::of(&self.nominal, 0)
+    }
+
+    /// Metric `k` of every indexed run, in index order ([`ABSENT`] where a run has none).
+    pub fn column(&self, k: usize) -> &[f64] {
+        self.runs.column(k)
+    }
+
+    /// The heap bytes the indexed runs hold (the memory that grows with the number of runs).
+    pub fn heap_bytes(&self) -> usize {
+        self.runs.heap_bytes()
     }
 
     /// Whether parameter `j` is string-valued.
@@ -204,11 +307,41 @@ impl ResultTable {
 
     /// The present values of metric `k` over the completed indexed runs.
     pub fn metric_values(&self, k: usize) -> Vec<f64> {
-        self.rows
+        self.column(k)
             .iter()
-            .filter(|r| r.is_ok())
-            .filter_map(|r| r.values[k])
+            .zip(self.rows())
+            .filter(|(x, r)| r.is_ok() && !is_absent(**x))
+            .map(|(x, _)| *x)
             .collect()
+    }
+}
+
+/// Which rows of a table a results CSV holds.
+#[derive(Clone, Copy, Debug)]
+pub enum RowSet<'a> {
+    /// Every indexed run (runs.csv).
+    All,
+    /// The nominal run, indexed `nominal` (nominal.csv).
+    Nominal,
+    /// The indexed runs at these positions (a grid's feasible.csv).
+    Positions(&'a [usize]),
+}
+
+impl RowSet<'_> {
+    fn len(&self, table: &ResultTable) -> usize {
+        match self {
+            RowSet::All => table.len(),
+            RowSet::Nominal => 1,
+            RowSet::Positions(p) => p.len(),
+        }
+    }
+
+    fn get<'t>(&self, table: &'t ResultTable, i: usize) -> Row<'t> {
+        match self {
+            RowSet::All => table.row(i),
+            RowSet::Nominal => table.nominal(),
+            RowSet::Positions(p) => table.row(p[i]),
+        }
     }
 }
 
@@ -216,52 +349,71 @@ impl ResultTable {
 /// order: the bytes do not depend on the number of threads).
 const CSV_ROWS_PER_BLOCK: usize = 256;
 
-/// Writes rows as CSV (header: index, parameters, metrics, warnings, status, error). A
-/// non-finite input or metric is refused with an error naming the run and the column (the
-/// first such run in row order). Blocks of `CSV_ROWS_PER_BLOCK` rows are formatted in
-/// parallel on the current rayon pool and joined in order.
+/// Blocks formatted before they are written out: the text held at once is that of
+/// `CSV_BLOCKS_PER_BATCH * CSV_ROWS_PER_BLOCK` rows, whatever the number of runs.
+const CSV_BLOCKS_PER_BATCH: usize = 32;
+
+/// Writes `rows` of `table` as CSV into `out` (header: index, parameters, metrics, warnings,
+/// status, error; the nominal run is indexed `nominal`). A non-finite input or metric is
+/// refused with an error naming the run and the column (the first such run in row order).
+/// Blocks of `CSV_ROWS_PER_BLOCK` rows are formatted in parallel on the current rayon pool
+/// and written in order, a batch of blocks at a time.
 pub fn write_rows_csv(
+    out: &mut dyn std::io::Write,
     provenance_line: &str,
-    parameters: &[String],
-    labels: &[Option<Vec<String>>],
-    metrics: &[String],
-    rows: &[&Row],
-    index_label: Option<&str>,
-) -> Result<Vec<u8>, String> {
+    table: &ResultTable,
+    rows: RowSet<'_>,
+) -> Result<(), WriteError> {
     let mut header = vec!["index".to_string()];
-    header.extend(parameters.iter().cloned());
-    header.extend(metrics.iter().cloned());
+    header.extend(table.parameters.iter().cloned());
+    header.extend(table.metrics.iter().cloned());
     header.push("warnings".into());
     header.push("status".into());
     header.push("error".into());
-    let mut out = Vec::new();
-    out.extend_from_slice(format!("# {provenance_line}\n").as_bytes());
+    let mut head = Vec::new();
+    head.extend_from_slice(format!("# {provenance_line}\n").as_bytes());
     {
-        let mut w = csv::Writer::from_writer(&mut out);
-        w.write_record(&header).map_err(|e| e.to_string())?;
-        w.flush().map_err(|e| e.to_string())?;
+        let mut w = csv::Writer::from_writer(&mut head);
+        w.write_record(&header).map_err(csv_io)?;
+        w.flush().map_err(WriteError::Io)?;
     }
-    let blocks: Vec<Result<Vec<u8>, String>> = rows
-        .par_chunks(CSV_ROWS_PER_BLOCK)
-        .map(|block| csv_block(block, &header, labels, index_label))
-        .collect();
-    for block in blocks {
-        out.extend_from_slice(&block?);
+    out.write_all(&head).map_err(WriteError::Io)?;
+    let index_label = matches!(rows, RowSet::Nominal).then_some("nominal");
+    let n = rows.len(table);
+    let batch = CSV_ROWS_PER_BLOCK * CSV_BLOCKS_PER_BATCH;
+    for start in (0..n).step_by(batch) {
+        let end = n.min(start + batch);
+        let blocks: Vec<Result<Vec<u8>, WriteError>> = (start..end)
+            .step_by(CSV_ROWS_PER_BLOCK)
+            .collect::<Vec<usize>>()
+            .into_par_iter()
+            .map(|from| {
+                let to = end.min(from + CSV_ROWS_PER_BLOCK);
+                let block = (from..to).map(|i| rows.get(table, i));
+                csv_block(block, &header, &table.labels, index_label)
+            })
+            .collect();
+        for block in blocks {
+            out.write_all(&block?).map_err(WriteError::Io)?;
+        }
     }
-    Ok(out)
+    Ok(())
+}
+
+fn csv_io(e: csv::Error) -> WriteError {
+    WriteError::Io(e.into())
 }
 
 /// The CSV records of `rows` (no header) for [`write_rows_csv`].
-fn csv_block(
-    rows: &[&Row],
+fn csv_block<'t>(
+    rows: impl Iterator<Item = Row<'t>>,
     header: &[String],
     labels: &[Option<Vec<String>>],
     index_label: Option<&str>,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, WriteError> {
     let mut out = Vec::new();
     {
         let mut w = csv::Writer::from_writer(&mut out);
-        let e = |e: csv::Error| e.to_string();
         let mut buf = String::new();
         let mut number = ryu::Buffer::new();
         for r in rows {
@@ -272,50 +424,48 @@ fn csv_block(
                     let _ = write!(buf, "{}", r.index);
                 }
             }
-            w.write_field(&buf).map_err(e)?;
-            let cells = r
-                .inputs
-                .iter()
-                .map(Some)
-                .chain(r.values.iter().map(Option::as_ref));
+            w.write_field(&buf).map_err(csv_io)?;
+            let cells = r.inputs.iter().copied().map(Some).chain(r.values());
             for (c, v) in cells.enumerate() {
-                if let (Some(Some(strings)), Some(&x)) = (labels.get(c), v) {
+                let column = || header.get(c + 1).map_or("?", String::as_str);
+                if let (Some(Some(strings)), Some(x)) = (labels.get(c), v) {
                     let text = (x >= 0.0 && x.fract() == 0.0)
                         .then(|| strings.get(x as usize))
                         .flatten()
                         .ok_or_else(|| {
-                            format!(
+                            WriteError::NotFinite(format!(
                                 "run {}: `{}` holds string number {} of {}",
                                 r.index,
-                                header.get(c + 1).map_or("?", String::as_str),
+                                column(),
                                 edl_core::limits::format_number(x),
                                 strings.len()
-                            )
+                            ))
                         })?;
-                    w.write_field(text).map_err(e)?;
+                    w.write_field(text).map_err(csv_io)?;
                     continue;
                 }
                 match v {
-                    Some(&x) if !x.is_finite() => {
-                        return Err(format!(
+                    Some(x) if !x.is_finite() => {
+                        return Err(WriteError::NotFinite(format!(
                             "run {}: `{}` is {}: a non-finite number is never written",
                             r.index,
-                            header.get(c + 1).map_or("?", String::as_str),
+                            column(),
                             edl_core::limits::format_number(x)
-                        ));
+                        )));
                     }
-                    Some(&x) => w.write_field(number.format_finite(x)).map_err(e)?,
-                    None => w.write_field("").map_err(e)?,
+                    Some(x) => w.write_field(number.format_finite(x)).map_err(csv_io)?,
+                    None => w.write_field("").map_err(csv_io)?,
                 }
             }
             buf.clear();
             let _ = write!(buf, "{}", r.warnings);
-            w.write_field(&buf).map_err(e)?;
-            w.write_field(&r.status).map_err(e)?;
-            w.write_field(&r.error).map_err(e)?;
-            w.write_record(std::iter::empty::<&[u8]>()).map_err(e)?;
+            w.write_field(&buf).map_err(csv_io)?;
+            w.write_field(r.status.as_str()).map_err(csv_io)?;
+            w.write_field(r.error).map_err(csv_io)?;
+            w.write_record(std::iter::empty::<&[u8]>())
+                .map_err(csv_io)?;
         }
-        w.flush().map_err(|e| e.to_string())?;
+        w.flush().map_err(WriteError::Io)?;
     }
     Ok(out)
 }

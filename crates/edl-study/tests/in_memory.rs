@@ -175,7 +175,7 @@ fn a_study_in_memory_is_the_written_study() {
         None,
     )
     .unwrap();
-    assert_eq!(full.table.rows.len(), 240);
+    assert_eq!(full.table.len(), 240);
     let analysis = full.analysis.unwrap();
     assert_eq!(analysis.statistics.len(), full.table.metrics.len());
     let _ = std::fs::remove_dir_all(&dir);

@@ -79,7 +79,7 @@ fn zones_constrain_a_grid_search() {
     assert_eq!(l.zones[1].count, 1);
     // The optimum: lowest speed = lowest latitude among the feasible: 36.3° N, the first of
     // them in grid order (longitude −7.7°).
-    let best = &out.table.rows[a.optimum.unwrap()];
+    let best = out.table.row(a.optimum.unwrap());
     assert_eq!(best.inputs, vec![36.3, -7.7]);
     let labels: Vec<&str> = a.violations.iter().map(|v| v.0.as_str()).collect();
     assert!(

@@ -10,6 +10,10 @@ use edl_study::stats::{pearson, summarize};
 use edl_study::study::{Outcome, Study};
 use edl_study::{MergeError, RangeProblem, StudyError, merge};
 
+#[path = "support/output_dirs.rs"]
+mod output_dirs;
+use output_dirs::assert_same_files;
+
 fn toy_study(text: &str) -> Result<Study, StudyError> {
     let spec = parse_study_text(text, "toy_study.ron")?;
     let base = serde_json::to_value(ToyCase::nominal()).unwrap();
@@ -217,21 +221,6 @@ fn results_do_not_depend_on_threads_or_order() {
     let _ = std::fs::remove_dir_all(d2);
 }
 
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap())
-        .map(|e| {
-            (
-                e.file_name().to_string_lossy().into_owned(),
-                std::fs::read(e.path()).unwrap(),
-            )
-        })
-        .collect();
-    out.sort();
-    out
-}
-
 /// Three shards merged give byte-identical files to a single run, failures included.
 #[test]
 fn shards_merge_to_the_single_run() {
@@ -261,10 +250,10 @@ fn shards_merge_to_the_single_run() {
         None,
     )
     .unwrap();
-    let failed = outcome.table.rows.iter().filter(|r| !r.is_ok()).count();
+    let failed = outcome.table.rows().filter(|r| !r.is_ok()).count();
     assert!(failed > 50 && failed < 200, "{failed} failed runs");
-    let bad = outcome.table.rows.iter().find(|r| !r.is_ok()).unwrap();
-    assert_eq!(bad.status, "failed");
+    let bad = outcome.table.rows().find(|r| !r.is_ok()).unwrap();
+    assert_eq!(bad.status.as_str(), "failed");
     assert!(bad.error.contains("no landing") && bad.inputs[0] < 9.3);
     let shard_dirs: Vec<PathBuf> = [(0, 170), (170, 171), (171, 500)]
         .iter()
@@ -295,17 +284,7 @@ fn shards_merge_to_the_single_run() {
         &merged,
     )
     .unwrap();
-    let (a, b) = (files(&single), files(&merged));
-    assert_eq!(
-        a.iter().map(|f| &f.0).collect::<Vec<_>>(),
-        b.iter().map(|f| &f.0).collect::<Vec<_>>()
-    );
-    for ((name, x), (_, y)) in a.iter().zip(&b) {
-        assert!(
-            x == y,
-            "{name} differs between the single run and the merge"
-        );
-    }
+    assert_same_files(&single, &merged);
     // A missing shard or an overlap is refused, with the shard's runs and the runs expected.
     let range = |e: &StudyError| match e {
         StudyError::Merge(m) => match **m {
@@ -387,14 +366,14 @@ fn grid_feasible_set_and_optimum() {
     let feasible: Vec<(f64, f64)> = a
         .feasible
         .iter()
-        .map(|&i| (out.table.rows[i].inputs[0], out.table.rows[i].inputs[1]))
+        .map(|&i| (out.table.row(i).inputs[0], out.table.row(i).inputs[1]))
         .collect();
     assert_eq!(feasible, [(4.0, 8.0), (5.0, 8.0), (5.0, 10.0)]);
-    let best = &out.table.rows[a.optimum.unwrap()];
+    let best = out.table.row(a.optimum.unwrap());
     assert_eq!(best.inputs, [5.0, 8.0]);
     let v = (2.0 * 8.0 * 9.806_65 / (1.225 * 0.8 * 5.0_f64)).sqrt();
     let k = out.table.metric_index("landing.speed_m_s").unwrap();
-    assert!((best.values[k].unwrap() - v).abs() < 1e-12);
+    assert!((best.value(k).unwrap() - v).abs() < 1e-12);
     let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     assert!(
         md.contains("3 of 14 grid points")
@@ -450,16 +429,12 @@ fn violation_probability_and_provenance() {
     // runs.csv and in the report.
     let table = &outcome.table;
     let pass = table.metric_index("stages[main].envelope.pass").unwrap();
-    let fast = table
-        .rows
-        .iter()
-        .filter(|r| r.values[pass] == Some(0.0))
-        .count();
+    let fast = table.rows().filter(|r| r.value(pass) == Some(0.0)).count();
     assert!(fast > 500, "{fast}");
-    for r in &table.rows {
+    for r in table.rows() {
         assert_eq!(
             r.warnings,
-            usize::from(r.values[pass] == Some(0.0)),
+            usize::from(r.value(pass) == Some(0.0)),
             "run {}",
             r.index
         );

@@ -10,7 +10,9 @@ use crate::landing::LandingAnalysis;
 use crate::spec::{Constraint, Objective, StudyFile};
 use crate::stats;
 use crate::study_geo::StudyGeo;
-use crate::table::{ResultTable, Row};
+use std::borrow::Cow;
+
+use crate::table::{ResultTable, Row, is_absent};
 
 /// One sensitivity result: (metric column, input column, SRC, Spearman ρ, R² of the fit).
 pub type SensitivityEntry = (usize, usize, f64, f64, f64);
@@ -68,15 +70,15 @@ fn resolve(table: &ResultTable, c: &Constraint) -> Resolved {
 
 /// Whether row `i` of the table satisfies a constraint; `zones` is the landing analysis's
 /// zone membership by row (a run without a landing point violates a zone constraint).
-fn satisfies(row: &Row, i: usize, c: &Resolved, zones: &[crate::landing::RowZones]) -> bool {
+fn satisfies(row: Row<'_>, i: usize, c: &Resolved, zones: &[crate::landing::RowZones]) -> bool {
     if !row.is_ok() {
         return false;
     }
     let z = zones.get(i).copied().unwrap_or_default();
     match c {
-        Resolved::Envelopes(checks) => checks.iter().all(|&k| row.values[k] != Some(0.0)),
-        Resolved::AtMost(k, value) => k.and_then(|k| row.values[k]).is_some_and(|x| x <= *value),
-        Resolved::AtLeast(k, value) => k.and_then(|k| row.values[k]).is_some_and(|x| x >= *value),
+        Resolved::Envelopes(checks) => checks.iter().all(|&k| row.value(k) != Some(0.0)),
+        Resolved::AtMost(k, value) => k.and_then(|k| row.value(k)).is_some_and(|x| x <= *value),
+        Resolved::AtLeast(k, value) => k.and_then(|k| row.value(k)).is_some_and(|x| x >= *value),
         Resolved::InRecoveryZone => z.landed && z.in_recovery,
         Resolved::OutsideKeepOutZones => z.landed && !z.in_keep_out,
     }
@@ -122,39 +124,43 @@ pub fn analyse_with(spec: &StudyFile, table: &ResultTable, geo: Option<&StudyGeo
             other => other,
         })
         .collect();
-    let ok_rows: Vec<&Row> = table.rows.iter().filter(|r| r.is_ok()).collect();
+    let ok_rows = ok_positions(table);
     let mut violations = Vec::new();
     for (k, name) in table.metrics.iter().enumerate() {
         if table.checks[k] {
-            let present: Vec<f64> = ok_rows.iter().filter_map(|r| r.values[k]).collect();
-            violations.push((
-                format!("{name} is false"),
-                present.iter().filter(|&&v| v == 0.0).count(),
-                present.len(),
-            ));
+            let column = table.column(k);
+            let present = ok_rows.iter().filter(|&&i| !is_absent(column[i]));
+            let (mut count, mut false_count) = (0, 0);
+            for &i in present {
+                count += 1;
+                false_count += usize::from(column[i] == 0.0);
+            }
+            violations.push((format!("{name} is false"), false_count, count));
         }
     }
     let resolved: Vec<Resolved> = spec.constraints.iter().map(|c| resolve(table, c)).collect();
     for (c, r) in spec.constraints.iter().zip(&resolved) {
-        let violated = (0..table.rows.len())
-            .filter(|&i| table.rows[i].is_ok() && !satisfies(&table.rows[i], i, r, row_zones))
+        let violated = ok_rows
+            .iter()
+            .filter(|&&i| !satisfies(table.row(i), i, r, row_zones))
             .count();
         violations.push((format!("violates: {}", c.label()), violated, ok_rows.len()));
     }
-    let failures = (table.rows.len() - ok_rows.len(), table.rows.len());
-    let feasible: Vec<usize> = (0..table.rows.len())
+    let failures = (table.len() - ok_rows.len(), table.len());
+    let feasible: Vec<usize> = ok_rows
+        .iter()
+        .copied()
         .filter(|&i| {
-            table.rows[i].is_ok()
-                && resolved
-                    .iter()
-                    .all(|c| satisfies(&table.rows[i], i, c, row_zones))
+            resolved
+                .iter()
+                .all(|c| satisfies(table.row(i), i, c, row_zones))
         })
         .collect();
     let optimum = spec.objective.as_ref().and_then(|o| {
         let k = table.metric_index(o.metric())?;
         let mut best: Option<(usize, f64)> = None;
         for &i in &feasible {
-            if let Some(x) = table.rows[i].values[k] {
+            if let Some(x) = table.row(i).value(k) {
                 let better = match (o, best) {
                     (_, None) => true,
                     (Objective::Minimize(_), Some((_, b))) => x < b,
@@ -181,8 +187,8 @@ pub fn analyse_with(spec: &StudyFile, table: &ResultTable, geo: Option<&StudyGeo
         ));
     }
     sensitivity.retain(|e| !dropped.contains(&e.0));
-    let with_warnings = table.rows.iter().filter(|r| r.warnings > 0).count();
-    let all_warnings = table.rows.iter().map(|r| r.warnings).sum();
+    let with_warnings = table.rows().filter(|r| r.warnings > 0).count();
+    let all_warnings = table.rows().map(|r| r.warnings).sum();
     Analysis {
         statistics,
         violations,
@@ -196,8 +202,13 @@ pub fn analyse_with(spec: &StudyFile, table: &ResultTable, geo: Option<&StudyGeo
     }
 }
 
+/// The positions of the completed runs.
+fn ok_positions(table: &ResultTable) -> Vec<usize> {
+    (0..table.len()).filter(|&i| table.row(i).is_ok()).collect()
+}
+
 fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
-    let ok_rows: Vec<&Row> = table.rows.iter().filter(|r| r.is_ok()).collect();
+    let ok_rows = ok_positions(table);
     // String parameters (a Choice of strings) have no order: they are left out of the fit.
     let numeric: Vec<usize> = (0..table.parameters.len())
         .filter(|&j| !table.is_text(j))
@@ -207,11 +218,13 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
         .filter(|&k| !table.checks[k])
         .collect();
     // Metrics present in every completed run share one fit; the others get their own.
-    let (full, partial): (Vec<usize>, Vec<usize>) = candidates
-        .into_iter()
-        .partition(|&k| ok_rows.iter().all(|r| r.values[k].is_some()));
+    let (full, partial): (Vec<usize>, Vec<usize>) = candidates.into_iter().partition(|&k| {
+        let column = table.column(k);
+        ok_rows.iter().all(|&i| !is_absent(column[i]))
+    });
     let mut out = Vec::new();
-    let mut fit_group = |rows: &[&Row], metrics: &[usize]| {
+    // `rows`: positions of runs that all have every metric of `metrics`.
+    let mut fit_group = |rows: &[usize], metrics: &[usize]| {
         if rows.len() < p + 2 || metrics.is_empty() {
             return;
         }
@@ -220,16 +233,23 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
         }
         let inputs: Vec<Vec<f64>> = numeric
             .iter()
-            .map(|&j| rows.iter().map(|r| r.inputs[j]).collect())
+            .map(|&j| rows.iter().map(|&i| table.row(i).inputs[j]).collect())
             .collect();
-        let outputs: Vec<Vec<f64>> = metrics
-            .iter()
-            .map(|&k| rows.iter().map(|r| r.values[k].unwrap_or(0.0)).collect())
-            .collect();
-        let Some(fit) = stats::src(&inputs, &outputs) else {
+        // Over every run, a metric's values are its column: borrowed, never copied.
+        let every_run = rows.len() == table.len();
+        let output = |m: usize| -> Cow<'_, [f64]> {
+            let column = table.column(metrics[m]);
+            if every_run {
+                Cow::Borrowed(column)
+            } else {
+                Cow::Owned(rows.iter().map(|&i| column[i]).collect())
+            }
+        };
+        let Some(fit) = stats::src_with(&inputs, metrics.len(), &output) else {
             return;
         };
         let input_ranks: Vec<Vec<f64>> = inputs.iter().map(|c| stats::ranks(c)).collect();
+        drop(inputs);
         let per_metric: Vec<Vec<SensitivityEntry>> = metrics
             .par_iter()
             .enumerate()
@@ -237,7 +257,7 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
                 if fit.coefficients[m].iter().all(|&c| c == 0.0) {
                     return Vec::new(); // constant metric
                 }
-                let y_ranks = stats::ranks(&outputs[m]);
+                let y_ranks = stats::ranks(&output(m));
                 let mut entries: Vec<SensitivityEntry> = (0..p)
                     .map(|j| {
                         (
@@ -257,10 +277,11 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
     };
     fit_group(&ok_rows, &full);
     for k in partial {
-        let rows: Vec<&Row> = ok_rows
+        let column = table.column(k);
+        let rows: Vec<usize> = ok_rows
             .iter()
             .copied()
-            .filter(|r| r.values[k].is_some())
+            .filter(|&i| !is_absent(column[i]))
             .collect();
         fit_group(&rows, &[k]);
     }

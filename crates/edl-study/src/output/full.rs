@@ -15,7 +15,7 @@ use super::shard::{write_csvs, write_rows};
 use crate::error::StudyError;
 use crate::spec::Method;
 use crate::stats;
-use crate::table::{ResultTable, Row, num};
+use crate::table::{ResultTable, RowSet, num};
 
 /// Writes the complete outputs of a study (what a single machine writes), report.html only
 /// when `html_report` (`edl study --no-report` leaves it out; nothing else changes).
@@ -93,8 +93,8 @@ pub fn write_full(
     write_atomic(&dir.join("sensitivity.csv"), t.as_bytes())?;
 
     if matches!(ctx.spec.method, Method::Grid { .. }) {
-        let rows: Vec<&Row> = analysis.feasible.iter().map(|&i| &table.rows[i]).collect();
-        write_rows(&dir.join("feasible.csv"), &line, table, &rows, None)?;
+        let rows = RowSet::Positions(&analysis.feasible);
+        write_rows(&dir.join("feasible.csv"), &line, table, rows)?;
     }
     let mut analysis = analysis;
     // The study's plots and its landing outputs are independent: drawn at the same time.

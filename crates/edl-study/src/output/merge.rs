@@ -14,7 +14,7 @@ use crate::provenance::Provenance;
 use crate::spec::Method;
 use crate::study::RunRecord;
 use crate::study_geo::StudyGeo;
-use crate::table::{ResultTable, read_rows_csv};
+use crate::table::{Schema, TableBuilder, read_rows_csv};
 
 fn read(path: &Path) -> Result<String, StudyError> {
     fs::read_to_string(path).map_err(|e| StudyError::read(path, e))
@@ -248,7 +248,10 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
     checks.sort();
     checks.dedup();
     let mut nominal = None;
-    let mut records = Vec::new();
+    // The table is filled shard by shard: a shard's records are reduced to the nominal
+    // run's columns as soon as they are read (the first shard's nominal.csv gives them).
+    let mut table: Option<(Schema, TableBuilder)> = None;
+    let total = infos.iter().map(|(_, i)| i.range[1] - i.range[0]).sum();
     for (dir, info) in &infos {
         for name in ["nominal.csv", "runs.csv"] {
             let bytes = verify_checksum(dir, info, name)?;
@@ -272,6 +275,15 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
             }
         };
         same_in_every_shard(&mut nominal, nom, dir, &infos[0].0, "the nominal run")?;
+        let (schema, builder) = match (&mut table, &nominal) {
+            (Some(t), _) => t,
+            (None, Some(n)) => {
+                let schema = Schema::of(n);
+                let builder = TableBuilder::new(parameters.clone(), &schema, n, total);
+                table.insert((schema, builder))
+            }
+            (None, None) => return Err(MergeError::NoNominal.into()),
+        };
         let rows = read_rows_csv(
             &dir.join("runs.csv"),
             &parameters,
@@ -305,10 +317,12 @@ pub fn merge(shards: &[PathBuf], out: &Path) -> Result<Analysis, StudyError> {
             }
             .into());
         }
-        records.extend(rows);
+        for r in &rows {
+            builder.push(&schema.compact(r));
+        }
     }
-    let nominal = nominal.ok_or(MergeError::NoNominal)?;
-    let table = ResultTable::build(parameters, &nominal, &records).with_labels(labels);
+    let (_, builder) = table.ok_or(MergeError::NoNominal)?;
+    let table = builder.finish().with_labels(labels);
     // The study's geography (zones, launch site, nominal track): the same in every shard.
     let mut geo: Option<Option<StudyGeo>> = None;
     for (dir, info) in &infos {

@@ -161,9 +161,8 @@ fn by_string_value(s: &mut String, table: &ResultTable, key: &[usize]) {
         let _ = writeln!(s, "| value | runs | {} |", names.join(" | "));
         let _ = writeln!(s, "|---|---|{}", "---|".repeat(key.len()));
         for (v, label) in labels.iter().enumerate() {
-            let rows: Vec<&Row> = table
-                .rows
-                .iter()
+            let rows: Vec<Row<'_>> = table
+                .rows()
                 .filter(|r| r.is_ok() && r.inputs[j] == v as f64)
                 .collect();
             if rows.is_empty() {
@@ -172,7 +171,7 @@ fn by_string_value(s: &mut String, table: &ResultTable, key: &[usize]) {
             let means: Vec<String> = key
                 .iter()
                 .map(|&k| {
-                    let x: Vec<f64> = rows.iter().filter_map(|r| r.values[k]).collect();
+                    let x: Vec<f64> = rows.iter().filter_map(|r| r.value(k)).collect();
                     let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
                     if x.is_empty() || !mean.is_finite() {
                         "–".to_string()
@@ -199,11 +198,11 @@ fn input_text(table: &ResultTable, j: usize, x: f64) -> String {
     }
 }
 
-fn inputs_text(table: &ResultTable, row: &Row) -> String {
+fn inputs_text(table: &ResultTable, row: Row<'_>) -> String {
     table
         .parameters
         .iter()
-        .zip(&row.inputs)
+        .zip(row.inputs)
         .enumerate()
         .map(|(j, (p, x))| format!("`{p}` = {}", input_text(table, j, *x)))
         .collect::<Vec<_>>()
@@ -251,7 +250,7 @@ pub(crate) fn report(
         s,
         "Runs with warnings: {with_warnings} of {all} ({warnings} warnings in all; the `warnings` column of \
          runs.csv counts them per run; the nominal run has {}).\n",
-        table.nominal.warnings
+        table.nominal().warnings
     );
     if !ctx.overrides.is_empty() {
         let _ = writeln!(
@@ -268,16 +267,16 @@ pub(crate) fn report(
     for (j, (name, x)) in table
         .parameters
         .iter()
-        .zip(&table.nominal.inputs)
+        .zip(table.nominal().inputs)
         .enumerate()
     {
         let _ = writeln!(s, "| `{name}` | {} |", input_text(table, j, *x));
     }
     let _ = writeln!(s, "\n## Nominal run\n");
-    if table.nominal.is_ok() {
+    if table.nominal().is_ok() {
         let _ = writeln!(s, "| metric | value |\n|---|---|");
         for k in key_metrics(spec, table) {
-            if let Some(x) = table.nominal.values[k] {
+            if let Some(x) = table.nominal().value(k) {
                 let _ = writeln!(s, "| `{}` | {} |", table.metrics[k], fmt_sig(x));
             }
         }
@@ -285,7 +284,8 @@ pub(crate) fn report(
         let _ = writeln!(
             s,
             "The nominal run {}: {}",
-            table.nominal.status, table.nominal.error
+            table.nominal().status,
+            table.nominal().error
         );
     }
     let _ = writeln!(s, "\n## Statistics over the completed runs\n");
@@ -348,7 +348,7 @@ pub(crate) fn report(
         );
         match (&spec.objective, a.optimum) {
             (Some(o), Some(i)) => {
-                let row = &table.rows[i];
+                let row = table.row(i);
                 let (verb, m) = match o {
                     Objective::Minimize(m) => ("minimising", m),
                     Objective::Maximize(m) => ("maximising", m),
@@ -359,11 +359,11 @@ pub(crate) fn report(
                     "Optimum ({verb} `{m}`): run {}: {}; `{m}` = {}.\n",
                     row.index,
                     inputs_text(table, row),
-                    row.values[k].map_or("-".into(), fmt_sig)
+                    row.value(k).map_or("-".into(), fmt_sig)
                 );
                 let _ = writeln!(s, "| metric | value |\n|---|---|");
                 for k in key_metrics(spec, table) {
-                    if let Some(x) = row.values[k] {
+                    if let Some(x) = row.value(k) {
                         let _ = writeln!(s, "| `{}` | {} |", table.metrics[k], fmt_sig(x));
                     }
                 }
@@ -406,14 +406,14 @@ pub(crate) fn report(
         }
         let _ = writeln!(s);
     }
-    let failed_rows: Vec<&Row> = table.rows.iter().filter(|r| !r.is_ok()).collect();
-    if !failed_rows.is_empty() {
+    let failed_rows = || table.rows().filter(|r| !r.is_ok());
+    let failed = failed_rows().count();
+    if failed > 0 {
         let _ = writeln!(
             s,
-            "## Failed runs (first 20 of {}; all in runs.csv)\n",
-            failed_rows.len()
+            "## Failed runs (first 20 of {failed}; all in runs.csv)\n"
         );
-        for r in failed_rows.iter().take(20) {
+        for r in failed_rows().take(20) {
             let _ = writeln!(
                 s,
                 "- run {} ({}): {}; {}",

@@ -8,10 +8,10 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::Context;
-use super::files::{create_dir, write_atomic};
+use super::files::{create_dir, write_atomic, write_atomic_with};
 use crate::error::StudyError;
 use crate::provenance::Provenance;
-use crate::table::{ResultTable, Row, write_rows_csv};
+use crate::table::{ResultTable, RowSet, write_rows_csv};
 
 /// Shard metadata (shard.json).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -95,34 +95,19 @@ pub(crate) fn write_csvs(
     table: &ResultTable,
 ) -> Result<(), StudyError> {
     let line = ctx.provenance.line();
-    let rows: Vec<&Row> = table.rows.iter().collect();
-    write_rows(&dir.join("runs.csv"), &line, table, &rows, None)?;
-    write_rows(
-        &dir.join("nominal.csv"),
-        &line,
-        table,
-        &[&table.nominal],
-        Some("nominal"),
-    )
+    write_rows(&dir.join("runs.csv"), &line, table, RowSet::All)?;
+    write_rows(&dir.join("nominal.csv"), &line, table, RowSet::Nominal)
 }
 
-/// Writes `rows` of `table` as a results CSV at `path` (runs.csv, nominal.csv with the index
-/// `tag` "nominal", a grid's feasible.csv), headed by the provenance `line`.
+/// Writes `rows` of `table` as a results CSV at `path` (runs.csv, nominal.csv, a grid's
+/// feasible.csv), headed by the provenance `line`, streamed into the file.
 pub(crate) fn write_rows(
     path: &Path,
     line: &str,
     table: &ResultTable,
-    rows: &[&Row],
-    tag: Option<&str>,
+    rows: RowSet<'_>,
 ) -> Result<(), StudyError> {
-    let bytes = write_rows_csv(
-        line,
-        &table.parameters,
-        &table.labels,
-        &table.metrics,
-        rows,
-        tag,
-    )
-    .map_err(|e| non_finite(path, e))?;
-    write_atomic(path, &bytes)
+    write_atomic_with(path, &mut |w| {
+        write_rows_csv(w, line, table, rows).map_err(|e| e.at(path))
+    })
 }
