@@ -176,17 +176,17 @@ fn standardize(column: &[f64]) -> Option<Vec<f64>> {
 /// SRCs of every output column on every input column (all columns of equal length n > p + 1).
 /// Constant inputs get 0; constant outputs get all-zero coefficients and R² = 0.
 pub fn src(inputs: &[Vec<f64>], outputs: &[Vec<f64>]) -> Option<SrcFit> {
-    src_with(inputs, outputs.len(), &|k| {
+    src_with(inputs.to_vec(), outputs.len(), &|k| {
         Cow::Borrowed(outputs[k].as_slice())
     })
 }
 
 /// Output columns solved together by [`src_with`].
-const OUTPUT_BLOCK: usize = 8;
+const OUTPUT_BLOCK: usize = 6;
 
 /// The blocks of `active` outputs that [`src_with`] solves together: blocks of
-/// [`OUTPUT_BLOCK`], the last one taking the rest (8 to 15 outputs), or all of them when there
-/// are fewer than 16. nalgebra multiplies through matrixmultiply when every dimension exceeds
+/// [`OUTPUT_BLOCK`], the last one taking the rest (6 to 11 outputs), or all of them when there
+/// are fewer than 12. nalgebra multiplies through matrixmultiply when every dimension exceeds
 /// its SMALL_DIM (5), element by element in the same order whatever the other columns: with no
 /// block of 5 or fewer beside others, the bits are those of one solve of every output.
 fn output_blocks(active: &[usize]) -> Vec<&[usize]> {
@@ -203,9 +203,10 @@ fn output_blocks(active: &[usize]) -> Vec<&[usize]> {
 
 /// [`src`] of the `m` outputs that `output` gives (each asked for when it is needed, so that
 /// only a block of standardised outputs is held at once: a study's metric columns are not
-/// copied).
+/// copied). The inputs are taken by value and dropped once standardised: what is held during
+/// the SVD is the design matrix, its factors and one block of outputs.
 pub fn src_with<'a>(
-    inputs: &[Vec<f64>],
+    inputs: Vec<Vec<f64>>,
     m: usize,
     output: &(dyn Fn(usize) -> Cow<'a, [f64]> + Sync),
 ) -> Option<SrcFit> {
@@ -215,6 +216,7 @@ pub fn src_with<'a>(
         return None;
     }
     let std_inputs: Vec<Option<Vec<f64>>> = inputs.iter().map(|c| standardize(c)).collect();
+    drop(inputs);
     let used: Vec<usize> = (0..p).filter(|&j| std_inputs[j].is_some()).collect();
     let mut coefficients = vec![vec![0.0; p]; m];
     let mut r_squared = vec![0.0; m];
@@ -351,7 +353,7 @@ mod tests {
         let blocks = output_blocks(&active);
         assert_eq!(
             blocks.iter().map(|b| b.len()).collect::<Vec<_>>(),
-            [8, 8, 13]
+            [6, 6, 6, 11]
         );
         assert_eq!(blocks.concat(), active);
         for block in blocks {
@@ -366,8 +368,8 @@ mod tests {
                 }
             }
         }
-        assert_eq!(output_blocks(&active[..15]).len(), 1);
-        assert_eq!(output_blocks(&active[..16]).len(), 2);
+        assert_eq!(output_blocks(&active[..11]).len(), 1);
+        assert_eq!(output_blocks(&active[..12]).len(), 2);
     }
 
     #[test]

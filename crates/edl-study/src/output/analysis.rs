@@ -231,10 +231,10 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
         if p == 0 {
             return;
         }
-        let inputs: Vec<Vec<f64>> = numeric
-            .iter()
-            .map(|&j| rows.iter().map(|&i| table.row(i).inputs[j]).collect())
-            .collect();
+        // The inputs of the fit, gathered twice (for the fit, which drops them once
+        // standardised, and for the ranks after it) rather than held through the SVD.
+        let input =
+            |j: usize| -> Vec<f64> { rows.iter().map(|&i| table.row(i).inputs[j]).collect() };
         // Over every run, a metric's values are its column: borrowed, never copied.
         let every_run = rows.len() == table.len();
         let output = |m: usize| -> Cow<'_, [f64]> {
@@ -245,11 +245,11 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
                 Cow::Owned(rows.iter().map(|&i| column[i]).collect())
             }
         };
-        let Some(fit) = stats::src_with(&inputs, metrics.len(), &output) else {
+        let inputs = numeric.iter().map(|&j| input(j)).collect();
+        let Some(fit) = stats::src_with(inputs, metrics.len(), &output) else {
             return;
         };
-        let input_ranks: Vec<Vec<f64>> = inputs.iter().map(|c| stats::ranks(c)).collect();
-        drop(inputs);
+        let input_ranks: Vec<Vec<f64>> = numeric.iter().map(|&j| stats::ranks(&input(j))).collect();
         let per_metric: Vec<Vec<SensitivityEntry>> = metrics
             .par_iter()
             .enumerate()
