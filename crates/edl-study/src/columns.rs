@@ -2,9 +2,9 @@
 //!
 //! A run's summary flattens to about 150 named metrics ([`crate::metrics`]); carrying the
 //! names with every run cost about 18 KB per run. A study keeps instead, per run, its index,
-//! its inputs (row-major, one `f64` per parameter), one `f64` per metric in a column per metric,
-//! its warning count (`u32`) and its [`Status`] (one byte); the error message only for a run
-//! that failed. The metric names are decided once, from the nominal run ([`Schema`]): each
+//! its inputs (row-major, one `f64` per parameter), one `f64` per metric in a column per metric
+//! (in memory, or for a large study in a scratch file: [`crate::cells`]), its warning count
+//! (`u32`) and its [`Status`] (one byte); the error message only for a run that failed. The metric names are decided once, from the nominal run ([`Schema`]): each
 //! run is reduced to its values in that order on the worker that ran it
 //! ([`Schema::compact`]), before it joins the table, so the names of a run never outlive it.
 //!
@@ -20,7 +20,10 @@
 //! are ordered by name when the table is complete, which keeps the rule of [`crate::table`]:
 //! the nominal's metrics in summary order, then the others sorted by name.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
+
+use crate::cells::MetricCells;
 
 use crate::metrics::Metric;
 use crate::sim::RunFailure;
@@ -156,14 +159,14 @@ impl Schema {
 }
 
 /// The runs of a table: the storage described in the module docs.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct Runs {
     /// Number of parameters (the stride of `inputs`).
     width: usize,
     index: Vec<usize>,
     inputs: Vec<f64>,
-    /// One column per metric.
-    columns: Vec<Vec<f64>>,
+    /// One column per metric (in memory, or in a scratch file for a large table).
+    cells: MetricCells,
     warnings: Vec<u32>,
     status: Vec<Status>,
     /// (row position, message) of the runs that did not finish, by position.
@@ -177,7 +180,7 @@ impl Runs {
             width,
             index: Vec::with_capacity(capacity),
             inputs: Vec::with_capacity(capacity.saturating_mul(width)),
-            columns: (0..metrics).map(|_| Vec::with_capacity(capacity)).collect(),
+            cells: MetricCells::with_capacity(metrics, capacity),
             warnings: Vec::with_capacity(capacity),
             status: Vec::with_capacity(capacity),
             errors: Vec::new(),
@@ -196,9 +199,7 @@ impl Runs {
         // Exactly `width` inputs (a missing one is absent, and refused when written).
         let inputs = run.inputs.iter().copied().chain(std::iter::repeat(ABSENT));
         self.inputs.extend(inputs.take(self.width));
-        for (k, column) in self.columns.iter_mut().enumerate() {
-            column.push(run.values.get(k).copied().unwrap_or(ABSENT));
-        }
+        self.cells.push(&run.values);
         self.warnings
             .push(u32::try_from(run.warnings).unwrap_or(u32::MAX));
         match &run.failure {
@@ -212,27 +213,18 @@ impl Runs {
 
     /// Adds a metric column, absent in every run so far, with room for `capacity` runs.
     pub(crate) fn add_column(&mut self, capacity: usize) {
-        let mut column = Vec::with_capacity(capacity.max(self.len()));
-        column.resize(self.len(), ABSENT);
-        self.columns.push(column);
+        self.cells.add_column(capacity);
     }
 
     /// Sets metric `k` of the last run.
     pub(crate) fn set_last(&mut self, k: usize, value: f64) {
-        if let Some(cell) = self.columns[k].last_mut() {
-            *cell = value;
-        }
+        self.cells.set_last(k, value);
     }
 
     /// Reorders the metric columns from `start` on: column `start + j` becomes the one at
     /// `start + order[j]` before.
     pub(crate) fn reorder_columns(&mut self, start: usize, order: &[usize]) {
-        let mut tail: Vec<Option<Vec<f64>>> = self.columns.drain(start..).map(Some).collect();
-        self.columns.extend(
-            order
-                .iter()
-                .filter_map(|&j| tail.get_mut(j).and_then(Option::take)),
-        );
+        self.cells.reorder(start, order);
     }
 
     pub(crate) fn index(&self, position: usize) -> usize {
@@ -244,15 +236,15 @@ impl Runs {
     }
 
     pub(crate) fn cell(&self, position: usize, k: usize) -> f64 {
-        self.columns[k][position]
+        self.cells.cell(position, k)
     }
 
-    pub(crate) fn column(&self, k: usize) -> &[f64] {
-        &self.columns[k]
+    pub(crate) fn column(&self, k: usize) -> Cow<'_, [f64]> {
+        self.cells.column(k)
     }
 
     pub(crate) fn metrics(&self) -> usize {
-        self.columns.len()
+        self.cells.metrics()
     }
 
     pub(crate) fn warnings(&self, position: usize) -> usize {
@@ -274,36 +266,10 @@ impl Runs {
         use std::mem::size_of;
         self.index.capacity() * size_of::<usize>()
             + self.inputs.capacity() * size_of::<f64>()
-            + self.columns.capacity() * size_of::<Vec<f64>>()
-            + self
-                .columns
-                .iter()
-                .map(|c| c.capacity() * size_of::<f64>())
-                .sum::<usize>()
+            + self.cells.heap_bytes()
             + self.warnings.capacity() * size_of::<u32>()
             + self.status.capacity() * size_of::<Status>()
             + self.errors.capacity() * size_of::<(usize, Box<str>)>()
             + self.errors.iter().map(|(_, m)| m.len()).sum::<usize>()
-    }
-}
-
-/// Cells compare by their bits ([`ABSENT`] equals itself).
-impl PartialEq for Runs {
-    fn eq(&self, other: &Self) -> bool {
-        let bits = |a: &[f64], b: &[f64]| {
-            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
-        };
-        self.width == other.width
-            && self.index == other.index
-            && bits(&self.inputs, &other.inputs)
-            && self.columns.len() == other.columns.len()
-            && self
-                .columns
-                .iter()
-                .zip(&other.columns)
-                .all(|(a, b)| bits(a, b))
-            && self.warnings == other.warnings
-            && self.status == other.status
-            && self.errors == other.errors
     }
 }

@@ -65,6 +65,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cells;
 pub mod columns;
 pub mod dispersion;
 pub mod dist;

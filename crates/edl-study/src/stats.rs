@@ -9,15 +9,25 @@
 //! - Spearman rank correlation: Pearson correlation of the ranks, ties given their mean rank.
 //! - Standardised regression coefficients (SRC): the least-squares coefficients of the
 //!   standardised output on the standardised inputs, y* = Σ βⱼ xⱼ* with x* = (x − x̄)/s_x;
-//!   solved by SVD of the n × p design matrix (nalgebra), robust to collinear inputs (a
-//!   constant input gets coefficient 0). R² = 1 − SS_res/SS_tot tells how linear the model is
-//!   (SRCs are meaningful when R² is near 1; Saltelli et al., *Global Sensitivity Analysis*, 2008).
-//!   The outputs are solved a block at a time against one SVD, with the same bits as one
-//!   solve of them all ([`src_with`]), so a study's metrics are never copied into one matrix.
+//!   solved from the normal equations (Z*ᵀZ*) β = Z*ᵀy* with the p × p Gram matrix Z*ᵀZ*
+//!   (n − 1 times the inputs' correlation matrix) by its SVD (nalgebra), singular values below
+//!   1e-12 of the largest taken as zero, so that collinear inputs share their coefficient
+//!   (a constant input gets 0). R² = 1 − SS_res/SS_tot, with the residuals of every run,
+//!   tells how linear the model is (SRCs are meaningful when R² is near 1; Saltelli et al.,
+//!   *Global Sensitivity Analysis*, 2008).
+//!   Why normal equations and not the SVD of the n × p design matrix: the memory. The SVD
+//!   holds the design matrix, its working copy and U, three n × p matrices (264 MB for a
+//!   million runs of 11 inputs); the Gram matrix holds the standardised inputs once and
+//!   each output as it is solved ([`src_with`]). The price is the conditioning: the Gram matrix
+//!   has the square of the design matrix's condition number κ, so the coefficients carry a
+//!   relative error of about κ²·1e-16; the inputs of a study are independent or mildly
+//!   correlated draws (κ of 1 to 3: errors near 1e-15, below the digits written), and inputs
+//!   more collinear than κ = 1e6 fall under the cut above.
 
 use std::borrow::Cow;
 
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// The quantiles reported per metric.
 pub const QUANTILES: [(&str, f64); 5] = [
@@ -176,48 +186,41 @@ fn standardize(column: &[f64]) -> Option<Vec<f64>> {
 /// SRCs of every output column on every input column (all columns of equal length n > p + 1).
 /// Constant inputs get 0; constant outputs get all-zero coefficients and R² = 0.
 pub fn src(inputs: &[Vec<f64>], outputs: &[Vec<f64>]) -> Option<SrcFit> {
-    src_with(inputs.to_vec(), outputs.len(), &|k| {
-        Cow::Borrowed(outputs[k].as_slice())
-    })
+    src_with(
+        inputs.len(),
+        &|j| Cow::Borrowed(inputs[j].as_slice()),
+        outputs.len(),
+        &|k| Cow::Borrowed(outputs[k].as_slice()),
+    )
 }
 
-/// Output columns solved together by [`src_with`].
-const OUTPUT_BLOCK: usize = 6;
+/// Singular values of the Gram matrix below this fraction of the largest are taken as zero.
+const GRAM_CUT: f64 = 1e-12;
 
-/// The blocks of `active` outputs that [`src_with`] solves together: blocks of
-/// [`OUTPUT_BLOCK`], the last one taking the rest (6 to 11 outputs), or all of them when there
-/// are fewer than 12. nalgebra multiplies through matrixmultiply when every dimension exceeds
-/// its SMALL_DIM (5), element by element in the same order whatever the other columns: with no
-/// block of 5 or fewer beside others, the bits are those of one solve of every output.
-fn output_blocks(active: &[usize]) -> Vec<&[usize]> {
-    let mut blocks = Vec::new();
-    let mut rest = active;
-    while rest.len() >= 2 * OUTPUT_BLOCK {
-        let (block, tail) = rest.split_at(OUTPUT_BLOCK);
-        blocks.push(block);
-        rest = tail;
-    }
-    blocks.push(rest);
-    blocks
-}
-
-/// [`src`] of the `m` outputs that `output` gives (each asked for when it is needed, so that
-/// only a block of standardised outputs is held at once: a study's metric columns are not
-/// copied). The inputs are taken by value and dropped once standardised: what is held during
-/// the SVD is the design matrix, its factors and one block of outputs.
+/// [`src`] of the `p` inputs and `m` outputs that `input` and `output` give, each asked for
+/// when it is needed: a study's columns are never all copied. What is held at once is the
+/// standardised inputs that vary (n × p values) and, on each worker, one output (module docs).
 pub fn src_with<'a>(
-    inputs: Vec<Vec<f64>>,
+    p: usize,
+    input: &dyn Fn(usize) -> Cow<'a, [f64]>,
     m: usize,
     output: &(dyn Fn(usize) -> Cow<'a, [f64]> + Sync),
 ) -> Option<SrcFit> {
-    let n = inputs.first()?.len();
-    let p = inputs.len();
+    if p == 0 {
+        return None;
+    }
+    let n = input(0).len();
     if n < p + 2 {
         return None;
     }
-    let std_inputs: Vec<Option<Vec<f64>>> = inputs.iter().map(|c| standardize(c)).collect();
-    drop(inputs);
-    let used: Vec<usize> = (0..p).filter(|&j| std_inputs[j].is_some()).collect();
+    let mut used = Vec::new();
+    let mut z: Vec<Vec<f64>> = Vec::new();
+    for j in 0..p {
+        if let Some(column) = standardize(&input(j)) {
+            used.push(j);
+            z.push(column);
+        }
+    }
     let mut coefficients = vec![vec![0.0; p]; m];
     let mut r_squared = vec![0.0; m];
     if used.is_empty() {
@@ -226,45 +229,37 @@ pub fn src_with<'a>(
             r_squared,
         });
     }
-    let x = DMatrix::from_fn(n, used.len(), |i, k| {
-        std_inputs[used[k]].as_ref().map_or(0.0, |c| c[i])
-    });
-    drop(std_inputs);
-    let active: Vec<usize> = (0..m)
-        .filter(|&k| standardize(&output(k)).is_some())
-        .collect();
-    if active.is_empty() {
-        return Some(SrcFit {
-            coefficients,
-            r_squared,
-        });
-    }
-    let svd = x.clone().svd(true, true);
-    for block in output_blocks(&active) {
-        let std_outputs: Vec<Option<Vec<f64>>> =
-            block.iter().map(|&k| standardize(&output(k))).collect();
-        let y = DMatrix::from_fn(n, block.len(), |i, k| {
-            std_outputs[k].as_ref().map_or(0.0, |c| c[i])
-        });
-        drop(std_outputs);
-        let beta = svd.solve(&y, 1e-12).ok()?;
-        let fitted = &x * &beta;
-        for (col, &k) in block.iter().enumerate() {
-            let mut ss_res = 0.0;
-            let mut ss_tot = 0.0;
-            for i in 0..n {
-                ss_res += (y[(i, col)] - fitted[(i, col)]).powi(2);
-                ss_tot += y[(i, col)].powi(2);
+    let q = used.len();
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let gram = DMatrix::from_fn(q, q, |a, b| dot(&z[a], &z[b]));
+    let svd = gram.svd(true, true);
+    let cut = GRAM_CUT * svd.singular_values.max();
+    let fits: Vec<Option<(DMatrix<f64>, f64)>> = (0..m)
+        .into_par_iter()
+        .map(|k| {
+            let y = standardize(&output(k))?;
+            let zty = DMatrix::from_fn(q, 1, |a, _| dot(&z[a], &y));
+            let beta = svd.solve(&zty, cut).ok()?;
+            let (mut ss_res, mut ss_tot) = (0.0, 0.0);
+            for (i, yi) in y.iter().enumerate() {
+                let fitted: f64 = (0..q).map(|a| z[a][i] * beta[a]).sum();
+                ss_res += (yi - fitted).powi(2);
+                ss_tot += yi.powi(2);
             }
-            r_squared[k] = if ss_tot > 0.0 {
+            let r2 = if ss_tot > 0.0 {
                 (1.0 - ss_res / ss_tot).clamp(0.0, 1.0)
             } else {
                 0.0
             };
-            for (row, &j) in used.iter().enumerate() {
-                let b = beta[(row, col)];
-                coefficients[k][j] = if b.is_finite() { b } else { 0.0 };
-            }
+            Some((beta, r2))
+        })
+        .collect();
+    for (k, fit) in fits.into_iter().enumerate() {
+        let Some((beta, r2)) = fit else { continue };
+        r_squared[k] = r2;
+        for (row, &j) in used.iter().enumerate() {
+            let b = beta[row];
+            coefficients[k][j] = if b.is_finite() { b } else { 0.0 };
         }
     }
     Some(SrcFit {
@@ -340,36 +335,35 @@ mod tests {
         );
     }
 
-    /// What [`src_with`] relies on: a column of a product is the same, bit for bit, whether
-    /// the product has that block of columns or all of them (every block wider than 5), and
-    /// the blocks cover the outputs in order.
+    /// Correlated inputs (corr 0.6) with exact linear data: SRC_j = b_j s_j / s_y whatever the
+    /// correlation; two copies of one input share its coefficient (the pseudo-inverse's
+    /// minimum-norm solution: 1/2 each).
     #[test]
-    fn blocked_products_have_the_bits_of_the_whole() {
-        let (n, p, m) = (500, 11, 29);
-        let x = DMatrix::from_fn(n, p, |i, j| ((i * 7 + j * 13) as f64 * 0.618_034).sin());
-        let beta = DMatrix::from_fn(p, m, |j, k| ((j * 5 + k * 3) as f64 * 0.754_878).cos());
-        let whole = &x * &beta;
-        let active: Vec<usize> = (0..m).collect();
-        let blocks = output_blocks(&active);
-        assert_eq!(
-            blocks.iter().map(|b| b.len()).collect::<Vec<_>>(),
-            [6, 6, 6, 11]
+    fn src_of_correlated_and_duplicated_inputs() {
+        let n = 3000;
+        let u = |k: usize, a: f64| ((k as f64 + 0.5) * a).fract() - 0.5;
+        let x1: Vec<f64> = (0..n).map(|k| u(k, 0.618_033_988_749_895)).collect();
+        let w: Vec<f64> = (0..n).map(|k| u(k, 0.754_877_666_246_693)).collect();
+        let x2: Vec<f64> = (0..n).map(|k| 0.6 * x1[k] + 0.8 * w[k]).collect();
+        let y: Vec<f64> = (0..n).map(|k| 2.0 * x1[k] - 5.0 * x2[k]).collect();
+        let fit = src(&[x1.clone(), x2.clone()], std::slice::from_ref(&y)).unwrap();
+        let sd = |v: &[f64]| summarize(v).unwrap().std;
+        assert_relative_eq!(
+            fit.coefficients[0][0],
+            2.0 * sd(&x1) / sd(&y),
+            epsilon = 1e-12
         );
-        assert_eq!(blocks.concat(), active);
-        for block in blocks {
-            let part = &x * beta.columns(block[0], block.len());
-            for (c, &k) in block.iter().enumerate() {
-                for i in 0..n {
-                    assert_eq!(
-                        part[(i, c)].to_bits(),
-                        whole[(i, k)].to_bits(),
-                        "({i}, {k})"
-                    );
-                }
-            }
+        assert_relative_eq!(
+            fit.coefficients[0][1],
+            -5.0 * sd(&x2) / sd(&y),
+            epsilon = 1e-12
+        );
+        assert_relative_eq!(fit.r_squared[0], 1.0, epsilon = 1e-12);
+        let twice = src(&[x1.clone(), x1.clone()], std::slice::from_ref(&x1)).unwrap();
+        for j in 0..2 {
+            assert_relative_eq!(twice.coefficients[0][j], 0.5, epsilon = 1e-9);
         }
-        assert_eq!(output_blocks(&active[..11]).len(), 1);
-        assert_eq!(output_blocks(&active[..12]).len(), 2);
+        assert_relative_eq!(twice.r_squared[0], 1.0, epsilon = 1e-12);
     }
 
     #[test]

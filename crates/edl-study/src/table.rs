@@ -26,6 +26,7 @@
 //! the last run. It is streamed to the file in batches of rows formatted in parallel, so the
 //! text of the whole file is never held in memory.
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -276,7 +277,8 @@ impl ResultTable {
     }
 
     /// Metric `k` of every indexed run, in index order ([`ABSENT`] where a run has none).
-    pub fn column(&self, k: usize) -> &[f64] {
+    /// Borrowed from memory, or read from the scratch file of a large table ([`crate::cells`]).
+    pub fn column(&self, k: usize) -> Cow<'_, [f64]> {
         self.runs.column(k)
     }
 

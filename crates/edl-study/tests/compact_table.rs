@@ -256,7 +256,7 @@ fn the_table_keeps_a_bounded_number_of_bytes_per_run() {
     assert!(table.rows().all(|r| r.is_ok()));
     let cells = 8 * (p + m);
     let per_run = cells + 8 + 4 + 1; // index (usize), warnings (u32), status (u8)
-    let fixed = 24 * m; // one Vec header per metric column
+    let fixed = (24 + 8) * m; // per metric column: a Vec header and its place in the order
     let bytes = table.heap_bytes();
     assert!(
         bytes <= runs * per_run + fixed,

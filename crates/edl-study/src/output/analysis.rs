@@ -231,22 +231,23 @@ fn sensitivity(table: &ResultTable) -> Vec<SensitivityEntry> {
         if p == 0 {
             return;
         }
-        // The inputs of the fit, gathered twice (for the fit, which drops them once
-        // standardised, and for the ranks after it) rather than held through the SVD.
+        // The inputs of the fit, gathered when the fit asks for them (the design matrix is
+        // built twice) and for the ranks after it, rather than held through the SVD.
         let input =
             |j: usize| -> Vec<f64> { rows.iter().map(|&i| table.row(i).inputs[j]).collect() };
-        // Over every run, a metric's values are its column: borrowed, never copied.
+        // Over every run, a metric's values are its column: borrowed from memory (or read
+        // from the scratch file of a large table), never copied.
         let every_run = rows.len() == table.len();
         let output = |m: usize| -> Cow<'_, [f64]> {
             let column = table.column(metrics[m]);
             if every_run {
-                Cow::Borrowed(column)
+                column
             } else {
                 Cow::Owned(rows.iter().map(|&i| column[i]).collect())
             }
         };
-        let inputs = numeric.iter().map(|&j| input(j)).collect();
-        let Some(fit) = stats::src_with(inputs, metrics.len(), &output) else {
+        let fit_input = |j: usize| Cow::Owned(input(numeric[j]));
+        let Some(fit) = stats::src_with(p, &fit_input, metrics.len(), &output) else {
             return;
         };
         let input_ranks: Vec<Vec<f64>> = numeric.iter().map(|&j| stats::ranks(&input(j))).collect();
