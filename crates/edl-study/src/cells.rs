@@ -46,8 +46,10 @@ const CELL_BYTES: usize = std::mem::size_of::<f64>();
 /// The metric cells of a table (see the module docs).
 #[derive(Debug)]
 pub(crate) struct MetricCells {
-    /// Runs per written block (`usize::MAX`: nothing is written).
+    /// Runs per written block.
     block_runs: usize,
+    /// Whether full blocks are written (false in memory, and after a write failed).
+    writes: bool,
     /// The cells of the runs from `tail_start` on, one column per stored metric.
     tail: Vec<Vec<f64>>,
     /// The position of the first run of `tail`.
@@ -82,29 +84,29 @@ impl MetricCells {
             let block_runs = (BLOCK_BYTES / (metrics.max(1) * CELL_BYTES)).max(1);
             Self::spilling(metrics, block_runs)
         } else {
-            Self::empty(metrics, capacity, usize::MAX)
+            Self::empty(metrics, capacity)
         }
     }
 
     /// Cells written in blocks of `block_runs` runs (no scratch file if none can be made:
     /// then in memory).
     pub(crate) fn spilling(metrics: usize, block_runs: usize) -> Self {
-        let mut cells = Self::empty(metrics, block_runs, block_runs.max(1));
+        let mut cells = Self::empty(metrics, block_runs);
+        cells.block_runs = block_runs.max(1);
         cells.spill = tempfile::tempfile().ok().map(|file| Spill {
             file: Mutex::new(file),
             blocks: Vec::new(),
             end: 0,
             cache: Mutex::new(None),
         });
-        if cells.spill.is_none() {
-            cells.block_runs = usize::MAX;
-        }
+        cells.writes = cells.spill.is_some();
         cells
     }
 
-    fn empty(metrics: usize, capacity: usize, block_runs: usize) -> Self {
+    fn empty(metrics: usize, capacity: usize) -> Self {
         MetricCells {
-            block_runs,
+            block_runs: capacity.max(1),
+            writes: false,
             tail: (0..metrics).map(|_| Vec::with_capacity(capacity)).collect(),
             tail_start: 0,
             runs: 0,
@@ -127,7 +129,7 @@ impl MetricCells {
     /// Columns are in their stored order while the table is filled ([`Self::reorder`] comes
     /// after the last run).
     pub(crate) fn push(&mut self, values: &[f64]) {
-        if self.runs - self.tail_start >= self.block_runs {
+        if self.writes && self.runs - self.tail_start >= self.block_runs {
             self.write_block();
         }
         for (k, column) in self.tail.iter_mut().enumerate() {
@@ -140,7 +142,7 @@ impl MetricCells {
     /// memory.
     fn write_block(&mut self) {
         let Some(spill) = self.spill.as_mut() else {
-            self.block_runs = usize::MAX;
+            self.writes = false;
             return;
         };
         let runs = self.block_runs;
@@ -153,7 +155,7 @@ impl MetricCells {
             .seek(SeekFrom::Start(spill.end))
             .and_then(|_| file.write_all(&bytes));
         if written.is_err() {
-            self.block_runs = usize::MAX;
+            self.writes = false;
             return;
         }
         spill.blocks.push((spill.end, self.tail.len()));
@@ -167,10 +169,10 @@ impl MetricCells {
     /// Adds a column, absent in every run so far, with room for `capacity` runs.
     pub(crate) fn add_column(&mut self, capacity: usize) {
         let held = self.len() - self.tail_start;
-        let room = if self.block_runs == usize::MAX {
-            capacity.saturating_sub(self.tail_start)
-        } else {
+        let room = if self.writes {
             self.block_runs
+        } else {
+            capacity.saturating_sub(self.tail_start)
         };
         let mut column = Vec::with_capacity(room.max(held));
         column.resize(held, ABSENT);
@@ -286,7 +288,7 @@ impl Spill {
 
 impl Default for MetricCells {
     fn default() -> Self {
-        Self::empty(0, 0, usize::MAX)
+        Self::empty(0, 0)
     }
 }
 
@@ -294,7 +296,7 @@ impl Default for MetricCells {
 impl Clone for MetricCells {
     fn clone(&self) -> Self {
         let len = self.len();
-        let mut copy = Self::empty(0, len, usize::MAX);
+        let mut copy = Self::empty(0, len);
         copy.tail = (0..self.metrics())
             .map(|k| self.column(k).into_owned())
             .collect();
@@ -391,13 +393,46 @@ mod tests {
         );
     }
 
+    /// A block that cannot be written (here: the scratch file reopened read-only after three
+    /// blocks) stays in memory with every block after it; the cells are the same.
+    #[test]
+    fn a_failed_write_keeps_the_cells_in_memory() {
+        let (runs, metrics) = (500, 3);
+        let mut memory = MetricCells::with_capacity(metrics, runs);
+        let mut spilled = MetricCells::spilling(metrics, 50);
+        let named = tempfile::NamedTempFile::new().unwrap();
+        let writable = named.reopen().unwrap();
+        if let Some(spill) = spilled.spill.as_mut() {
+            spill.file = Mutex::new(writable);
+        }
+        for i in 0..runs {
+            if i == 160 {
+                let read_only = File::open(named.path()).unwrap();
+                if let Some(spill) = spilled.spill.as_mut() {
+                    spill.file = Mutex::new(read_only);
+                }
+            }
+            let values = [i as f64, -(i as f64), 0.5 * i as f64];
+            memory.push(&values);
+            spilled.push(&values);
+        }
+        // Three blocks of 50 written; the write at run 200 failed: runs 150.. in memory.
+        assert!(!spilled.writes);
+        assert_eq!(spilled.tail_start, 150);
+        assert_eq!(spilled.spill.as_ref().map(|s| s.blocks.len()), Some(3));
+        assert!(memory == spilled);
+        assert_eq!(spilled.cell(42, 1), -42.0);
+        assert_eq!(spilled.cell(420, 2), 210.0);
+    }
+
     #[test]
     fn a_small_table_keeps_its_cells_in_memory_and_a_large_one_spills() {
         let metrics = 150;
         let small = MetricCells::with_capacity(metrics, 1000);
-        assert_eq!(small.block_runs, usize::MAX);
+        assert!(!small.writes);
         let large = MetricCells::with_capacity(metrics, 1_000_000);
         // 4 MiB blocks of 150 cells of 8 bytes: 3495 runs a block.
+        assert!(large.writes);
         assert_eq!(large.block_runs, 3495);
     }
 }
