@@ -9,9 +9,9 @@
 //! metric) and written, column after column, when the block is full. Only the last, partial
 //! block stays in memory. What a study holds per run is then its index, inputs, warning count
 //! and status ([`crate::columns`]); the cells are read back when they are asked for:
-//! - a column ([`MetricCells::column`]) is read block by block, one contiguous segment per
+//! - a column (`MetricCells::column`) is read block by block, one contiguous segment per
 //!   block (the statistics, sensitivity and plots ask for whole columns);
-//! - a cell ([`MetricCells::cell`], a [`crate::table::Row`]'s value) from a cached block: the
+//! - a cell (`MetricCells::cell`, a [`crate::table::Row`]'s value) from a cached block: the
 //!   block last read is kept decoded, so visiting the runs in order reads each block once.
 //!
 //! The cells are written as the little-endian bytes of their bits and read back to the same
@@ -22,9 +22,9 @@
 //! short of a failing disk or operating system; if it does, the study stops with the error
 //! (a panic naming the scratch file's error), since no result could be trusted after it.
 //!
-//! Extra metrics (a column added while the table is filled, [`MetricCells::add_column`]) are
+//! Extra metrics (a column added while the table is filled, `MetricCells::add_column`) are
 //! absent in the blocks written before they appeared: a block records how many columns it
-//! holds. The order of the columns ([`MetricCells::reorder`]) is a map from the table's column
+//! holds. The order of the columns (`MetricCells::reorder`) is a map from the table's column
 //! to the stored one, so that no block is rewritten.
 
 use std::borrow::Cow;
