@@ -12,7 +12,9 @@
 //! - a column (`MetricCells::column`) is read block by block, one contiguous segment per
 //!   block (the statistics, sensitivity and plots ask for whole columns);
 //! - a cell (`MetricCells::cell`, a [`crate::table::Row`]'s value) from a cached block: the
-//!   block last read is kept decoded, so visiting the runs in order reads each block once.
+//!   [`CACHED_BLOCKS`] blocks last used are kept decoded, so that visiting the runs in order
+//!   reads each block once, also when several outputs are written at once, each visiting the
+//!   runs in order on its own thread (one cached block would be read again at every switch).
 //!
 //! The cells are written as the little-endian bytes of their bits and read back to the same
 //! bits: a spilled table equals (bit for bit) the table kept in memory, which the tests check.
@@ -38,7 +40,10 @@ use crate::columns::ABSENT;
 pub const SPILL_ABOVE_BYTES: usize = 64 << 20;
 
 /// The bytes of metric cells gathered before a block is written.
-pub const BLOCK_BYTES: usize = 4 << 20;
+pub const BLOCK_BYTES: usize = 1 << 20;
+
+/// The blocks kept decoded for cell reads (the least recently used one gives way).
+pub const CACHED_BLOCKS: usize = 8;
 
 /// Cells per run of a block: f64 bits as 8 little-endian bytes.
 const CELL_BYTES: usize = std::mem::size_of::<f64>();
@@ -71,8 +76,10 @@ struct Spill {
     blocks: Vec<(u64, usize)>,
     /// The end of the written bytes.
     end: u64,
-    /// The block read last, decoded column after column: (block, cells).
-    cache: Mutex<Option<(usize, Vec<f64>)>>,
+    /// The blocks used last, decoded column after column: (block, last use, cells).
+    cache: Mutex<Vec<(usize, u64, Vec<f64>)>>,
+    /// The count of cell reads from blocks (the clock of `cache`'s last uses).
+    uses: std::sync::atomic::AtomicU64,
 }
 
 impl MetricCells {
@@ -97,7 +104,8 @@ impl MetricCells {
             file: Mutex::new(file),
             blocks: Vec::new(),
             end: 0,
-            cache: Mutex::new(None),
+            cache: Mutex::new(Vec::new()),
+            uses: std::sync::atomic::AtomicU64::new(0),
         });
         cells.writes = cells.spill.is_some();
         cells
@@ -213,14 +221,26 @@ impl MetricCells {
         if stored >= columns {
             return ABSENT;
         }
+        let now = spill
+            .uses
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut cache = spill.cache.lock().unwrap_or_else(|e| e.into_inner());
-        if cache.as_ref().is_none_or(|(b, _)| *b != block) {
-            let cells = spill.read(spill.blocks[block].0, columns * self.block_runs);
-            *cache = Some((block, cells));
-        }
-        cache
-            .as_ref()
-            .map_or(ABSENT, |(_, cells)| cells[stored * self.block_runs + row])
+        let slot = match cache.iter().position(|(b, _, _)| *b == block) {
+            Some(slot) => slot,
+            None => {
+                let cells = spill.read(spill.blocks[block].0, columns * self.block_runs);
+                if cache.len() < CACHED_BLOCKS {
+                    cache.push((block, now, cells));
+                    cache.len() - 1
+                } else {
+                    let oldest = (0..cache.len()).min_by_key(|&i| cache[i].1).unwrap_or(0);
+                    cache[oldest] = (block, now, cells);
+                    oldest
+                }
+            }
+        };
+        cache[slot].1 = now;
+        cache[slot].2[stored * self.block_runs + row]
     }
 
     /// Column `k` of every run (borrowed when no block was written).
@@ -249,7 +269,10 @@ impl MetricCells {
         let cached = self.spill.as_ref().map_or(0, |s| {
             let cache = s.cache.lock().unwrap_or_else(|e| e.into_inner());
             s.blocks.capacity() * size_of::<(u64, usize)>()
-                + cache.as_ref().map_or(0, |(_, c)| c.capacity() * CELL_BYTES)
+                + cache
+                    .iter()
+                    .map(|(_, _, c)| c.capacity() * CELL_BYTES)
+                    .sum::<usize>()
         });
         self.tail.capacity() * size_of::<Vec<f64>>()
             + self
@@ -350,7 +373,7 @@ mod tests {
 
     #[test]
     fn spilled_cells_equal_the_cells_kept_in_memory_bit_for_bit() {
-        let (runs, metrics, extra_at) = (1000, 5, 333);
+        let (runs, metrics, extra_at) = (4000, 5, 333);
         let mut memory = MetricCells::with_capacity(metrics, runs);
         let mut spilled = MetricCells::spilling(metrics, 64);
         fill(&mut memory, runs, metrics, extra_at);
@@ -361,8 +384,8 @@ mod tests {
         assert!(spilled.is_spilled() && !memory.is_spilled());
         assert_eq!(spilled.len(), runs);
         assert_eq!(spilled.metrics(), metrics + 1);
-        // 15 blocks of 64 runs written: the tail holds the last 40 runs.
-        assert_eq!(spilled.tail_start, 960);
+        // 62 blocks of 64 runs written: the tail holds the last 32 runs.
+        assert_eq!(spilled.tail_start, 3968);
         for k in 0..spilled.metrics() {
             let (a, b) = (memory.column(k), spilled.column(k));
             assert_eq!(a.len(), runs);
@@ -384,7 +407,7 @@ mod tests {
         assert!(is_absent(spilled.cell(332, extra)));
         assert_eq!(spilled.cell(333, extra), -111.0);
         assert!(memory == spilled && spilled.clone() == memory);
-        // Held in memory: the tail (one block of room per column) and one cached block.
+        // Held in memory: the tail (one block of room per column) and the cached blocks.
         assert!(
             spilled.heap_bytes() < memory.heap_bytes() / 4,
             "{} vs {}",
@@ -431,8 +454,8 @@ mod tests {
         let small = MetricCells::with_capacity(metrics, 1000);
         assert!(!small.writes);
         let large = MetricCells::with_capacity(metrics, 1_000_000);
-        // 4 MiB blocks of 150 cells of 8 bytes: 3495 runs a block.
+        // 1 MiB blocks of 150 cells of 8 bytes: 873 runs a block.
         assert!(large.writes);
-        assert_eq!(large.block_runs, 3495);
+        assert_eq!(large.block_runs, 873);
     }
 }
