@@ -9,6 +9,8 @@ use edl_core::table::{Table1D, Table2D};
 use serde::{Deserialize, Serialize};
 
 use crate::error::CaseError;
+pub use crate::opening::{Inflation, Overinflation};
+use crate::reefing::ReefingStep;
 
 /// Default spherical-Earth radius \[m\] (issue 4; the paper's "homogeneous spherical earth").
 pub const DEFAULT_EARTH_RADIUS_M: f64 = 6_371_000.0;
@@ -356,8 +358,13 @@ pub struct Stage {
     /// Time from the trigger to line stretch \[s\] (default 0).
     #[serde(default)]
     pub delay_s: f64,
-    /// How the drag area grows from line stretch, and the reported load.
+    /// How the drag area grows from line stretch (to the first reefed area when the stage is
+    /// reefed), and the reported load ([`crate::opening`]).
     pub inflation: Inflation,
+    /// Reefing steps (default none: the stage opens to its full drag area at once). Each holds
+    /// the canopy at a fraction of its drag area until its disreef ([`crate::reefing`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reefing: Vec<ReefingStep>,
     /// Suspension line length \[m\] (reported; the paper's model has no line-stretch dynamics).
     #[serde(default)]
     pub line_length_m: Option<f64>,
@@ -492,54 +499,6 @@ impl Default for BaroSensor {
             seed: 0,
         }
     }
-}
-
-/// Opening (inflation) models; equations in [`crate::opening`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-#[non_exhaustive]
-pub enum Inflation {
-    /// The full drag area at line stretch (no inflation; for tests and very small canopies).
-    Instant,
-    /// The paper's model: drag area linear over `inflation_time_s`; the reported load is the
-    /// drag times a triangle rising from 1 at line stretch to `shock_load_factor` at full open
-    /// and back to 1 one inflation time later.
-    Paper {
-        /// Inflation time \[s\] (the paper's "deployment time" t_d).
-        inflation_time_s: f64,
-        /// Shock-load factor C_k \[-\].
-        shock_load_factor: f64,
-    },
-    /// Knacke / CPAS: CdS(t) = C_x·CdS0·(t/t_f)^j over the fill time, then back to CdS0; the
-    /// reported load is the drag that decelerates the body.
-    FillTime {
-        /// Fill time t_f \[s\]; give this or `fill_constant`.
-        #[serde(default)]
-        fill_time_s: Option<f64>,
-        /// Fill constant n: t_f = n·D0/V at line stretch; give this or `fill_time_s`.
-        #[serde(default)]
-        fill_constant: Option<f64>,
-        /// Exponent j: 1 for ribbon and slotted canopies, 2 for solid cloth (default 1).
-        #[serde(default = "default_exponent")]
-        exponent: f64,
-        /// Over-inflation (default none).
-        #[serde(default)]
-        overinflation: Option<Overinflation>,
-    },
-}
-
-fn default_exponent() -> f64 {
-    1.0
-}
-
-/// Over-inflation of the fill-time model.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Overinflation {
-    /// C_x: peak drag area over CdS0 at the end of the fill time \[-\], ≥ 1.
-    pub factor: f64,
-    /// Time for the drag area to return linearly from C_x·CdS0 to CdS0 \[s\].
-    pub decay_time_s: f64,
 }
 
 /// A closed range `min ..= max`.

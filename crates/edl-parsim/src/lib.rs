@@ -456,6 +456,7 @@ mod model;
 pub mod opening;
 mod output;
 mod recorder;
+pub mod reefing;
 pub mod sensor;
 mod sim;
 mod stages;
@@ -472,9 +473,10 @@ pub use floor::RhsFloor;
 pub use geometry::{GroundPlace, InertialState};
 pub use output::{
     At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_OUTPUT_GRID_ROWS,
-    MAX_STAGES, MAX_TRAJECTORY_SAMPLES, MassVariant, MaxSpeed, PeakForce, RangeCheck, RunOutput,
-    RunStats, StageSummary, StateAt, Summary,
+    MAX_STAGES, MAX_TRAJECTORY_SAMPLES, MassVariant, MaxSpeed, OpeningPeak, PeakForce, RangeCheck,
+    RunOutput, RunStats, StageSummary, StateAt, Summary,
 };
+pub use reefing::{Disreef, MAX_REEFING_STEPS, ReefingStep};
 pub use warnings::case_warnings;
 
 /// Validates and runs a case: the nominal mass, and with `mass_margin` also (1 ± margin)·mass

@@ -24,7 +24,7 @@ use nalgebra::{SVector, Vector3};
 
 use crate::case::BodyDrag;
 use crate::geometry::{Geometry, Place};
-use crate::opening::{AreaLaw, paper_load_multiplier};
+use crate::opening::{AreaLaw, Shock};
 
 /// State vector: ECI position \[m\], inertial velocity \[m/s\].
 pub(crate) type State = SVector<f64, 6>;
@@ -191,14 +191,6 @@ impl CanopyAero<'_> {
             None => self.cds0,
         }
     }
-}
-
-/// The `paper` model's reported-load triangle of one canopy.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Shock {
-    pub t_line_stretch: f64,
-    pub inflation_time: f64,
-    pub factor: f64,
 }
 
 /// The configuration of one phase: what the canopies and the body do.
@@ -562,7 +554,7 @@ impl<'a> Model<'a> {
             } else {
                 let mut f = q * c.cds(mach) * law.factor(t);
                 if let Some(s) = shock {
-                    f *= paper_load_multiplier(t - s.t_line_stretch, s.inflation_time, s.factor);
+                    f *= s.multiplier(t);
                 }
                 f
             };

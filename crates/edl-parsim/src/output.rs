@@ -127,6 +127,27 @@ pub struct PeakForce {
     pub altitude_m: f64,
 }
 
+/// The peak load of one transition of a reefed stage ([`crate::reefing`]): the opening or
+/// a disreef, from its start to the next transition's start (or the release, the landing).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OpeningPeak {
+    /// Which transition: `opening`, `disreef_1`, `disreef_2`, …
+    pub name: String,
+    /// When it started (line stretch, the disreef) \[s\].
+    pub start_time_s: f64,
+    /// Its inflation or fill time \[s\] (0 for `Instant`).
+    pub inflation_time_s: f64,
+    /// Peak reported force \[N\].
+    #[serde(rename = "force_N")]
+    pub force_n: f64,
+    /// When \[s\].
+    pub time_s: f64,
+    /// Where \[m\].
+    pub altitude_m: f64,
+    /// The peak against the stage's `envelope.max_force_N`.
+    pub max_force: Option<LimitCheck>,
+}
+
 /// An upper-limit check: pass when value ≤ limit; margin = 1 − value/limit.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct LimitCheck {
@@ -193,8 +214,12 @@ pub struct StageSummary {
     pub inflation_time_s: Option<f64>,
     /// Time of release by the next stage \[s\].
     pub released_time_s: Option<f64>,
-    /// Peak reported load.
+    /// Peak reported load (of a reefed stage: the largest of `peaks`).
     pub peak_force: Option<PeakForce>,
+    /// A reefed stage's peak load of each transition reached, in order (absent without
+    /// reefing).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub peaks: Vec<OpeningPeak>,
     /// Steady drag of the canopy at full open, q·C_D·S0 \[N\] (for the opening-load factor).
     pub steady_force_at_full_open_n: Option<f64>,
     /// Envelope checks.

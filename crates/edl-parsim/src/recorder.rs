@@ -61,6 +61,11 @@ fn raw_row(t: f64, y: &State, phase: u32, config: u32) -> RawRow {
 pub(crate) struct Recorder {
     pub(crate) nq: usize,
     pub(crate) best: Vec<Best>,
+    /// Each stage's load maxima per transition (its opening, then one per disreef:
+    /// [`crate::reefing`]), offered the same candidates as its maximum in `best`.
+    pub(crate) stage_peaks: Vec<Vec<Best>>,
+    /// Each stage's transition in progress: its index in `stage_peaks`.
+    transition_of_stage: Vec<usize>,
     pub(crate) prev_vals: Vec<f64>,
     pub(crate) heat_at: Option<(f64, f64)>,
     pub(crate) heat_load: f64,
@@ -97,24 +102,26 @@ pub(crate) struct Recorder {
 }
 
 impl Recorder {
+    /// A recorder for stages of `transitions[k]` transitions each (1 + their reefing steps).
     pub(crate) fn new(
-        n_stages: usize,
+        transitions: &[usize],
         keep_rows: bool,
         grid_t0: f64,
         grid_dt: f64,
         theta0: f64,
     ) -> Self {
+        let n_stages = transitions.len();
         let nq = Q_STAGE0 + n_stages;
+        let none = Best {
+            value: f64::NEG_INFINITY,
+            t: grid_t0,
+            altitude: 0.0,
+        };
         Recorder {
             nq,
-            best: vec![
-                Best {
-                    value: f64::NEG_INFINITY,
-                    t: grid_t0,
-                    altitude: 0.0,
-                };
-                nq
-            ],
+            best: vec![none; nq],
+            stage_peaks: transitions.iter().map(|&n| vec![none; n]).collect(),
+            transition_of_stage: vec![0; n_stages],
             prev_vals: vec![0.0; nq],
             heat_at: None,
             heat_load: 0.0,
@@ -144,6 +151,21 @@ impl Recorder {
     #[inline]
     fn candidate(&mut self, k: usize, v: f64, t: f64, altitude: f64) {
         self.best[k].offer(v, t, altitude);
+        if let Some(s) = k.checked_sub(Q_STAGE0) {
+            self.stage_peaks[s][self.transition_of_stage[s]].offer(v, t, altitude);
+        }
+    }
+
+    /// Each stage's transition in progress from now on (its disreefs so far).
+    pub(crate) fn set_transitions(&mut self, transitions: impl Iterator<Item = usize>) {
+        for (slot, j) in self.transition_of_stage.iter_mut().zip(transitions) {
+            *slot = j;
+        }
+    }
+
+    /// Stage `s`'s maximum load over its transition `j`: (value, time, altitude).
+    pub(crate) fn stage_peak(&self, s: usize, j: usize) -> Best {
+        self.stage_peaks[s][j]
     }
 
     #[inline]
@@ -300,6 +322,14 @@ impl Recorder {
         {
             best.offer(c, te, alt_e);
             *rising = c > b;
+        }
+        for ((peaks, &j), &c) in self
+            .stage_peaks
+            .iter_mut()
+            .zip(&self.transition_of_stage)
+            .zip(&vc[Q_STAGE0..])
+        {
+            peaks[j].offer(c, te, alt_e);
         }
         // output samples on the grid t0 + i·dt inside (ts, te), and at te unless te ends the
         // phase (the phase's event row follows); none without rows to keep. The index starts

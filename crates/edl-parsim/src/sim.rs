@@ -27,7 +27,7 @@ use crate::model::{
 use crate::opening::AreaLaw;
 use crate::output::{
     At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_TRAJECTORY_SAMPLES,
-    MaxSpeed, PeakForce, RangeCheck, Row, RunStats, StageSummary, Summary,
+    MaxSpeed, OpeningPeak, PeakForce, RangeCheck, Row, RunStats, StageSummary, Summary,
 };
 use crate::recorder::Recorder;
 use crate::stages::{Sim, StageRt};
@@ -183,8 +183,10 @@ pub(crate) fn run_from(
         phases: Vec::new(),
         theta_ref: theta0,
         armed_now: Vec::new(),
+        disreef_altitudes: Vec::new(),
     };
-    let mut rec = Recorder::new(n, keep_rows, t_start, ig.output_step_s, theta0);
+    let transitions: Vec<usize> = case.stages.iter().map(|s| 1 + s.reefing.len()).collect();
+    let mut rec = Recorder::new(&transitions, keep_rows, t_start, ig.output_step_s, theta0);
     if keep_rows {
         let est = ((ig.max_time_s.min(3600.0)) / ig.output_step_s) as usize;
         rec.rows.reserve(est.min(200_000));
@@ -203,6 +205,7 @@ pub(crate) fn run_from(
     loop {
         sim.theta_ref = rec.theta_reference(&sim.geo);
         rec.phase = sim.label();
+        rec.set_transitions(sim.rt.iter().map(StageRt::disreefs));
         if keep_rows {
             sim.configs.push(sim.cfg.clone());
             rec.config = (sim.configs.len() - 1) as u32;
@@ -236,10 +239,12 @@ pub(crate) fn run_from(
         let mut solver = Dopri5::new(options);
         let (phase_t0, phase_y0, phase_h_initial) = (sim.t, sim.y, h_initial);
         let conds = sim.conds.clone();
+        let disreef_altitudes = sim.disreef_altitudes.clone();
         let events = Events {
             model: &model,
             ground,
             conds: &conds,
+            disreef_altitudes: &disreef_altitudes,
             sensors: &sim.sensors,
         };
         let mut last_h = 0.0;
@@ -349,9 +354,15 @@ pub(crate) fn run_from(
                     landing_state = hit.y;
                     break;
                 }
-                // the armed stage's condition fired
-                let armed = sim.rt.iter().position(|r| r.trigger.is_none()).unwrap_or(0);
-                sim.fire(armed)?;
+                let disreef =
+                    (hit.index.checked_sub(1 + conds.len())).and_then(|i| disreef_altitudes.get(i));
+                if let Some(&(k, _)) = disreef {
+                    sim.disreef(k)?;
+                } else {
+                    // the armed stage's condition fired
+                    let armed = sim.rt.iter().position(|r| r.trigger.is_none()).unwrap_or(0);
+                    sim.fire(armed)?;
+                }
             }
             StopReason::ReachedEnd => {
                 let due = sim.timers.iter().any(|(at, _)| *at <= sim.t + 1e-9);
@@ -405,17 +416,33 @@ pub(crate) fn run_from(
     for (k, s) in case.stages.iter().enumerate() {
         let rt = &sim.rt[k];
         let deployed = rt.trigger.is_some();
-        let peak = if rt.line_stretch.is_some() {
-            let b = best[Q_STAGE0 + k];
-            Some(PeakForce {
-                force_n: b.value,
-                time_s: b.t,
-                altitude_m: b.altitude,
-            })
-        } else {
-            None
-        };
         let env = &s.envelope;
+        let peaks = if s.reefing.is_empty() {
+            Vec::new()
+        } else {
+            opening_peaks(rt, k, &rec, env.max_force_n)
+        };
+        // a reefed stage's peak is the largest of its transitions' (the first of equal ones)
+        let largest = peaks.iter().fold(None::<&OpeningPeak>, |m, p| match m {
+            Some(m) if m.force_n >= p.force_n => Some(m),
+            _ => Some(p),
+        });
+        let peak = match (rt.line_stretch.is_some(), largest) {
+            (false, _) => None,
+            (true, Some(p)) => Some(PeakForce {
+                force_n: p.force_n,
+                time_s: p.time_s,
+                altitude_m: p.altitude_m,
+            }),
+            (true, None) => {
+                let b = best[Q_STAGE0 + k];
+                Some(PeakForce {
+                    force_n: b.value,
+                    time_s: b.t,
+                    altitude_m: b.altitude,
+                })
+            }
+        };
         let max_force = env.max_force_n.map(|limit| {
             let value = peak.map_or(0.0, |p| p.force_n);
             LimitCheck {
@@ -475,6 +502,7 @@ pub(crate) fn run_from(
             inflation_time_s: rt.inflation_time,
             released_time_s: rt.released,
             peak_force: peak,
+            peaks,
             steady_force_at_full_open_n: rt.steady_at_open,
             envelope: EnvelopeResult {
                 pass,
@@ -558,6 +586,44 @@ pub(crate) fn run_from(
         events: sim.events,
         summary,
     })
+}
+
+/// A reefed stage's peak load of each transition it started ([`crate::reefing`]): the
+/// maximum over the transition in the recorder, or its load at the start when that is larger
+/// (a transition another replaced at the same instant has no step of its own), each checked
+/// against the envelope's `max_force_N`.
+fn opening_peaks(
+    rt: &StageRt,
+    k: usize,
+    rec: &Recorder,
+    max_force_n: Option<f64>,
+) -> Vec<OpeningPeak> {
+    rt.transitions
+        .iter()
+        .enumerate()
+        .map(|(j, start)| {
+            let best = rec.stage_peak(k, j);
+            let (force_n, time_s, altitude_m) = if best.value >= start.load_n {
+                (best.value, best.t, best.altitude)
+            } else {
+                (start.load_n, start.time_s, start.altitude_m)
+            };
+            OpeningPeak {
+                name: crate::reefing::transition_name(j),
+                start_time_s: start.time_s,
+                inflation_time_s: start.inflation_time_s,
+                force_n,
+                time_s,
+                altitude_m,
+                max_force: max_force_n.map(|limit| LimitCheck {
+                    value: force_n,
+                    limit,
+                    margin: 1.0 - force_n / limit,
+                    pass: force_n <= limit,
+                }),
+            }
+        })
+        .collect()
 }
 
 /// Derives the trajectory columns of recorded rows (the columns of [`crate::RunOutput`]).

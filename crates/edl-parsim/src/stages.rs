@@ -1,26 +1,42 @@
 //! The stage state machine of a run: arming (stage 0 at release, stage k when stage k − 1
 //! fires), triggers (now, a timer, or an event condition for [`crate::events`]), the delay to
-//! line stretch, the opening (area law and reported-load triangle), full open, the end of an
-//! over-inflation, the release of the previous stage, and the event log with the full state
-//! at each of them.
+//! line stretch, the opening and the disreefs (each a transition of [`crate::opening`] in the
+//! sequence of [`crate::reefing`]), the end of a transition and of an over-inflation, the
+//! release of the previous stage, and the event log with the full state at each of them.
 
 use std::cell::RefCell;
 
-use crate::case::{BaroSensor, Inflation, ParSimCase, Trigger};
+use crate::case::{BaroSensor, ParSimCase, Trigger};
 use crate::error::{SimError, StateReached};
 use crate::events::Cond;
 use crate::geometry::Geometry;
-use crate::model::{Air, CanopyAero, Diag, Model, PhaseConfig, Shock, State};
+use crate::model::{Air, CanopyAero, Diag, Model, PhaseConfig, State};
 use crate::opening::AreaLaw;
 use crate::output::{Event, StateAt};
+use crate::reefing::{Disreef, Progress, target_level, transition_model};
 use crate::sensor::{Detect, SensorRun};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Timer {
     Trigger(usize),
     LineStretch(usize),
-    FullOpen(usize),
+    /// The end of the stage's transition in progress (its inflation or fill time).
+    TransitionEnd(usize),
     DecayEnd(usize),
+    /// A reefing step's `TimeAfterLineStretch` disreef.
+    Disreef(usize),
+}
+
+/// The start of one of a stage's transitions (the opening, a disreef), for its peak load.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TransitionStart {
+    pub(crate) time_s: f64,
+    pub(crate) altitude_m: f64,
+    /// The inflation or fill time used \[s\].
+    pub(crate) inflation_time_s: f64,
+    /// The stage's reported load at the start, under the transition's law \[N\]: the peak of
+    /// a transition that another replaces at the same instant.
+    pub(crate) load_n: f64,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -33,6 +49,20 @@ pub(crate) struct StageRt {
     pub(crate) released: Option<f64>,
     pub(crate) inflation_time: Option<f64>,
     pub(crate) steady_at_open: Option<f64>,
+    /// Where the canopy is in its opening sequence.
+    pub(crate) progress: Progress,
+    /// The transitions started: the opening, then one per disreef.
+    pub(crate) transitions: Vec<TransitionStart>,
+    /// The fraction of CdS0 the transition in progress reaches at the end of its inflation
+    /// (above its target after an over-inflation).
+    pub(crate) peak_level: f64,
+}
+
+impl StageRt {
+    /// Disreefs so far: the index of the stage's transition in progress or last made.
+    pub(crate) fn disreefs(&self) -> usize {
+        self.transitions.len().saturating_sub(1)
+    }
 }
 
 /// Pending outcome of arming a trigger.
@@ -62,6 +92,8 @@ pub(crate) struct Sim<'c> {
     pub(crate) theta_ref: f64,
     /// Stages (k ≥ 1) whose altitude trigger was already true when they were armed.
     pub(crate) armed_now: Vec<usize>,
+    /// The pending `AltitudeBelow` disreefs: (stage, altitude \[m\]), events after `conds`.
+    pub(crate) disreef_altitudes: Vec<(usize, f64)>,
 }
 
 impl<'c> Sim<'c> {
@@ -143,14 +175,7 @@ impl<'c> Sim<'c> {
         let mut name = "free_fall".to_string();
         for (k, rt) in self.rt.iter().enumerate().rev() {
             if rt.trigger.is_some() {
-                let s = &self.case.stages[k].name;
-                name = match self.cfg.laws[k] {
-                    AreaLaw::Off if rt.released.is_some() => format!("{s}_released"),
-                    AreaLaw::Off => format!("{s}_deploying"),
-                    AreaLaw::Ramp { .. } => format!("{s}_inflating"),
-                    AreaLaw::Decay { .. } => format!("{s}_overinflated"),
-                    AreaLaw::Open => format!("{s}_open"),
-                };
+                name = format!("{}_{}", self.case.stages[k].name, rt.progress.label());
                 break;
             }
         }
@@ -302,9 +327,11 @@ impl<'c> Sim<'c> {
             self.cfg.laws[p] = AreaLaw::Off;
             self.cfg.shocks[p] = None;
             self.timers.retain(|(_, x)| {
-                !matches!(x, Timer::LineStretch(j) | Timer::FullOpen(j) | Timer::DecayEnd(j) if *j == p)
+                !matches!(x, Timer::LineStretch(j) | Timer::TransitionEnd(j) | Timer::DecayEnd(j) | Timer::Disreef(j) if *j == p)
             });
+            self.disreef_altitudes.retain(|(j, _)| *j != p);
             self.rt[p].released = Some(self.t);
+            self.rt[p].progress = Progress::Released;
             self.event("released", Some(p));
         }
         if let Some(a) = stage.body_alpha_after_deg {
@@ -313,84 +340,123 @@ impl<'c> Sim<'c> {
         if !self.case.body.drag_under_canopy {
             self.cfg.body_on = false;
         }
-        match &stage.inflation {
-            Inflation::Instant => {
-                self.cfg.laws[k] = AreaLaw::Open;
-                self.rt[k].inflation_time = Some(0.0);
-                self.full_open(k);
-            }
-            Inflation::Paper {
-                inflation_time_s,
-                shock_load_factor,
-            } => {
-                self.cfg.laws[k] = AreaLaw::Ramp {
-                    t0: self.t,
-                    duration: *inflation_time_s,
-                    exponent: 1.0,
-                    peak: 1.0,
-                };
-                self.cfg.shocks[k] = Some(Shock {
-                    t_line_stretch: self.t,
-                    inflation_time: *inflation_time_s,
-                    factor: *shock_load_factor,
-                });
-                self.rt[k].inflation_time = Some(*inflation_time_s);
-                self.timers
-                    .push((self.t + inflation_time_s, Timer::FullOpen(k)));
-            }
-            Inflation::FillTime {
-                fill_time_s,
-                fill_constant,
-                exponent,
-                overinflation,
-            } => {
-                let tf = match (fill_time_s, fill_constant) {
-                    (Some(t), _) => *t,
-                    (None, Some(n)) => {
-                        // the airspeed at line stretch
-                        let v = self.diag_now().0.airspeed;
-                        if v <= 1e-9 {
-                            return Err(SimError::FillTimeUndefined {
-                                stage: stage.name.clone(),
-                                speed_m_s: v,
-                            });
-                        }
-                        crate::opening::fill_time_from_constant(*n, stage.nominal_diameter(), v)
-                    }
-                    (None, None) => 0.0,
-                };
-                self.cfg.laws[k] = AreaLaw::Ramp {
-                    t0: self.t,
-                    duration: tf,
-                    exponent: *exponent,
-                    peak: overinflation.as_ref().map_or(1.0, |o| o.factor),
-                };
-                self.rt[k].inflation_time = Some(tf);
-                self.timers.push((self.t + tf, Timer::FullOpen(k)));
-            }
+        self.begin_transition(k)
+    }
+
+    /// Starts stage `k`'s next transition (the opening at line stretch, else the one of its
+    /// latest disreef) from the drag-area fraction it has now ([`crate::reefing`]), and arms
+    /// the disreef of the reefed area it leads to.
+    fn begin_transition(&mut self, k: usize) -> Result<(), SimError> {
+        let stage = &self.case.stages[k];
+        let j = self.rt[k].transitions.len();
+        let from = self.cfg.laws[k].factor(self.t);
+        let to = target_level(stage, j);
+        let airspeed = if transition_model(stage, j).fill_constant().is_some() {
+            self.diag_now().0.airspeed
+        } else {
+            0.0
+        };
+        let transition =
+            transition_model(stage, j).transition(stage, self.t, from, to, airspeed)?;
+        self.cfg.laws[k] = transition.law;
+        self.cfg.shocks[k] = transition.shock;
+        // a transition in progress ends here
+        self.timers
+            .retain(|(_, x)| !matches!(x, Timer::TransitionEnd(i) | Timer::DecayEnd(i) if *i == k));
+        let (d, loads) = self.diag_now();
+        let rt = &mut self.rt[k];
+        rt.transitions.push(TransitionStart {
+            time_s: self.t,
+            altitude_m: d.altitude,
+            inflation_time_s: transition.duration_s,
+            load_n: loads[k],
+        });
+        rt.peak_level = transition.peak_level;
+        rt.progress = if j == 0 {
+            Progress::Inflating
+        } else {
+            Progress::Disreefing
+        };
+        if j == 0 {
+            rt.inflation_time = Some(transition.duration_s);
+        }
+        if transition.duration_s > 0.0 {
+            self.timers
+                .push((self.t + transition.duration_s, Timer::TransitionEnd(k)));
+        } else {
+            self.transition_end(k);
+        }
+        if j < stage.reefing.len() {
+            self.arm_disreef(k, j)?;
         }
         Ok(())
     }
 
-    pub(crate) fn full_open(&mut self, k: usize) {
-        let st = self.state_at();
-        self.rt[k].full_open = Some(st);
-        self.rt[k].steady_at_open = Some(st.dynamic_pressure_pa * self.canopies[k].cds(st.mach));
-        self.event("full_open", Some(k));
-        match &self.case.stages[k].inflation {
-            Inflation::FillTime {
-                overinflation: Some(o),
-                ..
-            } if o.factor > 1.0 => {
-                self.cfg.laws[k] = AreaLaw::Decay {
-                    t0: self.t,
-                    duration: o.decay_time_s,
-                    from: o.factor,
-                };
-                self.timers
-                    .push((self.t + o.decay_time_s, Timer::DecayEnd(k)));
+    /// Arms step `j`'s disreef of stage `k`: at once if it is already met.
+    fn arm_disreef(&mut self, k: usize, j: usize) -> Result<(), SimError> {
+        match self.case.stages[k].reefing[j].disreef {
+            Disreef::TimeAfterLineStretch { time_s } => {
+                let line_stretch = self.rt[k].line_stretch.map_or(self.t, |s| s.time_s);
+                match self.arm_at(line_stretch + time_s) {
+                    Armed::Now => self.disreef(k),
+                    Armed::Later { .. } => {
+                        self.timers.push((line_stretch + time_s, Timer::Disreef(k)));
+                        Ok(())
+                    }
+                }
             }
-            _ => self.cfg.laws[k] = AreaLaw::Open,
+            Disreef::AltitudeBelow { altitude_m } => {
+                if self.model().altitude(&self.y) <= altitude_m {
+                    self.disreef(k)
+                } else {
+                    self.disreef_altitudes.push((k, altitude_m));
+                    Ok(())
+                }
+            }
+        }
+    }
+
+    /// Stage `k`'s reefing line is cut: the transition to its next drag area starts.
+    pub(crate) fn disreef(&mut self, k: usize) -> Result<(), SimError> {
+        self.disreef_altitudes.retain(|(j, _)| *j != k);
+        self.timers.retain(|(_, x)| *x != Timer::Disreef(k));
+        self.event("disreef", Some(k));
+        self.begin_transition(k)
+    }
+
+    /// The end of stage `k`'s transition in progress: `full_open` at the full drag area,
+    /// `reefed_open` at a reefed one; an over-inflation's decay follows, or the area is held.
+    pub(crate) fn transition_end(&mut self, k: usize) {
+        let stage = &self.case.stages[k];
+        let j = self.rt[k].disreefs();
+        let to = target_level(stage, j);
+        let full = j == stage.reefing.len();
+        if full {
+            let st = self.state_at();
+            self.rt[k].full_open = Some(st);
+            self.rt[k].steady_at_open =
+                Some(st.dynamic_pressure_pa * self.canopies[k].cds(st.mach));
+            self.event("full_open", Some(k));
+        } else {
+            self.event("reefed_open", Some(k));
+        }
+        let after = transition_model(stage, j).after(self.t, self.rt[k].peak_level, to);
+        self.cfg.laws[k] = after.law;
+        self.rt[k].progress = match after.decay_s {
+            Some(decay) => {
+                self.timers.push((self.t + decay, Timer::DecayEnd(k)));
+                Progress::Overinflated
+            }
+            None => Self::held(full),
+        };
+    }
+
+    /// The progress of a canopy holding its area: open or reefed.
+    fn held(full: bool) -> Progress {
+        if full {
+            Progress::Open
+        } else {
+            Progress::Reefed
         }
     }
 
@@ -409,11 +475,15 @@ impl<'c> Sim<'c> {
             match timer {
                 Timer::Trigger(k) => self.fire(k)?,
                 Timer::LineStretch(k) => self.line_stretch(k)?,
-                Timer::FullOpen(k) => self.full_open(k),
+                Timer::TransitionEnd(k) => self.transition_end(k),
                 Timer::DecayEnd(k) => {
-                    self.cfg.laws[k] = AreaLaw::Open;
+                    let stage = &self.case.stages[k];
+                    let j = self.rt[k].disreefs();
+                    self.cfg.laws[k] = AreaLaw::Steady(target_level(stage, j));
+                    self.rt[k].progress = Self::held(j == stage.reefing.len());
                     self.event("overinflation_end", Some(k));
                 }
+                Timer::Disreef(k) => self.disreef(k)?,
             }
         }
     }

@@ -24,7 +24,7 @@ use std::path::Path;
 
 use edl_atmos::{AtmosError, Atmosphere, LoadedAtmosphere};
 
-use crate::case::{BodyDrag, EarthModel, Envelope, Inflation, ParSimCase, Range, Trigger};
+use crate::case::{BodyDrag, EarthModel, Envelope, ParSimCase, Range, Trigger};
 use crate::error::{CaseError, ValueText};
 
 type R = Result<(), CaseError>;
@@ -95,16 +95,6 @@ pub(crate) const TRIGGER_MACH: Bounds = Bounds::above(0.0, 200.0, "");
 pub(crate) const DYNAMIC_PRESSURE: Bounds = Bounds::above(0.0, 1e8, "Pa");
 /// `stages[].delay_s`.
 pub(crate) const DELAY: Bounds = Bounds::closed(0.0, 1e4, "s");
-/// Inflation, fill and over-inflation decay times.
-pub(crate) const OPENING_TIME: Bounds = Bounds::closed(1e-3, 1e3, "s");
-/// `Paper(shock_load_factor:)`.
-pub(crate) const SHOCK_LOAD_FACTOR: Bounds = Bounds::closed(1.0, 10.0, "");
-/// `FillTime(fill_constant:)`.
-pub(crate) const FILL_CONSTANT: Bounds = Bounds::closed(0.1, 1e3, "");
-/// `FillTime(exponent:)`.
-pub(crate) const FILL_EXPONENT: Bounds = Bounds::closed(0.1, 10.0, "");
-/// `overinflation.factor`.
-pub(crate) const OVERINFLATION_FACTOR: Bounds = Bounds::closed(1.0, 10.0, "");
 /// `stages[].line_length_m`.
 pub(crate) const LINE_LENGTH: Bounds = Bounds::closed(0.01, 1e3, "m");
 /// `envelope.max_force_N`.
@@ -130,7 +120,7 @@ pub(crate) const MAX_TIME: Bounds = Bounds::closed(1e-3, 1e6, "s");
 pub(crate) const MAX_SAMPLES: f64 = crate::output::MAX_OUTPUT_GRID_ROWS as f64;
 
 /// `v` must lie in `bounds`; the error states the range.
-fn within(field: &str, v: f64, bounds: Bounds) -> R {
+pub(crate) fn within(field: &str, v: f64, bounds: Bounds) -> R {
     bounds
         .check(v)
         .map_err(|reason| CaseError::invalid(field, v, &reason))
@@ -568,7 +558,7 @@ fn body(case: &ParSimCase) -> R {
 }
 
 /// Exactly one of two alternative fields must be given: `Ok((its name, its value))`.
-fn one_of<'a>(
+pub(crate) fn one_of<'a>(
     p: &str,
     (name_a, a): (&'a str, Option<f64>),
     (name_b, b): (&'a str, Option<f64>),
@@ -586,59 +576,6 @@ fn one_of<'a>(
             v,
             &format!("give {name_a} or {name_b}, not both"),
         )),
-    }
-}
-
-fn inflation(p: &str, inflation: &Inflation) -> R {
-    match inflation {
-        Inflation::Instant => Ok(()),
-        Inflation::Paper {
-            inflation_time_s,
-            shock_load_factor,
-        } => {
-            within(
-                &format!("{p}.inflation_time_s"),
-                *inflation_time_s,
-                OPENING_TIME,
-            )?;
-            within(
-                &format!("{p}.shock_load_factor"),
-                *shock_load_factor,
-                SHOCK_LOAD_FACTOR,
-            )
-        }
-        Inflation::FillTime {
-            fill_time_s,
-            fill_constant,
-            exponent,
-            overinflation,
-        } => {
-            let (name, v) = one_of(
-                p,
-                ("fill_time_s", *fill_time_s),
-                ("fill_constant", *fill_constant),
-            )?;
-            let bounds = if name == "fill_time_s" {
-                OPENING_TIME
-            } else {
-                FILL_CONSTANT
-            };
-            within(&format!("{p}.{name}"), v, bounds)?;
-            within(&format!("{p}.exponent"), *exponent, FILL_EXPONENT)?;
-            if let Some(o) = overinflation {
-                within(
-                    &format!("{p}.overinflation.factor"),
-                    o.factor,
-                    OVERINFLATION_FACTOR,
-                )?;
-                within(
-                    &format!("{p}.overinflation.decay_time_s"),
-                    o.decay_time_s,
-                    OPENING_TIME,
-                )?;
-            }
-            Ok(())
-        }
     }
 }
 
@@ -663,11 +600,7 @@ fn fires_at_release(t: &Trigger, case: &ParSimCase) -> bool {
 /// The fill time n·D0/V of a first stage that reaches line stretch at release from rest is
 /// undefined (V = 0): rejected here rather than failing when the run gets there.
 fn fill_time_defined_at_release(case: &ParSimCase, p: &str, s: &crate::case::Stage) -> R {
-    if let Inflation::FillTime {
-        fill_constant: Some(n),
-        ..
-    } = s.inflation
-    {
+    if let Some(n) = s.inflation.fill_constant() {
         if case.initial.speed_m_s == 0.0 && s.delay_s == 0.0 && fires_at_release(&s.trigger, case) {
             return Err(CaseError::invalid(
                 format!("{p}.inflation.fill_constant"),
@@ -730,7 +663,8 @@ fn stages(case: &ParSimCase) -> R {
         }
         trigger(&format!("{p}.trigger"), &s.trigger, case)?;
         within(&format!("{p}.delay_s"), s.delay_s, DELAY)?;
-        inflation(&format!("{p}.inflation"), &s.inflation)?;
+        s.inflation.validate(&format!("{p}.inflation"))?;
+        crate::reefing::validate(&p, &s.reefing, case.ground_altitude_m)?;
         if k == 0 {
             fill_time_defined_at_release(case, &p, s)?;
         }

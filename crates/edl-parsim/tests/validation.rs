@@ -400,6 +400,7 @@ fn steady_descent_under_canopy() {
             inflation_time_s: 0.2,
             shock_load_factor: 2.0,
         },
+        reefing: Vec::new(),
         line_length_m: None,
         release_previous: false,
         body_alpha_after_deg: None,
