@@ -168,7 +168,7 @@
 //! field names, angles in degrees in the file. `Option` fields may be written bare
 //! (`area_m2: 0.2`) or as `Some(0.2)`; omitted fields take the defaults below. Examples:
 //! `examples/stratos3_alpha0.ron`, `stratos3_alpha90.ron`, `aspire_sr01.ron`,
-//! `drama_sphere.ron`, `supermax.ron`, `stratos2plus.ron`. The case round-trips losslessly
+//! `drama_sphere.ron`, `supermax.ron`, `stratos2plus.ron`, `stratos3_reefed_main.ron` (reefing). The case round-trips losslessly
 //! through `serde_json::Value`; a study overrides fields by path on that value, e.g.
 //! `body.mass_kg`, `stages[0].area_m2`, `stages[0].trigger.AltitudeBelow.altitude_m`
 //! (externally tagged enums add the variant name to the JSON path), `initial.altitude_m`.
@@ -278,7 +278,8 @@
 //! | `cd_mach_factor` | table | none | Mach [0, 200], factor [0, 100] | C_D(M) = cd0·f(M) |
 //! | `trigger` | [`Trigger`] | required | below | when the stage is deployed |
 //! | `delay_s` | s | 0 | [0, 1e4] | trigger → line stretch (no drag meanwhile) |
-//! | `inflation` | [`Inflation`] | required | below | opening model |
+//! | `inflation` | [`Inflation`] | required | below | opening model: from line stretch to the full drag area, or to the first reefed area |
+//! | `reefing` | list of [`ReefingStep`] | `[]` | at most 8; below | reefed drag areas and their disreefs ([`reefing`]) |
 //! | `line_length_m` | m | none | [0.01, 1000] | reported only: the paper's model has no line-stretch dynamics |
 //! | `release_previous` | bool | `false` | not on the first stage | the previous stage is cut away at this stage's line stretch |
 //! | `body_alpha_after_deg` | deg | unchanged | [0, 180] | body angle of attack from this line stretch on |
@@ -308,8 +309,18 @@
 //! first stage with `fill_constant` that reaches line stretch at release from rest (speed 0, no
 //! delay, a trigger true at release) is rejected: its fill time n·D0/V is undefined.
 //!
+//! Reefing ([`ReefingStep`]; semantics in [`reefing`], equations in [`opening`]): `reefing:
+//! [(drag_area_fraction:` (0, 1), strictly increasing over the steps`, disreef:
+//! TimeAfterLineStretch(time_s:` (0, 1e4] s, increasing over consecutive time triggers`) |
+//! AltitudeBelow(altitude_m:` [−20 000, 1e7] m, above the ground, decreasing over consecutive
+//! altitude triggers`), inflation:` an [`Inflation`] with its ranges`), ..]`. The stage's
+//! `inflation` opens the canopy from line stretch to the first step's drag area; each step's
+//! `inflation` is the transition its disreef starts, from the drag area reached (continuous,
+//! but for `Instant`) to the next step's, after the last step to the full drag area. Example:
+//! `examples/stratos3_reefed_main.ron`.
+//!
 //! Envelope checks: the q and Mach ranges at line stretch, the maximum against the stage's
-//! peak reported load; each with pass/fail and a margin (1 − value/limit for the force; the
+//! peak reported load (and, for a reefed stage, against each transition's peak); each with pass/fail and a margin (1 − value/limit for the force; the
 //! relative distance to the nearer bound for ranges; negative when failing). A stage that never
 //! deploys fails its envelope.
 //!
@@ -344,10 +355,11 @@
 //!   `force_<stage>_N` is the stage's *reported* load (for the `paper` model, with the C_k
 //!   triangle); `total_force_N` = body drag + Σ reported loads; `deceleration_g` =
 //!   total_force_N/(m·g0); `phase` is `free_fall`, `<stage>_deploying`, `<stage>_inflating`,
-//!   `<stage>_overinflated`, `<stage>_open` (the latest stage), or `landed`. The columns are
+//!   `<stage>_reefed`, `<stage>_disreefing`, `<stage>_overinflated`, `<stage>_open` (the
+//!   latest stage), or `landed`. The columns are
 //!   derived from the recorded states when first asked for.
-//! - Events (`events`, `write_events_csv`): `release`, `trigger`, `line_stretch`, `full_open`,
-//!   `overinflation_end`, `released`, `landing`, with the full state, the airspeed, the place
+//! - Events (`events`, `write_events_csv`): `release`, `trigger`, `line_stretch`,
+//!   `reefed_open`, `disreef`, `full_open`, `overinflation_end`, `released`, `landing`, with the full state, the airspeed, the place
 //!   (latitude, longitude, north, east) and the ECI state vector (x, y, z, v_x, v_y, v_z).
 //! - [`Summary`] (`summary.json`): `initial`, `landing.{time_s, speed_m_s, range_m,
 //!   airspeed_m_s, latitude_deg, longitude_deg, north_m, east_m, drift_m, bearing_deg, ..}`
@@ -357,7 +369,11 @@
 //!   `max_heat_flux_W_m2`, `heat_load_J_m2`, `max_deceleration_g` (each `*_at` with time and
 //!   altitude), `stages[]` in deployment order with `name`, `deploy.{time_s, altitude_m,
 //!   speed_m_s, mach, dynamic_pressure_Pa, ..}` (at the trigger), `line_stretch`, `full_open`,
-//!   `peak_force.{force_N, time_s, altitude_m}`, `steady_force_at_full_open_n`,
+//!   `peak_force.{force_N, time_s, altitude_m}`, for a reefed stage `peaks[]` (one per
+//!   transition reached: `name` `opening`, `disreef_1`, …, `start_time_s`,
+//!   `inflation_time_s`, `force_N`, `time_s`, `altitude_m`, `max_force` against the envelope;
+//!   `peak_force` is the largest; study metrics `stages[main].peaks[disreef_1].force_N`),
+//!   `steady_force_at_full_open_n`,
 //!   `envelope.{pass, max_force, dynamic_pressure, mach}`; `envelope_pass`, `stats`, and
 //!   `mass_variants[]` (mass factor, mass, full summary) with `mass_margin`.
 //!
@@ -378,6 +394,7 @@
 //! | Kepler orbit (DRAMA state, no drag, rtol 1e-11) | range, time | closed form: 1.7e-14, 1.7e-14 | 1e-6 |
 //! | drop in constant ρ and g, v_t·tanh(g t/v_t) | worst 2.2e-6 (default), 8.3e-10 (tight) | closed form | 2e-5 / 1e-8 |
 //! | steady descent √(2mg/(ρ C_D S)) | < 1e-12 | closed form | 0.1 % |
+//! | reefed steps 0.2, 0.5 and full of C_D S0 held 60 s: √(2mg/(ρ f C_D S0)) (tests/reefing.rs) | 2.2e-16, 0, 2.9e-5 | closed form | 0.1 % |
 //! | event times, tight (1e-11) vs default tolerance, all six examples | worst 6.0e-4 s | | 0.01 s |
 //!
 //! **The `paper` reading and ASPIRE.** No reading of the paper's text that keeps its linear

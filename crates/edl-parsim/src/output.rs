@@ -692,6 +692,17 @@ impl RunOutput {
                         "; envelope {}",
                         if st.envelope.pass { "PASS" } else { "FAIL" }
                     );
+                    for p in &st.peaks {
+                        let _ = writeln!(
+                            o,
+                            "    {}: from t = {:.2} s, peak {:.3} kN at t = {:.3} s ({:.0} m)",
+                            p.name,
+                            p.start_time_s,
+                            p.force_n / 1e3,
+                            p.time_s,
+                            p.altitude_m
+                        );
+                    }
                 }
                 (None, _) => {
                     let _ = writeln!(o, "  {}: NOT deployed before landing", st.name);

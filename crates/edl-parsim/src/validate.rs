@@ -598,16 +598,34 @@ fn fires_at_release(t: &Trigger, case: &ParSimCase) -> bool {
 }
 
 /// The fill time n·D0/V of a first stage that reaches line stretch at release from rest is
-/// undefined (V = 0): rejected here rather than failing when the run gets there.
+/// undefined (V = 0): rejected here rather than failing when the run gets there; so is that
+/// of a reefing step's transition its disreef starts there too (an altitude at or above the
+/// release's: [`crate::reefing`]'s "fires at once").
 fn fill_time_defined_at_release(case: &ParSimCase, p: &str, s: &crate::case::Stage) -> R {
+    if !(case.initial.speed_m_s == 0.0 && s.delay_s == 0.0 && fires_at_release(&s.trigger, case)) {
+        return Ok(());
+    }
+    let undefined = |field: String, n: f64| {
+        Err(CaseError::invalid(
+            field,
+            n,
+            "gives an undefined fill time n·D0/V: the stage reaches line stretch at release, \
+             where initial.speed_m_s = 0 (give fill_time_s, a delay_s or a later trigger)",
+        ))
+    };
     if let Some(n) = s.inflation.fill_constant() {
-        if case.initial.speed_m_s == 0.0 && s.delay_s == 0.0 && fires_at_release(&s.trigger, case) {
-            return Err(CaseError::invalid(
-                format!("{p}.inflation.fill_constant"),
-                n,
-                "gives an undefined fill time n·D0/V: the stage reaches line stretch at release, \
-                 where initial.speed_m_s = 0 (give fill_time_s, a delay_s or a later trigger)",
-            ));
+        return undefined(format!("{p}.inflation.fill_constant"), n);
+    }
+    for (k, step) in s.reefing.iter().enumerate() {
+        let at_release = matches!(
+            step.disreef,
+            crate::reefing::Disreef::AltitudeBelow { altitude_m } if altitude_m >= case.initial.altitude_m
+        );
+        if !at_release {
+            break;
+        }
+        if let Some(n) = step.inflation.fill_constant() {
+            return undefined(format!("{p}.reefing[{k}].inflation.fill_constant"), n);
         }
     }
     Ok(())

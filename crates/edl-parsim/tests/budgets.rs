@@ -181,6 +181,7 @@ fn a_canopy_that_never_opens_and_a_fast_landing_warn() {
 fn the_examples_have_no_warnings() {
     for name in [
         "stratos3_alpha0.ron",
+        "stratos3_reefed_main.ron",
         "stratos3_alpha90.ron",
         "aspire_sr01.ron",
         "drama_sphere.ron",

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 
 use edl_parsim::{CaseError, Inflation, ParSimCase, Trigger, run};
 
-const EXAMPLES: [&str; 6] = [
+const EXAMPLES: [&str; 7] = [
     "stratos3_alpha0.ron",
+    "stratos3_reefed_main.ron",
     "stratos3_alpha90.ron",
     "aspire_sr01.ron",
     "drama_sphere.ron",

@@ -455,3 +455,131 @@ fn a_missing_top_level_field_is_located_at_the_case() {
     );
     assert!(m.starts_with("case.ron:2:1:"), "{m}");
 }
+
+/// `examples/stratos3_reefed_main.ron` with `from` replaced by `to` (exactly once).
+fn reefed_with(from: &str, to: &str) -> String {
+    let text = example_text("stratos3_reefed_main.ron");
+    assert_eq!(text.matches(from).count(), 1, "`{from}` must occur once");
+    text.replacen(from, to, 1)
+}
+
+/// Reefing (issue 14): fractions in (0, 1) and increasing, disreef times in (0, 1e4] s and
+/// increasing, altitudes finite, in range and above the ground, at most 8 steps, and the
+/// step's inflation model with its own ranges.
+#[test]
+fn reefing_steps_are_checked_field_by_field() {
+    let fraction = "drag_area_fraction: 0.25";
+    let field = "stages[1].reefing[0].drag_area_fraction";
+    for (value, text) in [
+        ("0", "0.0"),
+        ("1", "1.0"),
+        ("1.5", "1.5"),
+        ("-0.25", "-0.25"),
+    ] {
+        let m = rejected(
+            &reefed_with(fraction, &format!("drag_area_fraction: {text}")),
+            field,
+            value,
+            "must lie in (0, 1)",
+        );
+        assert!(m.starts_with("case.ron:"), "{m}");
+    }
+    for (value, text) in [("NaN", "NaN"), ("inf", "inf")] {
+        rejected(
+            &reefed_with(fraction, &format!("drag_area_fraction: {text}")),
+            field,
+            value,
+            "must lie in (0, 1)",
+        );
+    }
+    let time = "disreef: TimeAfterLineStretch(time_s: 4.0)";
+    let time_field = "stages[1].reefing[0].disreef.time_s";
+    for (value, text) in [("0", "0.0"), ("-1", "-1.0"), ("inf", "inf"), ("NaN", "NaN")] {
+        rejected(
+            &reefed_with(
+                time,
+                &format!("disreef: TimeAfterLineStretch(time_s: {text})"),
+            ),
+            time_field,
+            value,
+            "must lie in (0, 10000] s",
+        );
+    }
+    let altitude_field = "stages[1].reefing[0].disreef.altitude_m";
+    for (value, text) in [("inf", "inf"), ("1e308", "1e308"), ("NaN", "NaN")] {
+        rejected(
+            &reefed_with(time, &format!("disreef: AltitudeBelow(altitude_m: {text})")),
+            altitude_field,
+            value,
+            "must lie in [-20000, 1e7] m",
+        );
+    }
+    rejected(
+        &reefed_with(time, "disreef: AltitudeBelow(altitude_m: -10.0)"),
+        altitude_field,
+        "-10",
+        "can never fire",
+    );
+    rejected(
+        &reefed_with(
+            "inflation: Paper(inflation_time_s: 0.2, shock_load_factor: 2.0),\n                ),",
+            "inflation: Paper(inflation_time_s: 0.2, shock_load_factor: 1e308),\n                ),",
+        ),
+        "stages[1].reefing[0].inflation.shock_load_factor",
+        "1e308",
+        "must lie in [1, 10]",
+    );
+}
+
+/// Step k + 1 after step k: a larger fraction, a later time, a lower altitude; at most
+/// [`edl_parsim::MAX_REEFING_STEPS`] steps.
+#[test]
+fn reefing_steps_must_follow_each_other_and_are_capped() {
+    let step = |fraction: f64, disreef: &str| {
+        format!(
+            "(drag_area_fraction: {fraction:?}, disreef: {disreef}, inflation: Paper(inflation_time_s: 0.2, shock_load_factor: 2.0)),"
+        )
+    };
+    let list = |steps: &[String]| format!("reefing: [\n{}\n            ],", steps.concat());
+    let first = "reefing: [";
+    let text = example_text("stratos3_reefed_main.ron");
+    let (head, tail) = text.split_at(text.find(first).expect("a reefing list"));
+    let tail = &tail[tail.find("],").expect("its end") + 2..];
+    let with = |steps: &[String]| format!("{head}{}{tail}", list(steps));
+    let time = |t: f64| format!("TimeAfterLineStretch(time_s: {t:?})");
+    let altitude = |h: f64| format!("AltitudeBelow(altitude_m: {h:?})");
+    // a valid two-step list parses
+    let ok = with(&[step(0.1, &time(2.0)), step(0.4, &time(6.0))]);
+    assert!(ParSimCase::from_ron_str(&ok, "case.ron").is_ok());
+    rejected(
+        &with(&[step(0.3, &time(2.0)), step(0.3, &time(6.0))]),
+        "stages[1].reefing[1].drag_area_fraction",
+        "0.3",
+        "must exceed reefing[0].drag_area_fraction (0.3)",
+    );
+    rejected(
+        &with(&[step(0.3, &time(6.0)), step(0.5, &time(6.0))]),
+        "stages[1].reefing[1].disreef.time_s",
+        "6",
+        "must exceed reefing[0]'s disreef time (6 s)",
+    );
+    rejected(
+        &with(&[step(0.3, &altitude(800.0)), step(0.5, &altitude(900.0))]),
+        "stages[1].reefing[1].disreef.altitude_m",
+        "900",
+        "must lie below reefing[0]'s disreef altitude (800 m)",
+    );
+    // a time trigger after an altitude trigger is not compared with it
+    let mixed = with(&[step(0.3, &altitude(800.0)), step(0.5, &time(1.0))]);
+    assert!(ParSimCase::from_ron_str(&mixed, "case.ron").is_ok());
+    let many: Vec<String> = (1..=9)
+        .map(|i| step(f64::from(i) / 10.0, &time(f64::from(i))))
+        .collect();
+    assert!(ParSimCase::from_ron_str(&with(&many[..8]), "case.ron").is_ok());
+    rejected(
+        &with(&many),
+        "stages[1].reefing",
+        "9",
+        "at most 8 reefing steps",
+    );
+}

@@ -425,6 +425,7 @@ fn steady_descent_under_canopy() {
 fn tight_tolerance_event_times() {
     for name in [
         "stratos3_alpha0.ron",
+        "stratos3_reefed_main.ron",
         "stratos3_alpha90.ron",
         "aspire_sr01.ron",
         "supermax.ron",

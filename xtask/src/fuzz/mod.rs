@@ -1339,6 +1339,41 @@ mod tests {
                 "{want} not a variant site: {variants:?}"
             );
         }
+        // The reefing fields of the reefed example (issue 14) are mutation sites: the step's
+        // fraction, its disreef time and inflation numbers, its trigger's and model's variants.
+        let reefed = srcs
+            .iter()
+            .find(|s| s.label == "examples/stratos3_reefed_main.ron")
+            .context("examples/stratos3_reefed_main.ron is a source")?;
+        let numbers: Vec<&str> = reefed
+            .scan
+            .numbers
+            .iter()
+            .map(|n| n.path.as_str())
+            .collect();
+        for want in [
+            "stages[1].reefing[0].drag_area_fraction",
+            "stages[1].reefing[0].disreef.time_s",
+            "stages[1].reefing[0].inflation.inflation_time_s",
+            "stages[1].reefing[0].inflation.shock_load_factor",
+        ] {
+            assert!(numbers.contains(&want), "{want} not a site: {numbers:?}");
+        }
+        let variants: Vec<&str> = reefed
+            .scan
+            .variants
+            .iter()
+            .map(|v| v.path.as_str())
+            .collect();
+        for want in [
+            "stages[1].reefing[0].disreef",
+            "stages[1].reefing[0].inflation",
+        ] {
+            assert!(
+                variants.contains(&want),
+                "{want} not a variant site: {variants:?}"
+            );
+        }
         Ok(())
     }
 
