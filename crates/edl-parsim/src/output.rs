@@ -210,7 +210,8 @@ pub struct StageSummary {
     pub full_open: Option<StateAt>,
     /// Suspension line length from the case \[m\] (not used by the dynamics).
     pub line_length_m: Option<f64>,
-    /// Inflation or fill time used \[s\].
+    /// Inflation or fill time of the opening from line stretch \[s\] (a reefed stage's
+    /// later transitions: `peaks[].inflation_time_s`).
     pub inflation_time_s: Option<f64>,
     /// Time of release by the next stage \[s\].
     pub released_time_s: Option<f64>,

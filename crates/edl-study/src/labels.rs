@@ -120,10 +120,17 @@ fn quantity(segment: &str) -> (String, String) {
     (text, unit.to_string())
 }
 
-/// How a where-segment reads ("at landing", "at max Mach number").
+/// How a where-segment reads ("at landing", "at max Mach number"; a reefed stage's
+/// `peaks[disreef_1]` "at the disreef 1 peak").
 fn place(segment: &str) -> String {
     if let Some((_, t)) = PLACES.iter().find(|(k, _)| *k == segment) {
         return (*t).to_string();
+    }
+    if let Some(which) = segment
+        .strip_prefix("peaks[")
+        .and_then(|s| s.strip_suffix(']'))
+    {
+        return format!("at the {} peak", which.replace('_', " "));
     }
     format!("at {}", quantity(segment).0)
 }
@@ -204,6 +211,14 @@ mod tests {
             (
                 "stages[drogue].peak_force.force_N",
                 "drogue: force at peak force [N]",
+            ),
+            (
+                "stages[main].peaks[disreef_1].force_N",
+                "main: force at the disreef 1 peak [N]",
+            ),
+            (
+                "stages[main].peaks[opening].time_s",
+                "main: time at the opening peak [s]",
             ),
             ("max_mach_at.altitude_m", "altitude at max Mach number [m]"),
             (
