@@ -25,7 +25,8 @@
 //!   cutters fired by the line stretch do; consecutive time triggers must increase.
 //! - `AltitudeBelow(altitude_m:)`: the altitude falling through the value (an event located
 //!   on the dense output, as the deployment triggers), above `ground_altitude_m`;
-//!   consecutive altitude triggers must decrease.
+//!   consecutive altitude triggers must decrease. One whose crossing coincides with another
+//!   event (another stage's trigger at the same altitude) fires at that event's state.
 //!
 //! A disreef while a transition is still in progress (before the reefed area is reached, or
 //! during an over-inflation's decay) starts the next transition from the drag area reached;

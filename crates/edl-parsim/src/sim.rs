@@ -375,6 +375,7 @@ pub(crate) fn run_from(
                 sim.process_timers()?;
             }
         }
+        sim.disreefs_met()?;
     }
     // landing row
     sim.y = landing_state;

@@ -416,6 +416,17 @@ impl<'c> Sim<'c> {
         }
     }
 
+    /// Fires the pending altitude disreefs the current state already meets: one whose
+    /// crossing coincided with another event, located first, would otherwise start the next
+    /// phase already below its altitude and never cross it.
+    pub(crate) fn disreefs_met(&mut self) -> Result<(), SimError> {
+        let altitude = self.model().altitude(&self.y);
+        while let Some(&(k, _)) = self.disreef_altitudes.iter().find(|(_, a)| altitude <= *a) {
+            self.disreef(k)?;
+        }
+        Ok(())
+    }
+
     /// Stage `k`'s reefing line is cut: the transition to its next drag area starts.
     pub(crate) fn disreef(&mut self, k: usize) -> Result<(), SimError> {
         self.disreef_altitudes.retain(|(j, _)| *j != k);

@@ -293,3 +293,37 @@ fn a_fill_constant_disreefed_at_a_release_from_rest_is_rejected() {
         other => panic!("expected a validation error, got {other:?}"),
     }
 }
+
+/// Two altitude events at the same altitude: the drogue reefed with its disreef at the main's
+/// trigger altitude (1000 m). Whichever is located first, the other fires at the same state
+/// (a disreef already met after an event fires then), not never.
+#[test]
+fn a_disreef_coinciding_with_another_event_still_fires() {
+    let mut case = example("stratos3_alpha0.ron");
+    case.stages[0].reefing = vec![edl_parsim::ReefingStep {
+        drag_area_fraction: 0.3,
+        disreef: edl_parsim::Disreef::AltitudeBelow { altitude_m: 1000.0 },
+        inflation: edl_parsim::Inflation::Paper {
+            inflation_time_s: 0.2,
+            shock_load_factor: 2.0,
+        },
+    }];
+    let out = run_ok(&case);
+    let at = |kind: &str, stage: &str| {
+        out.events()
+            .iter()
+            .find(|e| e.kind == kind && e.stage == stage)
+            .unwrap_or_else(|| panic!("no {kind} of {stage}"))
+            .altitude_m
+    };
+    let (disreef, trigger) = (at("disreef", "drogue"), at("trigger", "main"));
+    println!("drogue disreef at {disreef} m, main trigger at {trigger} m");
+    assert!((disreef - 1000.0).abs() < 1e-6 && (trigger - 1000.0).abs() < 1e-6);
+    let names: Vec<&str> = out.summary().stages[0]
+        .peaks
+        .iter()
+        .map(|p| p.name.as_str())
+        .collect();
+    assert_eq!(names, ["opening", "disreef_1"]);
+    check_peaks(out.summary(), 0);
+}
