@@ -1,7 +1,7 @@
 //! Opening models, in one place: the case-file type [`Inflation`] and its validation, how a
 //! canopy's drag area grows over one transition (from line stretch, or from a reefed area at a
 //! disreef: [`crate::reefing`]), and which force is reported as its load. A new model is a
-//! variant of [`Inflation`] with its parameters' ranges in [`Inflation::validate`] and its
+//! variant of [`Inflation`] with its parameters' ranges in `Inflation::validate` and its
 //! transition in `Inflation::transition` and `Inflation::after`; the stage state machine
 //! (`src/stages.rs`) and the reefing sequence only call these.
 //!
