@@ -400,6 +400,7 @@ fn steady_descent_under_canopy() {
             inflation_time_s: 0.2,
             shock_load_factor: 2.0,
         },
+        reefing: Vec::new(),
         line_length_m: None,
         release_previous: false,
         body_alpha_after_deg: None,
@@ -424,6 +425,7 @@ fn steady_descent_under_canopy() {
 fn tight_tolerance_event_times() {
     for name in [
         "stratos3_alpha0.ron",
+        "stratos3_reefed_main.ron",
         "stratos3_alpha90.ron",
         "aspire_sr01.ron",
         "supermax.ron",
