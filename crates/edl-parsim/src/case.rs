@@ -365,9 +365,15 @@ pub struct Stage {
     /// the canopy at a fraction of its drag area until its disreef ([`crate::reefing`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub reefing: Vec<ReefingStep>,
-    /// Suspension line length \[m\] (reported; the paper's model has no line-stretch dynamics).
+    /// Suspension line length \[m\]: the unstretched length L of the lines with a
+    /// `deployment`, else only reported (the paper's model has no line-stretch dynamics).
     #[serde(default)]
     pub line_length_m: Option<f64>,
+    /// Deployment on elastic lines: pack ejection, line stretch, snatch and opening loads
+    /// carried by the lines ([`crate::deployment`]; default none: the instantaneous line
+    /// stretch of the paper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deployment: Option<crate::deployment::Deployment>,
     /// Whether the previous stage is released at this stage's line stretch (default false).
     #[serde(default)]
     pub release_previous: bool,

@@ -465,6 +465,8 @@ use std::path::Path;
 
 mod case;
 mod error;
+pub mod deployment;
+mod elastic;
 mod events;
 mod floor;
 mod geometry;
@@ -472,6 +474,8 @@ mod max_search;
 mod model;
 pub mod opening;
 mod output;
+mod phase;
+mod phase_system;
 mod recorder;
 pub mod reefing;
 pub mod sensor;
@@ -581,6 +585,7 @@ fn output_of(
         stage_names: case.stages.iter().map(|s| s.name.clone()).collect(),
         raw: nominal.rows,
         configs: nominal.configs,
+        canopy_rows: nominal.canopy_rows,
         air,
         table: std::sync::OnceLock::new(),
         phases: nominal.phases,

@@ -200,6 +200,17 @@ pub(crate) struct PhaseConfig {
     pub shocks: Vec<Option<Shock>>,
     pub body_on: bool,
     pub body_alpha: f64,
+    /// The stage flown on elastic lines, if any ([`crate::elastic`]): its canopy is a mass of
+    /// its own and its law acts on that mass, not on the body.
+    pub elastic: Option<ElasticPhase>,
+}
+
+/// The stage on elastic lines in a phase.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ElasticPhase {
+    pub stage: usize,
+    /// Past line stretch (the canopy's drag by its opening law, else the pack's).
+    pub stretched: bool,
 }
 
 /// A trajectory sample as recorded during the run: the state; the columns are derived when
@@ -210,7 +221,13 @@ pub(crate) struct RawRow {
     pub y: [f64; 6],
     pub phase: u32,
     pub config: u32,
+    /// The canopy's state while the lines are elastic: its index in the recorder's
+    /// `canopy_rows` ([`NO_CANOPY`] otherwise).
+    pub canopy: u32,
 }
+
+/// [`RawRow::canopy`] of a row without a canopy mass of its own.
+pub(crate) const NO_CANOPY: u32 = u32::MAX;
 
 /// Everything derived at one (t, y), for the outputs.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -297,6 +314,25 @@ pub(crate) struct Model<'a> {
     pub air_error: std::cell::RefCell<Option<(f64, edl_atmos::AtmosError)>>,
 }
 
+/// The canopy laws acting on the body: all but the one of a stage on elastic lines.
+fn body_laws(cfg: &PhaseConfig) -> Vec<AreaLaw> {
+    let mut laws = cfg.laws.clone();
+    if let Some(law) = cfg.elastic.and_then(|e| laws.get_mut(e.stage)) {
+        *law = AreaLaw::Off;
+    }
+    laws
+}
+
+/// Gravitation −μ·r/|r|³ of a sphere at r, with r2 = |r|² and rn = |r| (0 at the centre).
+#[inline]
+fn sphere_gravity(r: &Vector3<f64>, r2: f64, rn: f64, mu: f64) -> Vector3<f64> {
+    if r2 == 0.0 {
+        Vector3::zeros()
+    } else {
+        r * (-mu / (r2 * rn))
+    }
+}
+
 /// Course \[deg\] in [0, 360) of a horizontal (north, east) vector (0 for a zero vector).
 fn course_deg(north: f64, east: f64) -> f64 {
     let d = east.atan2(north).to_degrees();
@@ -330,7 +366,7 @@ impl<'a> Model<'a> {
             body_cd: BodyCd::resolve(&body.drag, cfg.body_alpha),
             nose_radius: body.nose_radius_m,
             canopies,
-            laws: cfg.laws.clone(),
+            laws: body_laws(cfg),
             shocks: cfg.shocks.clone(),
             wind_hint: Cell::new(0),
             air_memo: Cell::new((u64::MAX, f64::NAN, f64::NAN)),
@@ -394,6 +430,18 @@ impl<'a> Model<'a> {
         }
     }
 
+    /// The gravitation at position `r` \[m/s²\].
+    #[inline]
+    pub(crate) fn gravity(&self, r: &Vector3<f64>) -> Vector3<f64> {
+        match self.sphere {
+            Some((_, mu)) => {
+                let r2 = r.norm_squared();
+                sphere_gravity(r, r2, r2.sqrt(), mu)
+            }
+            None => self.geo.planet.gravity(r),
+        }
+    }
+
     /// The altitude at a state.
     #[inline]
     pub(crate) fn altitude(&self, y: &State) -> f64 {
@@ -413,7 +461,7 @@ impl<'a> Model<'a> {
     /// (altitude, Earth-relative velocity, air-relative velocity) at a state: the wind's
     /// local frame only when there is wind.
     #[inline]
-    fn velocities(&self, y: &State) -> (f64, Vector3<f64>, Vector3<f64>) {
+    pub(crate) fn velocities(&self, y: &State) -> (f64, Vector3<f64>, Vector3<f64>) {
         let r = position(y);
         let h = if self.air.wind.is_calm() {
             self.height(&r)
@@ -573,12 +621,7 @@ impl edl_ode::OdeSystem<6> for Model<'_> {
             Some((radius, mu)) => {
                 let r2 = r.norm_squared();
                 let rn = r2.sqrt();
-                let g = if r2 == 0.0 {
-                    Vector3::zeros()
-                } else {
-                    r * (-mu / (r2 * rn))
-                };
-                (rn - radius, g)
+                (rn - radius, sphere_gravity(&r, r2, rn, mu))
             }
             // with wind, `velocities_at` finds the height with the local frame
             None => (
@@ -603,5 +646,34 @@ impl edl_ode::OdeSystem<6> for Model<'_> {
             g.y - k * va.y,
             g.z - k * va.z,
         )
+    }
+}
+
+impl crate::phase_system::PhaseSystem<6> for Model<'_> {
+    fn geo(&self) -> &Geometry {
+        self.geo
+    }
+    #[inline]
+    fn body_state(&self, y: &State) -> State {
+        *y
+    }
+    #[inline]
+    fn canopy_state(&self, _y: &State) -> Option<State> {
+        None
+    }
+    #[inline]
+    fn quantities(&self, t: f64, y: &State, loads: &mut [f64], out: &mut [f64]) -> f64 {
+        Model::quantities(self, t, y, loads, out)
+    }
+    #[inline]
+    fn altitude(&self, y: &State) -> f64 {
+        Model::altitude(self, y)
+    }
+    #[inline]
+    fn mach_q(&self, y: &State) -> (f64, f64) {
+        Model::mach_q(self, y)
+    }
+    fn take_air_error(&self) -> Option<(f64, edl_atmos::AtmosError)> {
+        self.air_error.take()
     }
 }

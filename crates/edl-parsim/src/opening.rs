@@ -201,6 +201,34 @@ impl AreaLaw {
         }
     }
 
+    /// The rate da/dt at time `t` \[1/s\] (0 outside a transition; a `Transition` of exponent
+    /// below 1 starts with an infinite slope: its rate is taken one part in 10⁹ of its
+    /// duration in).
+    #[inline]
+    pub(crate) fn rate(&self, t: f64) -> f64 {
+        match *self {
+            AreaLaw::Transition {
+                t0,
+                duration,
+                exponent,
+                from,
+                to,
+            } => {
+                let x = (t - t0) / duration;
+                if !(0.0..1.0).contains(&x) {
+                    return 0.0;
+                }
+                let slope = if exponent == 1.0 {
+                    1.0
+                } else {
+                    exponent * x.max(1e-9).powf(exponent - 1.0)
+                };
+                (to - from) * slope / duration
+            }
+            AreaLaw::Off | AreaLaw::Steady(_) => 0.0,
+        }
+    }
+
     /// The duration of the transient, for the step-size limit (`None` when steady).
     pub(crate) fn transient_duration(&self) -> Option<f64> {
         match *self {

@@ -221,6 +221,17 @@ pub struct StageSummary {
     /// reefing).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub peaks: Vec<OpeningPeak>,
+    /// A stage on elastic lines ([`crate::deployment`]): its snatch load, the first maximum of
+    /// the line tension after line stretch (absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub snatch_force: Option<PeakForce>,
+    /// A stage on elastic lines: its largest later tension maximum while the lines are
+    /// elastic, the inflation peak (absent without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inflation_peak_force: Option<PeakForce>,
+    /// A stage on elastic lines: when it returned to the rigid model \[s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lines_rigid_time_s: Option<f64>,
     /// Steady drag of the canopy at full open, q·C_D·S0 \[N\] (for the opening-load factor).
     pub steady_force_at_full_open_n: Option<f64>,
     /// Envelope checks.
@@ -249,6 +260,12 @@ pub struct RunStats {
     pub rejected_steps: u64,
     /// Phases integrated.
     pub phases: u64,
+    /// Jacobian evaluations (the phases on elastic lines, by Bdf).
+    pub jacobian_evaluations: u64,
+    /// LU factorisations of Bdf's Newton matrix.
+    pub lu_decompositions: u64,
+    /// Steps (accepted and rejected) of the phases on elastic lines.
+    pub elastic_steps: u64,
 }
 
 /// The summary of a run (`summary.json`). Key names are fixed for scripts (issue 4).
@@ -307,6 +324,7 @@ pub(crate) struct Row {
     pub d: crate::model::Diag,
     pub range: f64,
     pub phase: u32,
+    pub lines: crate::elastic::LineState,
 }
 
 /// An event with the full state.
@@ -364,6 +382,8 @@ pub struct RunOutput {
     pub(crate) stage_names: Vec<String>,
     pub(crate) raw: Vec<crate::model::RawRow>,
     pub(crate) configs: Vec<crate::model::PhaseConfig>,
+    /// The canopy's states of the rows on elastic lines.
+    pub(crate) canopy_rows: Vec<[f64; 6]>,
     /// The atmosphere and wind of the run, for deriving the trajectory columns.
     pub(crate) air: crate::model::Air,
     pub(crate) table: std::sync::OnceLock<(Vec<Row>, Vec<f64>)>,
@@ -400,7 +420,30 @@ const PLACE: [&str; 9] = [
     "wind_east_m_s",
 ];
 
+/// The columns of a case with a stage on elastic lines ([`crate::deployment`]), after
+/// [`PLACE`]: outside the phases on elastic lines the canopy moves with the body (its columns
+/// are the body's) and the lines report no tension or strain (the stage's load is in
+/// `force_<stage>_N`).
+const LINES: [&str; 5] = [
+    "line_tension_N",
+    "line_strain",
+    "canopy_altitude_m",
+    "canopy_speed_m_s",
+    "canopy_vertical_speed_m_s",
+];
+
 impl Row {
+    fn lines(&self) -> [f64; 5] {
+        let l = &self.lines;
+        [
+            l.tension_n,
+            l.strain,
+            l.canopy_altitude_m,
+            l.canopy_speed_m_s,
+            l.canopy_vertical_speed_m_s,
+        ]
+    }
+
     fn head(&self) -> [f64; 11] {
         let d = &self.d;
         [
@@ -453,16 +496,21 @@ fn non_finite_error(column: &str, t: f64) -> std::io::Error {
     )
 }
 
-/// `Err` if a value of the row is not finite.
-#[inline]
-fn non_finite_row(r: &Row, loads: &[f64], columns: &[String]) -> std::io::Result<()> {
-    let values = r
-        .head()
+/// The numbers of a row in the order of the columns (the line columns when `lines`).
+fn row_values<'r>(r: &'r Row, loads: &'r [f64], lines: bool) -> impl Iterator<Item = f64> + 'r {
+    let n_lines = if lines { LINES.len() } else { 0 };
+    r.head()
         .into_iter()
         .chain(loads.iter().copied())
         .chain(r.tail())
-        .chain(r.place());
-    for (k, v) in values.enumerate() {
+        .chain(r.place())
+        .chain(r.lines().into_iter().take(n_lines))
+}
+
+/// `Err` if a value of the row is not finite.
+#[inline]
+fn non_finite_row(r: &Row, loads: &[f64], columns: &[String], lines: bool) -> std::io::Result<()> {
+    for (k, v) in row_values(r, loads, lines).enumerate() {
         if !v.is_finite() {
             let name = columns.get(k).map_or("value", String::as_str);
             return Err(non_finite_error(name, r.d.t));
@@ -508,6 +556,7 @@ impl RunOutput {
                 self.case.body.mass_kg,
                 &self.configs,
                 &self.raw,
+                &self.canopy_rows,
             )
         });
         (rows, loads)
@@ -521,6 +570,11 @@ impl RunOutput {
     /// The events in time order, with the full state.
     pub fn events(&self) -> &[Event] {
         &self.events
+    }
+
+    /// Whether the trajectory has the line columns (a stage on elastic lines).
+    fn has_lines(&self) -> bool {
+        self.case.stages.iter().any(|s| s.deployment.is_some())
     }
 
     /// Number of trajectory rows.
@@ -538,13 +592,17 @@ impl RunOutput {
     /// dynamic_pressure_Pa, density_kg_m3, body_drag_N, `force_<stage>_N` per stage,
     /// total_force_N, deceleration_g, heat_flux_W_m2, latitude_deg, longitude_deg, north_m,
     /// east_m, ground_speed_m_s, airspeed_m_s, heading_deg, wind_north_m_s, wind_east_m_s,
-    /// phase.
+    /// with a stage on elastic lines line_tension_N, line_strain, canopy_altitude_m,
+    /// canopy_speed_m_s, canopy_vertical_speed_m_s, then phase.
     pub fn trajectory_columns(&self) -> Vec<String> {
         let mut c: Vec<String> = HEAD.iter().map(|s| s.to_string()).collect();
         for n in &self.stage_names {
             c.push(format!("force_{n}_N"));
         }
         c.extend(TAIL.iter().chain(&PLACE).map(|s| s.to_string()));
+        if self.has_lines() {
+            c.extend(LINES.iter().map(|s| s.to_string()));
+        }
         c.push("phase".to_string());
         c
     }
@@ -566,8 +624,14 @@ impl RunOutput {
         if let Some(i) = TAIL.iter().position(|&c| c == column) {
             return Some(rows.iter().map(|r| r.tail()[i]).collect());
         }
-        let i = PLACE.iter().position(|&c| c == column)?;
-        Some(rows.iter().map(|r| r.place()[i]).collect())
+        if let Some(i) = PLACE.iter().position(|&c| c == column) {
+            return Some(rows.iter().map(|r| r.place()[i]).collect());
+        }
+        let i = LINES
+            .iter()
+            .position(|&c| c == column)
+            .filter(|_| self.has_lines())?;
+        Some(rows.iter().map(|r| r.lines()[i]).collect())
     }
 
     /// The `phase` column.
@@ -585,21 +649,16 @@ impl RunOutput {
         let columns = self.trajectory_columns();
         let n = self.stage_names.len();
         let (rows, loads) = self.table();
+        let lines = self.has_lines();
         // Checked before the first byte is written: no partial file.
         for (i, r) in rows.iter().enumerate() {
-            non_finite_row(r, &loads[i * n..(i + 1) * n], &columns)?;
+            non_finite_row(r, &loads[i * n..(i + 1) * n], &columns, lines)?;
         }
         let mut w = csv::Writer::from_writer(w);
         let mut cell = String::new();
         w.write_record(&columns)?;
         for (i, r) in rows.iter().enumerate() {
-            let values = r
-                .head()
-                .into_iter()
-                .chain(loads[i * n..(i + 1) * n].iter().copied())
-                .chain(r.tail())
-                .chain(r.place());
-            for v in values {
+            for v in row_values(r, &loads[i * n..(i + 1) * n], lines) {
                 write_number(&mut w, &mut cell, v)?;
             }
             w.write_record([&self.phases[r.phase as usize]])?;

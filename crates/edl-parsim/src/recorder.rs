@@ -19,14 +19,15 @@ use edl_ode::DenseStep;
 
 use crate::max_search::brent_max;
 
-use nalgebra::Vector3;
+use nalgebra::{SVector, Vector3};
 
 use crate::geometry::Geometry;
 use crate::model::{
-    Model, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State,
-    position,
+    NO_CANOPY, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow,
+    State, position,
 };
 use crate::output::MAX_TRAJECTORY_SAMPLES;
+use crate::phase_system::PhaseSystem;
 
 /// Maxima bookkeeping: value, time, altitude.
 #[derive(Clone, Copy, Debug)]
@@ -46,14 +47,31 @@ impl Best {
     }
 }
 
-/// A recorded row.
+/// A recorded row: the body's state, and the canopy's (pushed to `canopy_rows`) while it is
+/// a mass of its own.
 #[inline]
-fn raw_row(t: f64, y: &State, phase: u32, config: u32) -> RawRow {
+fn raw_row<const N: usize, M: PhaseSystem<N>>(
+    model: &M,
+    t: f64,
+    y: &SVector<f64, N>,
+    phase: u32,
+    config: u32,
+    canopy_rows: &mut Vec<[f64; 6]>,
+) -> RawRow {
+    let b = model.body_state(y);
+    let canopy = match model.canopy_state(y) {
+        Some(c) => {
+            canopy_rows.push([c[0], c[1], c[2], c[3], c[4], c[5]]);
+            (canopy_rows.len() - 1) as u32
+        }
+        None => NO_CANOPY,
+    };
     RawRow {
         t,
-        y: [y[0], y[1], y[2], y[3], y[4], y[5]],
+        y: [b[0], b[1], b[2], b[3], b[4], b[5]],
         phase,
         config,
+        canopy,
     }
 }
 
@@ -78,6 +96,15 @@ pub(crate) struct Recorder {
     theta_pending: Option<(f64, Vector3<f64>)>,
     pub(crate) keep_rows: bool,
     pub(crate) rows: Vec<RawRow>,
+    /// The canopy's states of the rows with one ([`RawRow::canopy`]).
+    pub(crate) canopy_rows: Vec<[f64; 6]>,
+    /// The stage on elastic lines past line stretch whose first load maximum is its snatch
+    /// load (until that is found), and whose later maxima are inflation peaks.
+    watch: Option<usize>,
+    /// Each stage's snatch load: the first maximum of its line tension after line stretch.
+    pub(crate) snatch: Vec<Option<Best>>,
+    /// Each stage's largest tension maximum after the snatch while its lines are elastic.
+    pub(crate) inflation_peak: Vec<Option<Best>>,
     /// Index of the current phase configuration (for the rows).
     pub(crate) config: u32,
     pub(crate) grid_t0: f64,
@@ -130,6 +157,10 @@ impl Recorder {
             theta_pending: None,
             keep_rows,
             rows: Vec::new(),
+            canopy_rows: Vec::new(),
+            watch: None,
+            snatch: vec![None; n_stages],
+            inflation_peak: vec![None; n_stages],
             config: 0,
             grid_t0,
             grid_dt,
@@ -163,13 +194,31 @@ impl Recorder {
         }
     }
 
+    /// Stage `s`'s lines are elastic and stretched from now on (`Some`), or no longer.
+    pub(crate) fn watch_lines(&mut self, s: Option<usize>) {
+        self.watch = s;
+    }
+
+    /// A located maximum of quantity `k`: a stage on elastic lines' snatch, or a later peak.
+    #[inline]
+    fn located(&mut self, k: usize, best: Best) {
+        let Some(s) = self.watch.filter(|&s| k == Q_STAGE0 + s) else {
+            return;
+        };
+        if self.snatch[s].is_none() {
+            self.snatch[s] = Some(best);
+        } else if self.inflation_peak[s].is_none_or(|p| best.value > p.value) {
+            self.inflation_peak[s] = Some(best);
+        }
+    }
+
     /// Stage `s`'s maximum load over its transition `j`: (value, time, altitude).
     pub(crate) fn stage_peak(&self, s: usize, j: usize) -> Best {
         self.stage_peaks[s][j]
     }
 
     #[inline]
-    fn push_row(&mut self, t: f64, y: &State) {
+    fn push_row<const N: usize, M: PhaseSystem<N>>(&mut self, model: &M, t: f64, y: &SVector<f64, N>) {
         if self.keep_rows {
             if self.rows.len() >= MAX_TRAJECTORY_SAMPLES {
                 self.overflow = true;
@@ -178,12 +227,18 @@ impl Recorder {
             // No finite check here: a row is interpolated between accepted states, which
             // edl-ode checks (`OdeError::NonFinite`), and the trajectory writer refuses any
             // non-finite value of the columns derived from it.
-            self.rows.push(raw_row(t, y, self.phase, self.config));
+            let row = raw_row(model, t, y, self.phase, self.config, &mut self.canopy_rows);
+            self.rows.push(row);
         }
     }
 
     /// A phase start (or the landing): a row, candidates for the maxima, the heat load.
-    pub(crate) fn point(&mut self, model: &Model<'_>, t: f64, y: &State) {
+    pub(crate) fn point<const N: usize, M: PhaseSystem<N>>(
+        &mut self,
+        model: &M,
+        t: f64,
+        y: &SVector<f64, N>,
+    ) {
         let mut loads = std::mem::take(&mut self.tmp_loads);
         let mut vals = std::mem::take(&mut self.prev_vals);
         let altitude = model.quantities(t, y, &mut loads, &mut vals);
@@ -191,13 +246,14 @@ impl Recorder {
             self.candidate(k, v, t, altitude);
         }
         self.check_finite(t, &vals);
+        let body = model.body_state(y);
         if self.bad.is_none() {
-            self.last = (t, *y);
+            self.last = (t, body);
         }
         self.heat_at = Some((t, vals[Q_HEAT]));
-        self.theta_reference(model.geo);
-        self.set_theta(model.geo, t, &position(y));
-        self.push_row(t, y);
+        self.theta_reference(model.geo());
+        self.set_theta(model.geo(), t, &position(&body));
+        self.push_row(model, t, y);
         self.tmp_loads = loads;
         self.prev_vals = vals;
         self.slope_known = false;
@@ -251,7 +307,14 @@ impl Recorder {
     }
 
     /// The maximum of quantity `k` on [a, b] of the step's interpolant ([`brent_max`]).
-    fn search_max(&mut self, model: &Model<'_>, step: &DenseStep<'_, 6>, k: usize, a: f64, b: f64) {
+    fn search_max<const N: usize, M: PhaseSystem<N>>(
+        &mut self,
+        model: &M,
+        step: &DenseStep<'_, N>,
+        k: usize,
+        a: f64,
+        b: f64,
+    ) {
         let mut loads = std::mem::take(&mut self.tmp_loads);
         let mut vals = std::mem::take(&mut self.vg);
         let f = |t: f64| -> (f64, f64) {
@@ -263,13 +326,26 @@ impl Recorder {
         self.tmp_loads = loads;
         self.vg = vals;
         self.candidate(k, v, t, h);
+        self.located(
+            k,
+            Best {
+                value: v,
+                t,
+                altitude: h,
+            },
+        );
     }
 
     /// One accepted step: maxima (endpoint values, and a search for the maximum where the
     /// one-sided finite-difference slopes at the two ends change sign from + to −), output
     /// samples, heat load. The slope at a step's start is the previous step's end slope (the
     /// solution is smooth inside a phase); only a phase's first step differences forward.
-    pub(crate) fn step(&mut self, model: &Model<'_>, step: &DenseStep<'_, 6>, phase_end: f64) {
+    pub(crate) fn step<const N: usize, M: PhaseSystem<N>>(
+        &mut self,
+        model: &M,
+        step: &DenseStep<'_, N>,
+        phase_end: f64,
+    ) {
         let ts = step.t_start();
         let te = step.t_end();
         let h = te - ts;
@@ -304,10 +380,11 @@ impl Recorder {
         self.heat_load += 0.5 * h * (q_start + vc[Q_HEAT]) + h * h / 12.0 * (slope_s - slope_e);
         self.heat_slope = Some(slope_e);
         self.heat_at = Some((te, vc[Q_HEAT]));
-        self.follow_downrange(model.geo, te, &position(step.y_end()));
+        let body_end = model.body_state(step.y_end());
+        self.follow_downrange(model.geo(), te, &position(&body_end));
         self.check_finite(te, &vc);
         if self.bad.is_none() {
-            self.last = (te, *step.y_end());
+            self.last = (te, body_end);
         }
         // The searches first (each changes only its own quantity's maximum), then every
         // quantity's end value as a candidate and its new slope sign: the same maxima as one
@@ -339,6 +416,7 @@ impl Recorder {
             let (t0, dt) = (self.grid_t0, self.grid_dt);
             let (phase, config) = (self.phase, self.config);
             let rows = &mut self.rows;
+            let canopy_rows = &mut self.canopy_rows;
             let mut i = ((ts - t0) / dt).floor() as i64 + 1;
             let last_ok = te < phase_end - 1e-9;
             let mut skips = 0;
@@ -361,7 +439,7 @@ impl Recorder {
                 }
                 // as `push_row`, with the grid and the labels in locals
                 let y = step.interpolate(t.min(te));
-                rows.push(raw_row(t, &y, phase, config));
+                rows.push(raw_row(model, t, &y, phase, config, canopy_rows));
                 i = i.saturating_add(1);
             }
         }

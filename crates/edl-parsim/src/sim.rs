@@ -14,23 +14,24 @@ use std::time::{Duration, Instant};
 
 use edl_core::budget::RunBudget;
 use edl_core::finite::first_non_finite;
-use edl_ode::{Dopri5, OdeError, Options, Solver, StopReason};
+use edl_ode::{Bdf, Dopri5, Options};
 
 use crate::case::ParSimCase;
+use crate::elastic::{ElasticModel, join, split};
 use crate::error::SimError;
-use crate::events::Events;
 use crate::geometry::{Geometry, InertialState};
 use crate::model::{
-    Air, CanopyAero, Model, PhaseConfig, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED,
-    Q_STAGE0, Q_TOTAL, RawRow, State, position,
+    Air, CanopyAero, Model, NO_CANOPY, PhaseConfig, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH,
+    Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State, position,
 };
 use crate::opening::AreaLaw;
 use crate::output::{
-    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MAX_TRAJECTORY_SAMPLES,
-    MaxSpeed, OpeningPeak, PeakForce, RangeCheck, Row, RunStats, StageSummary, Summary,
+    At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MaxSpeed, OpeningPeak,
+    PeakForce, RangeCheck, Row, RunStats, StageSummary, Summary,
 };
-use crate::recorder::Recorder;
-use crate::stages::{Sim, StageRt};
+use crate::phase::{PhaseContext, Stop, StepLimits, integrate_phase};
+use crate::recorder::{Best, Recorder};
+use crate::stages::{PhaseModel, Sim, StageRt};
 use crate::warnings::{RunFacts, run_warnings};
 
 /// Factor on `integration.rtol` and `atol` handed to Dopri5: √(4/6). Dopri5's error norm is the
@@ -40,9 +41,6 @@ use crate::warnings::{RunFacts, run_warnings};
 /// 3-D state of a planar trajectory the 2-D norm: the paper's tolerances keep their meaning and
 /// the 2-D cases take the 2-D steps (a 3-D trajectory gets a slightly tighter control).
 const TOLERANCE_SCALE: f64 = 0.816_496_580_927_726;
-
-/// Names of the state components, for messages.
-const STATE_NAMES: [&str; 6] = ["x_m", "y_m", "z_m", "vx_m_s", "vy_m_s", "vz_m_s"];
 
 /// The work budget of one run (nominal mass and mass variants together).
 pub(crate) struct Budget {
@@ -69,15 +67,15 @@ impl Budget {
         }
     }
 
-    fn remaining_steps(&self) -> u64 {
+    pub(crate) fn remaining_steps(&self) -> u64 {
         self.max_steps.saturating_sub(self.used_steps)
     }
 
-    fn step_limit(&self) -> String {
+    pub(crate) fn step_limit(&self) -> String {
         format!("step budget (budget.max_steps = {})", self.max_steps)
     }
 
-    fn wall_limit(&self) -> String {
+    pub(crate) fn wall_limit(&self) -> String {
         format!(
             "wall-clock budget (budget.max_wall_time_s = {} s)",
             edl_core::limits::format_number(self.max_wall_time_s)
@@ -85,26 +83,11 @@ impl Budget {
     }
 }
 
-/// The name of maxima quantity `k` (its trajectory column).
-fn quantity_name(case: &ParSimCase, k: usize) -> String {
-    match k {
-        Q_SPEED => "speed_m_s".to_string(),
-        Q_MACH => "mach".to_string(),
-        Q_DYNP => "dynamic_pressure_Pa".to_string(),
-        Q_HEAT => "heat_flux_W_m2".to_string(),
-        Q_DECEL => "deceleration_g".to_string(),
-        Q_BODY => "body_drag_N".to_string(),
-        Q_TOTAL => "total_force_N".to_string(),
-        _ => case.stages.get(k - Q_STAGE0).map_or_else(
-            || format!("quantity {k}"),
-            |s| format!("force_{}_N", s.name),
-        ),
-    }
-}
-
 /// The result of one run (one mass).
 pub(crate) struct RunData {
     pub rows: Vec<RawRow>,
+    /// The canopy's states of the rows on elastic lines ([`RawRow::canopy`]).
+    pub canopy_rows: Vec<[f64; 6]>,
     pub configs: Vec<PhaseConfig>,
     /// The integrations of the phases, when the rows are kept (for [`crate::RhsFloor`]).
     pub spans: Vec<PhaseSpan>,
@@ -140,6 +123,13 @@ pub(crate) fn phase_options(
     }
 }
 
+/// Bdf's options of a phase on elastic lines ([`crate::elastic`]): the case's tolerances on
+/// the 12 components, its step limit, and the method's own initial step (the step of the rigid
+/// phase before would be far too long for the snatch).
+pub(crate) fn elastic_options(ig: &crate::case::Integration, h_max: f64) -> Options<12> {
+    Options::<12>::new(ig.rtol, ig.atol).with_h_max(h_max)
+}
+
 /// Runs the (validated) case in the resolved atmosphere `air` with the body mass multiplied by
 /// `mass_factor`, from `start` (an inertial state after release) when given, else from the
 /// case's release.
@@ -173,6 +163,7 @@ pub(crate) fn run_from(
             shocks: vec![None; n],
             body_on: true,
             body_alpha: case.body.alpha_deg,
+            elastic: None,
         },
         configs: Vec::new(),
         rt: vec![StageRt::default(); n],
@@ -184,6 +175,7 @@ pub(crate) fn run_from(
         theta_ref: theta0,
         armed_now: Vec::new(),
         disreef_altitudes: Vec::new(),
+        canopy: None,
     };
     let transitions: Vec<usize> = case.stages.iter().map(|s| 1 + s.reefing.len()).collect();
     let mut rec = Recorder::new(&transitions, keep_rows, t_start, ig.output_step_s, theta0);
@@ -206,12 +198,11 @@ pub(crate) fn run_from(
         sim.theta_ref = rec.theta_reference(&sim.geo);
         rec.phase = sim.label();
         rec.set_transitions(sim.rt.iter().map(StageRt::disreefs));
+        rec.watch_lines(sim.cfg.elastic.filter(|e| e.stretched).map(|e| e.stage));
         if keep_rows {
             sim.configs.push(sim.cfg.clone());
             rec.config = (sim.configs.len() - 1) as u32;
         }
-        let model = sim.model();
-        rec.point(&model, sim.t, &sim.y);
         let t_end = sim.timers.iter().map(|(at, _)| *at).fold(t_limit, f64::min);
         let transient = sim
             .cfg
@@ -233,130 +224,77 @@ pub(crate) fn run_from(
                 reached: sim.reached_at(rec.last),
             });
         }
-        let options = phase_options(ig, h_max, h_initial, t_end - sim.t)
-            .with_max_steps(usize::try_from(remaining).unwrap_or(usize::MAX))
-            .with_deadline(budget.deadline);
-        let mut solver = Dopri5::new(options);
+        let step_limits = StepLimits {
+            max_steps: usize::try_from(remaining).unwrap_or(usize::MAX),
+            deadline: budget.deadline,
+        };
         let (phase_t0, phase_y0, phase_h_initial) = (sim.t, sim.y, h_initial);
         let conds = sim.conds.clone();
         let disreef_altitudes = sim.disreef_altitudes.clone();
-        let events = Events {
-            model: &model,
+        let ctx = PhaseContext {
             ground,
             conds: &conds,
             disreef_altitudes: &disreef_altitudes,
-            sensors: &sim.sensors,
+            t_end,
+            limits: &step_limits,
         };
-        let mut last_h = 0.0;
-        let result = solver.integrate(&model, sim.t, sim.y, t_end, &events, |s| {
-            last_h = s.t_end() - s.t_start();
-            rec.step(&model, s, t_end);
-        });
-        let air_error = model.air_error.take();
-        drop(model);
-        let phase = || sim.phases[rec.phase as usize].clone();
-        if let Some((t, k, value)) = rec.bad {
-            return Err(SimError::NonFinite {
-                quantity: quantity_name(case, k),
-                value,
-                phase: phase(),
-                time_s: t,
-                reached: sim.reached_at(rec.last),
-            });
-        }
-        if let Err(OdeError::NonFinite { t, component, .. }) = &result {
-            return Err(SimError::NonFinite {
-                quantity: format!(
-                    "state or derivative {}",
-                    STATE_NAMES.get(*component).copied().unwrap_or("component")
-                ),
-                value: f64::NAN,
-                phase: phase(),
-                time_s: *t,
-                reached: sim.reached_at(rec.last),
-            });
-        }
-        if let Some((h, source)) = air_error {
-            if !h.is_finite() {
-                return Err(SimError::NonFinite {
-                    quantity: "altitude".to_string(),
-                    value: h,
-                    phase: phase(),
-                    time_s: rec.last.0,
-                    reached: sim.reached_at(rec.last),
-                });
+        let end = match sim.phase_model() {
+            PhaseModel::Rigid(model) => {
+                rec.point(&model, sim.t, &sim.y);
+                let options = phase_options(ig, h_max, h_initial, t_end - sim.t);
+                let solver = Dopri5::new(ctx.options(options));
+                let r = integrate_phase(&sim, &model, solver, sim.y, &ctx, &mut rec);
+                r.map(|e| e.map(|y| (y, None)))
             }
-            return Err(SimError::Atmosphere {
-                altitude_m: h,
-                source,
-                reached: sim.reached_at(rec.last),
-            });
-        }
-        if rec.overflow {
-            return Err(SimError::OutputTooLarge {
-                limit: MAX_TRAJECTORY_SAMPLES,
-                phase: phase(),
-                time_s: rec.rows.last().map_or(rec.last.0, |r| r.t),
-            });
-        }
-        let sol = match result {
-            Ok(s) => s,
-            Err(e) => {
-                let limit = match e {
-                    OdeError::TooManySteps { .. } => Some(budget.step_limit()),
-                    OdeError::DeadlineExceeded { .. } => Some(budget.wall_limit()),
-                    _ => None,
-                };
-                return Err(match limit {
-                    Some(limit) => SimError::BudgetExceeded {
-                        limit,
-                        phase: phase(),
-                        time_s: rec.last.0,
-                        reached: sim.reached_at(rec.last),
-                    },
-                    None => SimError::Integration {
-                        phase: phase(),
-                        source: e,
-                        reached: sim.reached_at(rec.last),
-                    },
-                });
+            PhaseModel::Elastic(model) => {
+                let y0 = join(&sim.y, &sim.canopy.unwrap_or(sim.y));
+                rec.point(&model, sim.t, &y0);
+                let options = elastic_options(ig, h_max);
+                let solver = Bdf::new(ctx.options(options)).with_max_order(2);
+                let r = integrate_phase(&sim, &model, solver, y0, &ctx, &mut rec);
+                r.map(|e| {
+                    e.map(|y| {
+                        let (body, canopy) = split(&y);
+                        (body, Some(canopy))
+                    })
+                })
             }
         };
-        budget.used_steps += sol.stats.steps();
-        stats.rhs_evaluations += sol.stats.rhs_evaluations;
-        stats.accepted_steps += sol.stats.accepted_steps;
-        stats.rejected_steps += sol.stats.rejected_steps;
+        let end = end.map_err(|e| e.into_error(case, &sim, &rec, budget))?;
+        budget.used_steps += end.stats.steps();
+        stats.add(&end.stats, end.elastic);
         stats.phases += 1;
-        if last_h > 0.0 {
-            h_initial = Some(last_h);
+        if end.last_h > 0.0 {
+            h_initial = Some(end.last_h);
         }
-        sim.t = sol.t;
-        sim.y = sol.y;
+        let ((y, canopy), stop) = (end.state, end.stop);
+        sim.t = end.t;
+        sim.y = y;
+        sim.canopy = canopy;
         sim.theta_ref = rec.theta_reference(&sim.geo);
-        if keep_rows {
+        if keep_rows && !end.elastic {
             spans.push(PhaseSpan {
                 config: rec.config,
                 t0: phase_t0,
                 y0: phase_y0,
-                t1: match &sol.stop {
-                    StopReason::Event(hit) => hit.t,
-                    StopReason::ReachedEnd => sol.t,
-                },
+                t1: sim.t,
                 h_max,
                 h_initial: phase_h_initial,
             });
         }
-        match sol.stop {
-            StopReason::Event(hit) => {
-                sim.t = hit.t;
-                sim.y = hit.y;
-                if hit.index == 0 {
-                    landing_state = hit.y;
+        match stop {
+            Stop::Event(index) => {
+                if index == 0 {
+                    landing_state = sim.y;
                     break;
                 }
+                let line_stretch = 1 + conds.len() + disreef_altitudes.len();
                 let disreef =
-                    (hit.index.checked_sub(1 + conds.len())).and_then(|i| disreef_altitudes.get(i));
-                if let Some(&(k, _)) = disreef {
+                    (index.checked_sub(1 + conds.len())).and_then(|i| disreef_altitudes.get(i));
+                if index == line_stretch {
+                    let k = sim.cfg.elastic.map_or(0, |e| e.stage);
+                    sim.line_stretch(k)?;
+                } else if let Some(&(k, _)) = disreef {
                     sim.disreef(k)?;
                 } else {
                     // the armed stage's condition fired
@@ -364,7 +302,7 @@ pub(crate) fn run_from(
                     sim.fire(armed)?;
                 }
             }
-            StopReason::ReachedEnd => {
+            Stop::End => {
                 let due = sim.timers.iter().any(|(at, _)| *at <= sim.t + 1e-9);
                 if !due {
                     return Err(SimError::NoLanding {
@@ -381,9 +319,13 @@ pub(crate) fn run_from(
     sim.y = landing_state;
     let land_label = sim.label_index("landed".to_string());
     rec.phase = land_label;
-    let model = sim.model();
-    rec.point(&model, sim.t, &sim.y);
-    drop(model);
+    match sim.phase_model() {
+        PhaseModel::Rigid(model) => rec.point(&model, sim.t, &sim.y),
+        PhaseModel::Elastic(model) => {
+            let y = join(&sim.y, &sim.canopy.unwrap_or(sim.y));
+            rec.point(&model, sim.t, &y);
+        }
+    }
     sim.theta_ref = rec.theta_reference(&sim.geo);
     sim.event("landing", None);
     let (dl, _) = sim.diag_now();
@@ -504,6 +446,9 @@ pub(crate) fn run_from(
             released_time_s: rt.released,
             peak_force: peak,
             peaks,
+            snatch_force: rec.snatch[k].map(peak_of),
+            inflation_peak_force: rec.inflation_peak[k].map(peak_of),
+            lines_rigid_time_s: rt.rigid,
             steady_force_at_full_open_n: rt.steady_at_open,
             envelope: EnvelopeResult {
                 pass,
@@ -581,6 +526,7 @@ pub(crate) fn run_from(
     }
     Ok(RunData {
         rows: rec.rows,
+        canopy_rows: rec.canopy_rows,
         configs: sim.configs,
         spans,
         phases: sim.phases,
@@ -627,20 +573,36 @@ fn opening_peaks(
         .collect()
 }
 
-/// Derives the trajectory columns of recorded rows (the columns of [`crate::RunOutput`]).
+/// A located maximum as a peak force.
+fn peak_of(b: Best) -> PeakForce {
+    PeakForce {
+        force_n: b.value,
+        time_s: b.t,
+        altitude_m: b.altitude,
+    }
+}
+
+/// Derives the trajectory columns of recorded rows (the columns of [`crate::RunOutput`]);
+/// `canopy_rows` holds the canopy's states of the rows on elastic lines.
 pub(crate) fn materialize(
     case: &ParSimCase,
     air: &Air,
     mass: f64,
     configs: &[PhaseConfig],
     raw: &[RawRow],
+    canopy_rows: &[[f64; 6]],
 ) -> (Vec<Row>, Vec<f64>) {
     let n = case.stages.len();
     let geo = Geometry::of(case);
     let canopies = canopies_of(case);
-    let models: Vec<Model<'_>> = configs
+    let models: Vec<PhaseModel<'_>> = configs
         .iter()
-        .map(|c| Model::new(&case.body, &geo, air, &canopies, mass, c))
+        .map(|c| match c.elastic {
+            Some(e) => {
+                PhaseModel::Elastic(ElasticModel::new(case, &geo, air, &canopies, mass, c, e))
+            }
+            None => PhaseModel::Rigid(Model::new(&case.body, &geo, air, &canopies, mass, c)),
+        })
         .collect();
     let mut rows = Vec::with_capacity(raw.len());
     let mut loads = Vec::with_capacity(raw.len() * n);
@@ -652,12 +614,31 @@ pub(crate) fn materialize(
         let Some(model) = models.get(r.config as usize) else {
             continue;
         };
-        let d = model.diag(r.t, &State::from(r.y), theta_ref, &mut buf);
+        let body = State::from(r.y);
+        let canopy = (r.canopy != NO_CANOPY)
+            .then(|| canopy_rows.get(r.canopy as usize))
+            .flatten()
+            .map(|c| State::from(*c));
+        let (d, lines) = match (model, canopy) {
+            (PhaseModel::Elastic(m), Some(c)) => {
+                let y = join(&body, &c);
+                (m.diag(r.t, &y, theta_ref, &mut buf), m.line_state(&y))
+            }
+            (PhaseModel::Elastic(m), None) => {
+                let d = m.body.diag(r.t, &body, theta_ref, &mut buf);
+                (d, crate::elastic::LineState::with_body(&d))
+            }
+            (PhaseModel::Rigid(m), _) => {
+                let d = m.diag(r.t, &body, theta_ref, &mut buf);
+                (d, crate::elastic::LineState::with_body(&d))
+            }
+        };
         theta_ref = d.theta;
         rows.push(Row {
             d,
             range: geo.range(d.theta),
             phase: r.phase,
+            lines,
         });
         loads.extend_from_slice(&buf);
     }
@@ -679,6 +660,7 @@ pub(crate) mod tests {
     //! Runs past validation: cases `validate` rejects must still end, and end cleanly.
     use super::*;
     use crate::case::Inflation;
+    use crate::output::MAX_TRAJECTORY_SAMPLES;
 
     /// The Stratos III example (`examples/stratos3_alpha0.ron`).
     pub(crate) fn stratos3() -> ParSimCase {

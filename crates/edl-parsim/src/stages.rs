@@ -2,7 +2,9 @@
 //! fires), triggers (now, a timer, or an event condition for [`crate::events`]), the delay to
 //! line stretch, the opening and the disreefs (each a transition of [`crate::opening`] in the
 //! sequence of [`crate::reefing`]), the end of a transition and of an over-inflation, the
-//! release of the previous stage, and the event log with the full state at each of them.
+//! release of the previous stage, a pack's ejection and the return to the rigid model of a
+//! stage on elastic lines ([`crate::deployment`]), and the event log with the full state at
+//! each of them.
 
 use std::cell::RefCell;
 
@@ -10,7 +12,9 @@ use crate::case::{BaroSensor, ParSimCase, Trigger};
 use crate::error::{SimError, StateReached};
 use crate::events::Cond;
 use crate::geometry::Geometry;
-use crate::model::{Air, CanopyAero, Diag, Model, PhaseConfig, State};
+use crate::deployment::Riser;
+use crate::elastic::{ElasticModel, join, joined_velocity};
+use crate::model::{Air, CanopyAero, Diag, ElasticPhase, Model, PhaseConfig, State, position};
 use crate::opening::AreaLaw;
 use crate::output::{Event, StateAt};
 use crate::reefing::{Disreef, Progress, target_level, transition_model};
@@ -19,7 +23,10 @@ use crate::sensor::{Detect, SensorRun};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Timer {
     Trigger(usize),
+    /// The deployment after the trigger's delay: line stretch, or a pack's ejection.
     LineStretch(usize),
+    /// A stage on elastic lines returns to the rigid model.
+    Rigid(usize),
     /// The end of the stage's transition in progress (its inflation or fill time).
     TransitionEnd(usize),
     DecayEnd(usize),
@@ -56,6 +63,8 @@ pub(crate) struct StageRt {
     /// The fraction of CdS0 the transition in progress reaches at the end of its inflation
     /// (above its target after an over-inflation).
     pub(crate) peak_level: f64,
+    /// When a stage on elastic lines returned to the rigid model.
+    pub(crate) rigid: Option<f64>,
 }
 
 impl StageRt {
@@ -94,6 +103,14 @@ pub(crate) struct Sim<'c> {
     pub(crate) armed_now: Vec<usize>,
     /// The pending `AltitudeBelow` disreefs: (stage, altitude \[m\]), events after `conds`.
     pub(crate) disreef_altitudes: Vec<(usize, f64)>,
+    /// The canopy's ECI state while a stage is on elastic lines (`cfg.elastic`).
+    pub(crate) canopy: Option<State>,
+}
+
+/// The equations of motion of the current phase.
+pub(crate) enum PhaseModel<'s> {
+    Rigid(Model<'s>),
+    Elastic(ElasticModel<'s>),
 }
 
 impl<'c> Sim<'c> {
@@ -121,10 +138,31 @@ impl<'c> Sim<'c> {
         }
     }
 
+    /// The current phase's equations of motion.
+    pub(crate) fn phase_model(&self) -> PhaseModel<'_> {
+        match (self.cfg.elastic, self.canopy) {
+            (Some(e), Some(_)) => PhaseModel::Elastic(ElasticModel::new(
+                self.case,
+                &self.geo,
+                &self.air,
+                &self.canopies,
+                self.mass,
+                &self.cfg,
+                e,
+            )),
+            _ => PhaseModel::Rigid(self.model()),
+        }
+    }
+
     pub(crate) fn diag_now(&self) -> (Diag, Vec<f64>) {
-        let m = self.model();
         let mut loads = vec![0.0; self.canopies.len()];
-        let d = m.diag(self.t, &self.y, self.theta_ref, &mut loads);
+        let d = match self.phase_model() {
+            PhaseModel::Elastic(m) => {
+                let canopy = self.canopy.unwrap_or(self.y);
+                m.diag(self.t, &join(&self.y, &canopy), self.theta_ref, &mut loads)
+            }
+            PhaseModel::Rigid(m) => m.diag(self.t, &self.y, self.theta_ref, &mut loads),
+        };
         (d, loads)
     }
 
@@ -308,7 +346,7 @@ impl<'c> Sim<'c> {
         self.timers.retain(|(_, x)| *x != Timer::Trigger(k));
         let delay = self.case.stages[k].delay_s;
         if delay == 0.0 {
-            self.line_stretch(k)?;
+            self.deploy(k)?;
         } else {
             self.timers.push((self.t + delay, Timer::LineStretch(k)));
         }
@@ -318,7 +356,98 @@ impl<'c> Sim<'c> {
         Ok(())
     }
 
+    /// Stage `k`'s deployment after its trigger's delay: line stretch at once, or on elastic
+    /// lines the pack's ejection (line stretch follows as an event) or the lines laid out taut
+    /// behind the body ([`crate::deployment`]). A stage still on elastic lines becomes rigid
+    /// first: one stage at a time is a mass of its own.
+    pub(crate) fn deploy(&mut self, k: usize) -> Result<(), SimError> {
+        let Some(deployment) = &self.case.stages[k].deployment else {
+            return self.line_stretch(k);
+        };
+        if let Some(e) = self.cfg.elastic {
+            self.make_rigid(e.stage);
+        }
+        let length = self.case.stages[k].line_length_m.unwrap_or(1.0);
+        let riser = Riser::of(deployment, length, self.mass);
+        let (_, _, v_air) = self.model().velocities(&self.y);
+        let speed = v_air.norm();
+        // backwards along the air-relative velocity; straight up in still air at rest
+        let back = if speed > 0.0 {
+            -v_air / speed
+        } else {
+            self.geo.planet.local(&position(&self.y)).up
+        };
+        let (m_b, m_c) = (riser.body_mass_kg, riser.canopy_mass_kg);
+        let mut canopy = self.y;
+        match &deployment.ejection {
+            Some(e) => {
+                let s = e.speed_m_s;
+                for i in 0..3 {
+                    self.y[3 + i] -= m_c / (m_b + m_c) * s * back[i];
+                    canopy[3 + i] = self.y[3 + i] + s * back[i];
+                }
+                self.canopy = Some(canopy);
+                self.cfg.elastic = Some(ElasticPhase {
+                    stage: k,
+                    stretched: false,
+                });
+                self.event("ejection", Some(k));
+                Ok(())
+            }
+            None => {
+                for i in 0..3 {
+                    canopy[i] += length * back[i];
+                }
+                self.canopy = Some(canopy);
+                self.cfg.elastic = Some(ElasticPhase {
+                    stage: k,
+                    stretched: true,
+                });
+                self.line_stretch(k)
+            }
+        }
+    }
+
+    /// The stage on elastic lines joins the body: one mass at the body's position with the
+    /// centre of mass's velocity (momentum conserved); the `lines_rigid` event.
+    pub(crate) fn make_rigid(&mut self, k: usize) {
+        self.timers.retain(|(_, x)| *x != Timer::Rigid(k));
+        let (Some(e), Some(canopy)) = (self.cfg.elastic, self.canopy) else {
+            return;
+        };
+        if e.stage != k {
+            return;
+        }
+        let Some(deployment) = &self.case.stages[k].deployment else {
+            return;
+        };
+        let riser = Riser::of(
+            deployment,
+            self.case.stages[k].line_length_m.unwrap_or(1.0),
+            self.mass,
+        );
+        let v = joined_velocity(&riser, &self.y, &canopy);
+        self.y = State::new(self.y[0], self.y[1], self.y[2], v.x, v.y, v.z);
+        self.cfg.elastic = None;
+        self.canopy = None;
+        self.rt[k].rigid = Some(self.t);
+        self.event("lines_rigid", Some(k));
+    }
+
+    /// After stage `k`'s last transition: its return to the rigid model, if it is on
+    /// elastic lines.
+    fn schedule_rigid(&mut self, k: usize) {
+        if self.cfg.elastic.is_some_and(|e| e.stage == k) {
+            if let Some(d) = &self.case.stages[k].deployment {
+                self.timers.push((self.t + d.rigid_after_s, Timer::Rigid(k)));
+            }
+        }
+    }
+
     pub(crate) fn line_stretch(&mut self, k: usize) -> Result<(), SimError> {
+        if let Some(e) = self.cfg.elastic.as_mut().filter(|e| e.stage == k) {
+            e.stretched = true;
+        }
         let stage = &self.case.stages[k];
         self.rt[k].line_stretch = Some(self.state_at());
         self.event("line_stretch", Some(k));
@@ -460,6 +589,9 @@ impl<'c> Sim<'c> {
             }
             None => Self::held(full),
         };
+        if full && after.decay_s.is_none() {
+            self.schedule_rigid(k);
+        }
     }
 
     /// The progress of a canopy holding its area: open or reefed.
@@ -485,14 +617,19 @@ impl<'c> Sim<'c> {
             let (_, timer) = self.timers.remove(i);
             match timer {
                 Timer::Trigger(k) => self.fire(k)?,
-                Timer::LineStretch(k) => self.line_stretch(k)?,
+                Timer::LineStretch(k) => self.deploy(k)?,
+                Timer::Rigid(k) => self.make_rigid(k),
                 Timer::TransitionEnd(k) => self.transition_end(k),
                 Timer::DecayEnd(k) => {
                     let stage = &self.case.stages[k];
                     let j = self.rt[k].disreefs();
                     self.cfg.laws[k] = AreaLaw::Steady(target_level(stage, j));
-                    self.rt[k].progress = Self::held(j == stage.reefing.len());
+                    let full = j == stage.reefing.len();
+                    self.rt[k].progress = Self::held(full);
                     self.event("overinflation_end", Some(k));
+                    if full {
+                        self.schedule_rigid(k);
+                    }
                 }
                 Timer::Disreef(k) => self.disreef(k)?,
             }

@@ -689,6 +689,10 @@ fn stages(case: &ParSimCase) -> R {
         if let Some(l) = s.line_length_m {
             within(&format!("{p}.line_length_m"), l, LINE_LENGTH)?;
         }
+        if let Some(d) = &s.deployment {
+            let lightest = case.body.mass_kg * (1.0 - case.mass_margin.unwrap_or(0.0));
+            d.validate(&p, s.line_length_m, lightest)?;
+        }
         if s.release_previous && k == 0 {
             return Err(CaseError::invalid(
                 format!("{p}.release_previous"),

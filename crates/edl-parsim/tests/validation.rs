@@ -402,6 +402,7 @@ fn steady_descent_under_canopy() {
         },
         reefing: Vec::new(),
         line_length_m: None,
+        deployment: None,
         release_previous: false,
         body_alpha_after_deg: None,
         envelope: Default::default(),
