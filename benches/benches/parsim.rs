@@ -12,6 +12,11 @@
 //! example with `earth: (model: Spherical)`) and ≤ 0.7 ms on the rotating WGS-84 Earth with J2
 //! (`stratos3_wind_wgs84_run`: the example as it is).
 //!
+//! Target (issue 14): the Stratos III α = 0 run with both canopies on elastic lines
+//! (examples/stratos3_elastic.ron: pack ejection, line stretch, snatch, the two-mass phases by
+//! Bdf until 2 s after each full open) with its summary ≤ 3 ms (`stratos3_elastic_run`, beside
+//! `stratos3_alpha0_run`, the instantaneous model; `_summary_only` without the trajectory).
+//!
 //! Floors (issue 19): beside each run, `<run>_rhs_floor` times [`RhsFloor::chain`], a chain of
 //! as many dependent right-hand-side evaluations as the run makes, along the run's own
 //! trajectory (each evaluation at a recorded state of the run, with that phase's model, its
@@ -139,5 +144,25 @@ fn stratos3_wind(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, stratos3, stratos3_wind);
+fn stratos3_elastic(c: &mut Criterion) {
+    edl_atmos::Us76::warm_up();
+    let case = parsed(&examples().join("stratos3_elastic.ron"));
+    let dir = examples();
+    let mut group = c.benchmark_group("parsim");
+    group.bench_function("stratos3_elastic_run", |b| {
+        b.iter(|| match run_in(black_box(&case), Some(&dir)) {
+            Ok(o) => o.summary().landing.drift_m,
+            Err(_) => f64::NAN,
+        })
+    });
+    group.bench_function("stratos3_elastic_run_summary_only", |b| {
+        b.iter(|| match run_summary_in(black_box(&case), Some(&dir)) {
+            Ok(s) => s.landing.drift_m,
+            Err(_) => f64::NAN,
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, stratos3, stratos3_wind, stratos3_elastic);
 criterion_main!(benches);

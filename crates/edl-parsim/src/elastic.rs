@@ -31,6 +31,28 @@
 //! control resolves it. The Jacobian is by forward differences (13 right-hand sides), kept
 //! across steps (edl-ode). The run's `stats` report the steps, Jacobian evaluations and LU
 //! factorisations of these phases.
+//!
+//! **Error control.** The case's `rtol` applies to every component; its `atol` to the body's.
+//! The canopy's position and velocity relative to the body are measured against the line
+//! length and the body's speed: their absolute tolerances are at least `rtol`·L and
+//! `rtol`·|v_b| (|v_b| at the phase's start). Against zero (the case's `atol`, 5e-8 by
+//! default) the relative velocity's residual oscillation, long after it has stopped mattering,
+//! would hold the steps at the snatch's size; and the jump of the damping force c·ẋ each time
+//! the slack lines stretch again (a discontinuity of the acceleration) would need steps below
+//! the smallest usable one at tight tolerances. The Stratos III example
+//! (`examples/stratos3_elastic.ron`) at the default tolerances (rtol 5e-5) against rtol 1e-10:
+//!
+//! | | default | rtol 1e-10 | difference |
+//! |---|---|---|---|
+//! | drogue snatch load | 1383.372 N | 1384.180 N | −5.8e-4 |
+//! | drogue peak load | 1424.213 N | 1423.589 N | +4.4e-4 |
+//! | main snatch load | 1463.803 N | 1464.619 N | −5.6e-4 |
+//! | main peak load | 1512.664 N | 1513.048 N | −2.5e-4 |
+//! | landing time | 316.67801 s | 316.67838 s | −3.7e-4 s |
+//! | steps on elastic lines | 593 | 26 883 | |
+//!
+//! (with the case's `atol` on the relative components instead: 2231 steps, differences up to
+//! 2.4e-4; and a run at rtol 1e-10 fails, its step size underflowing at the first re-stretch).
 
 use edl_core::constants::G0;
 use nalgebra::{SVector, Vector3};

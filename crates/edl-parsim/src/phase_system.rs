@@ -25,7 +25,7 @@ pub(crate) trait PhaseSystem<const N: usize>: OdeSystem<N> {
     fn altitude(&self, y: &SVector<f64, N>) -> f64;
     /// The body's (Mach, dynamic pressure).
     fn mach_q(&self, y: &SVector<f64, N>) -> (f64, f64);
-    /// Whether the lines are paying out (an event at line stretch: [`Self::line_gap`]).
+    /// Whether the lines may stretch (an event where [`Self::line_gap`] rises through zero).
     fn awaits_line_stretch(&self) -> bool {
         false
     }

@@ -123,11 +123,24 @@ pub(crate) fn phase_options(
     }
 }
 
-/// Bdf's options of a phase on elastic lines ([`crate::elastic`]): the case's tolerances on
-/// the 12 components, its step limit, and the method's own initial step (the step of the rigid
-/// phase before would be far too long for the snatch).
-pub(crate) fn elastic_options(ig: &crate::case::Integration, h_max: f64) -> Options<12> {
-    Options::<12>::new(ig.rtol, ig.atol).with_h_max(h_max)
+/// Bdf's options of a phase on elastic lines ([`crate::elastic`], "Error control"): the case's
+/// `rtol` on every component; its `atol` on the body's, and on the canopy's position and
+/// velocity relative to the body at least `rtol` of the line length `length_m` and of the body's
+/// speed `speed_m_s` at the phase's start. Bdf's own initial step: the rigid phase's last step
+/// would be far too long for a snatch.
+pub(crate) fn elastic_options(
+    ig: &crate::case::Integration,
+    h_max: f64,
+    length_m: f64,
+    speed_m_s: f64,
+) -> Options<12> {
+    let atol = nalgebra::SVector::<f64, 12>::from_fn(|i, _| match i {
+        6..9 => ig.atol.max(ig.rtol * length_m),
+        9..12 => ig.atol.max(ig.rtol * speed_m_s),
+        _ => ig.atol,
+    });
+    let tol = edl_ode::Tolerances::per_component(nalgebra::SVector::repeat(ig.rtol), atol);
+    Options::<12>::with_tolerances(tol).with_h_max(h_max)
 }
 
 /// Runs the (validated) case in the resolved atmosphere `air` with the body mass multiplied by
@@ -249,7 +262,8 @@ pub(crate) fn run_from(
             PhaseModel::Elastic(model) => {
                 let y0 = join(&sim.y, &sim.canopy.unwrap_or(sim.y));
                 rec.point(&model, sim.t, &y0);
-                let options = elastic_options(ig, h_max);
+                let speed = sim.diag_now().0.speed;
+                let options = elastic_options(ig, h_max, model.riser.length_m, speed);
                 let solver = Bdf::new(ctx.options(options)).with_max_order(2);
                 let r = integrate_phase(&sim, &model, solver, y0, &ctx, &mut rec);
                 r.map(|e| {

@@ -429,6 +429,8 @@ impl<'c> Sim<'c> {
         let v = joined_velocity(&riser, &self.y, &canopy);
         self.y = State::new(self.y[0], self.y[1], self.y[2], v.x, v.y, v.z);
         self.cfg.elastic = None;
+        // the opening's dynamics were computed: the rigid model's load triangle does not follow
+        self.cfg.shocks[k] = None;
         self.canopy = None;
         self.rt[k].rigid = Some(self.t);
         self.event("lines_rigid", Some(k));

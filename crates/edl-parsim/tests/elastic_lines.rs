@@ -262,7 +262,8 @@ fn the_ejection_conserves_momentum() {
 }
 
 /// With ever stiffer lines and no ejection the opening converges to the rigid model: the
-/// Stratos III example with `ejection: None` and C_k = 1 against the instantaneous model.
+/// Stratos III example with `ejection: None` and C_k = 1 against the instantaneous model, both
+/// at rtol 1e-10.
 /// In the rigid limit the lines carry T = (D·m_b − F·m_c)/m of the canopy's drag D (the
 /// canopy's own mass decelerates with the body; F the other drag on the body: its own and the
 /// drogue's): the differences of the peak load from that and of the landing shrink as k grows,
@@ -272,6 +273,13 @@ fn stiff_lines_converge_to_the_rigid_model() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let text = std::fs::read_to_string(root.join("examples/stratos3_alpha0.ron")).expect("example");
     let text = text.replace("shock_load_factor: 2.0", "shock_load_factor: 1.0");
+    // tight tolerances on both sides: the differences are the model's, not the integration's
+    let end = text.rfind(')').expect("case");
+    let text = format!(
+        "{}    integration: (rtol: 1e-10, atol: 1e-10),\n{}",
+        &text[..end],
+        &text[end..]
+    );
     let rigid = ParSimCase::from_ron_str(&text, "rigid.ron").expect("case");
     let rigid_out = run_ok(&rigid);
     let with_k = |k: f64| {
