@@ -238,7 +238,7 @@ impl Deployment {
         )?;
         within(&format!("{q}.line_mass_kg"), self.line_mass_kg, PACK_MASS)?;
         let m_c = self.canopy_mass_kg + 0.5 * self.line_mass_kg;
-        if !(m_c > 0.0) {
+        if m_c <= 0.0 {
             return Err(CaseError::invalid(
                 format!("{q}.canopy_mass_kg"),
                 self.canopy_mass_kg,

@@ -168,7 +168,8 @@
 //! field names, angles in degrees in the file. `Option` fields may be written bare
 //! (`area_m2: 0.2`) or as `Some(0.2)`; omitted fields take the defaults below. Examples:
 //! `examples/stratos3_alpha0.ron`, `stratos3_alpha90.ron`, `aspire_sr01.ron`,
-//! `drama_sphere.ron`, `supermax.ron`, `stratos2plus.ron`, `stratos3_reefed_main.ron` (reefing). The case round-trips losslessly
+//! `drama_sphere.ron`, `supermax.ron`, `stratos2plus.ron`, `stratos3_reefed_main.ron` (reefing),
+//! `stratos3_elastic.ron` (both canopies on elastic lines). The case round-trips losslessly
 //! through `serde_json::Value`; a study overrides fields by path on that value, e.g.
 //! `body.mass_kg`, `stages[0].area_m2`, `stages[0].trigger.AltitudeBelow.altitude_m`
 //! (externally tagged enums add the variant name to the JSON path), `initial.altitude_m`.
@@ -280,7 +281,8 @@
 //! | `delay_s` | s | 0 | [0, 1e4] | trigger → line stretch (no drag meanwhile) |
 //! | `inflation` | [`Inflation`] | required | below | opening model: from line stretch to the full drag area, or to the first reefed area |
 //! | `reefing` | list of [`ReefingStep`] | `[]` | at most 8; below | reefed drag areas and their disreefs ([`reefing`]) |
-//! | `line_length_m` | m | none | [0.01, 1000] | reported only: the paper's model has no line-stretch dynamics |
+//! | `line_length_m` | m | none | [0.01, 1000] | the unstretched length of elastic lines; else reported only (the paper's model has no line-stretch dynamics) |
+//! | `deployment` | [`deployment::Deployment`] | none (instantaneous line stretch) | below | pack ejection, line stretch and the loads on elastic lines ([`deployment`]) |
 //! | `release_previous` | bool | `false` | not on the first stage | the previous stage is cut away at this stage's line stretch |
 //! | `body_alpha_after_deg` | deg | unchanged | [0, 180] | body angle of attack from this line stretch on |
 //! | `envelope` | [`Envelope`] | no checks | `max_force_N` [0.001, 1e9] N; `dynamic_pressure_Pa: (min:` [0, 1e8]`, max:` (0, 1e8]`)` Pa; `mach: (min:` [0, 200]`, max:` (0, 200]`)`; min ≤ max | limits checked at deployment and over the opening |
@@ -319,6 +321,19 @@
 //! but for `Instant`) to the next step's, after the last step to the full drag area. Example:
 //! `examples/stratos3_reefed_main.ron`.
 //!
+//! Deployment on elastic lines ([`deployment::Deployment`]; sequence and line law in
+//! [`deployment`]): `deployment: Some((canopy_mass_kg:` [0, 1e4] kg, with half of `line_mass_kg`
+//! (default 0, [0, 1e4] kg) more than 0 and at most 0.9 of the lightest body mass`, ejection:`
+//! none (line stretch at trigger + `delay_s`, lines taut) `| Some((speed_m_s:` (0, 1000] m/s`,
+//! pack_drag_area_m2:` [0, 1000] m², default 0`)), lines: (stiffness: Axial(ea_over_l_N_m:` [1,
+//! 1e12] N/m`) | FromLines(count:` [1, 1e4]`, rated_strength_N:` (0, 1e8] N`,
+//! elongation_at_rated:` (0, 1), k = n·F_r/(ε_r·L) in [1, 1e12] N/m`), damping_ratio:` [0, 0.99],
+//! default 0`), added_mass_coefficient:` none or [0, 10]`, rigid_after_s:` [0, 1e4] s, default
+//! 2`))`; `line_length_m` is then required. The canopy and the body fly as two masses from the
+//! ejection (or line stretch) to `rigid_after_s` after the stage's full open (integrated by
+//! Bdf), the reported load is the line tension, and the summary adds the stage's
+//! `snatch_force` and `inflation_peak_force`. Example: `examples/stratos3_elastic.ron`.
+//!
 //! Envelope checks: the q and Mach ranges at line stretch, the maximum against the stage's
 //! peak reported load (and, for a reefed stage, against each transition's peak); each with pass/fail and a margin (1 − value/limit for the force; the
 //! relative distance to the nearer bound for ranges; negative when failing). A stage that never
@@ -346,7 +361,9 @@
 //!   vertical_speed_m_s, flight_path_angle_deg, mach, dynamic_pressure_Pa, density_kg_m3,
 //!   body_drag_N, force_<stage>_N…, total_force_N, deceleration_g, heat_flux_W_m2,
 //!   latitude_deg, longitude_deg, north_m, east_m, ground_speed_m_s, airspeed_m_s, heading_deg,
-//!   wind_north_m_s, wind_east_m_s, phase`. Speeds are Earth-relative (`speed_m_s` its
+//!   wind_north_m_s, wind_east_m_s, phase` (with a stage on elastic lines `line_tension_N,
+//!   line_strain, canopy_altitude_m, canopy_speed_m_s, canopy_vertical_speed_m_s` before
+//!   `phase`: [`deployment`]). Speeds are Earth-relative (`speed_m_s` its
 //!   magnitude, `horizontal_speed_m_s` = `ground_speed_m_s` its horizontal part, vertical
 //!   positive up; the flight-path angle atan2(vertical, horizontal)); `heading_deg` is the
 //!   course over ground in [0, 360) (0 at zero ground speed); `airspeed_m_s` = |v_air|;
@@ -358,8 +375,9 @@
 //!   `<stage>_reefed`, `<stage>_disreefing`, `<stage>_overinflated`, `<stage>_open` (the
 //!   latest stage), or `landed`. The columns are
 //!   derived from the recorded states when first asked for.
-//! - Events (`events`, `write_events_csv`): `release`, `trigger`, `line_stretch`,
-//!   `reefed_open`, `disreef`, `full_open`, `overinflation_end`, `released`, `landing`, with the full state, the airspeed, the place
+//! - Events (`events`, `write_events_csv`): `release`, `trigger`, `ejection`, `line_stretch`,
+//!   `reefed_open`, `disreef`, `full_open`, `overinflation_end`, `lines_rigid`, `released`,
+//!   `landing`, with the full state, the airspeed, the place
 //!   (latitude, longitude, north, east) and the ECI state vector (x, y, z, v_x, v_y, v_z).
 //! - [`Summary`] (`summary.json`): `initial`, `landing.{time_s, speed_m_s, range_m,
 //!   airspeed_m_s, latitude_deg, longitude_deg, north_m, east_m, drift_m, bearing_deg, ..}`
@@ -373,8 +391,12 @@
 //!   transition reached: `name` `opening`, `disreef_1`, …, `start_time_s`,
 //!   `inflation_time_s`, `force_N`, `time_s`, `altitude_m`, `max_force` against the envelope;
 //!   `peak_force` is the largest; study metrics `stages[main].peaks[disreef_1].force_N`),
-//!   `steady_force_at_full_open_n`,
-//!   `envelope.{pass, max_force, dynamic_pressure, mach}`; `envelope_pass`, `stats`, and
+//!   `steady_force_at_full_open_n`, on elastic lines `snatch_force` and
+//!   `inflation_peak_force` (`{force_N, time_s, altitude_m}`: the first tension maximum after
+//!   line stretch, the largest later one while elastic) and `lines_rigid_time_s`,
+//!   `envelope.{pass, max_force, dynamic_pressure, mach}`; `envelope_pass`, `stats` (steps,
+//!   right-hand sides, phases, and of the phases on elastic lines `elastic_steps`,
+//!   `jacobian_evaluations`, `lu_decompositions`), and
 //!   `mass_variants[]` (mass factor, mass, full summary) with `mass_margin`.
 //!
 //! ## Validation (tests/validation.rs; printed with `--nocapture`)
@@ -396,6 +418,11 @@
 //! | steady descent √(2mg/(ρ C_D S)) | < 1e-12 | closed form | 0.1 % |
 //! | reefed steps 0.2, 0.5 and full of C_D S0 held 60 s: √(2mg/(ρ f C_D S0)) (tests/reefing.rs) | 2.2e-16, 0, 2.9e-5 | closed form | 0.1 % |
 //! | event times, tight (1e-11) vs default tolerance, all six examples | worst 6.0e-4 s | | 0.01 s |
+//! | snatch on elastic lines, ΔV = 10 m/s, k = 1e4 N/m, μ = 0.9 kg: ΔV·√(kμ) (tests/elastic_lines.rs) | −4.4e-10; time of the peak π/2·√(μ/k): 2.0e-7 | closed form | 0.1 % |
+//! | undamped snatch: rebound at −ΔV; energy over the flight | 4.4e-12 m/s; 1.3e-11 | closed form, conservation | 1e-6, 1e-7 |
+//! | damped taut line ζ = 0.05: logarithmic decrement 2πζ/√(1 − ζ²) | +1.6e-3 … +1.8e-3 (air's damping 0.2 %) | closed form | 1 % |
+//! | mortar ejection: body recoil m_c/m·ΔV | < 1e-15 m/s | momentum | 1e-12 |
+//! | stiff lines k = 1e5 … 1e7 N/m against the rigid model (C_k = 1): main peak, its time, landing | ≤ 3.7e-4, ≤ 0.4 ms, ≤ 7e-4 s | rigid limit (D·m_b − F·m_c)/m | 1e-3, 1 ms, 1e-3 s |
 //!
 //! **The `paper` reading and ASPIRE.** No reading of the paper's text that keeps its linear
 //! inflation reproduces its ASPIRE figure within the 3 %: the readings tried (table in

@@ -752,6 +752,23 @@ impl RunOutput {
                         "; envelope {}",
                         if st.envelope.pass { "PASS" } else { "FAIL" }
                     );
+                    if let Some(snatch) = &st.snatch_force {
+                        let _ = write!(
+                            o,
+                            "    elastic lines: snatch {:.3} kN at t = {:.4} s",
+                            snatch.force_n / 1e3,
+                            snatch.time_s
+                        );
+                        if let Some(p) = &st.inflation_peak_force {
+                            let _ = write!(
+                                o,
+                                ", inflation peak {:.3} kN at t = {:.4} s",
+                                p.force_n / 1e3,
+                                p.time_s
+                            );
+                        }
+                        let _ = writeln!(o);
+                    }
                     for p in &st.peaks {
                         let _ = writeln!(
                             o,
