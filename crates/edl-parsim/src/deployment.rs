@@ -52,6 +52,26 @@
 //! speed ΔV reach the peak tension T_max = ΔV·√(k·μ) after a quarter period π/2·√(μ/k), and
 //! part again at ΔV when the line goes slack (the tests in [`crate::elastic`]).
 //!
+//! ## Rigid limit
+//! With ever stiffer lines and no ejection phase the opening tends to the rigid model, in
+//! which the canopy's drag D acts on the one mass m. On stiff lines the canopy's own mass
+//! decelerates with the body, so the lines carry T = (D·m_b − F·m_c)/m, F the other drag on
+//! the body (its own, the other canopies'). Stratos III (`examples/stratos3_alpha0.ron` with
+//! C_k = 1, the main on lines of 3.5 m with m_c = 0.5 kg, ζ = 0.5, `ejection: None`; both
+//! models at rtol 1e-10; tests/elastic_lines.rs), against the rigid model's main peak turned
+//! into that tension (1523.301 N at 247.8977 s):
+//!
+//! | k \[N/m\] | main peak | difference | time of the peak | landing time |
+//! |---|---|---|---|---|
+//! | 1e4 | 1527.346 N | +2.7e-3 | +1.7 ms | +4.4e-3 s |
+//! | 1e5 | 1523.857 N | +3.7e-4 | +0.4 ms | −1.4e-4 s |
+//! | 1e6 | 1523.146 N | −1.0e-4 | +0.1 ms | −6.4e-4 s |
+//! | 1e7 | 1523.030 N | −1.8e-4 | < 0.1 ms | −7.0e-4 s |
+//!
+//! What remains at large k is not the lines': the canopy flies L = 3.5 m above the body, in
+//! air about 3.7e-4 thinner, and the join keeps the body's position (the centre of mass is
+//! m_c·L/m = 0.11 m above it).
+//!
 //! ## Added (apparent) mass, optional
 //! The air the canopy carries along: m_a = k_a·ρ·(4/3)·π·r³, r = √(a·S0/π) the radius of the
 //! canopy's current area a(t)·S0 (a the drag-area fraction of [`crate::opening`]), k_a the

@@ -136,7 +136,8 @@ pub(crate) fn join(body: &State, canopy: &State) -> TwoMassState {
 
 impl<'a> ElasticModel<'a> {
     /// The system of a phase whose configuration has a stage on elastic lines, in a run of
-    /// mass `mass` (the body and the canopy together).
+    /// mass `mass` (the body and the canopy together); `None` when that stage has no
+    /// deployment.
     pub(crate) fn new(
         case: &'a ParSimCase,
         geo: &'a Geometry,
@@ -145,16 +146,13 @@ impl<'a> ElasticModel<'a> {
         mass: f64,
         cfg: &PhaseConfig,
         elastic: ElasticPhase,
-    ) -> Self {
+    ) -> Option<Self> {
         let k = elastic.stage;
-        let stage = &case.stages[k];
-        let deployment = stage
-            .deployment
-            .as_ref()
-            .expect("a stage on elastic lines has a deployment (validated)");
+        let stage = case.stages.get(k)?;
+        let deployment = stage.deployment.as_ref()?;
         let riser = Riser::of(deployment, stage.line_length_m.unwrap_or(1.0), mass);
         let s0 = stage.nominal_area_m2();
-        ElasticModel {
+        Some(ElasticModel {
             body: Model::new(&case.body, geo, air, canopies, riser.body_mass_kg, cfg),
             stage: k,
             canopy: canopies[k],
@@ -168,7 +166,7 @@ impl<'a> ElasticModel<'a> {
             added_mass_volume: deployment.added_mass_coefficient.map(|k_a| {
                 k_a * 4.0 / 3.0 * std::f64::consts::PI * (s0 / std::f64::consts::PI).powf(1.5)
             }),
-        }
+        })
     }
 
     /// (tension, unit vector from the body to the canopy, separation) of a state.

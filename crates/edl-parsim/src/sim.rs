@@ -327,7 +327,7 @@ pub(crate) fn run_from(
                 sim.process_timers()?;
             }
         }
-        sim.disreefs_met()?;
+        sim.altitudes_met()?;
     }
     // landing row
     sim.y = landing_state;
@@ -611,11 +611,14 @@ pub(crate) fn materialize(
     let canopies = canopies_of(case);
     let models: Vec<PhaseModel<'_>> = configs
         .iter()
-        .map(|c| match c.elastic {
-            Some(e) => {
-                PhaseModel::Elastic(ElasticModel::new(case, &geo, air, &canopies, mass, c, e))
+        .map(|c| {
+            match c
+                .elastic
+                .and_then(|e| ElasticModel::new(case, &geo, air, &canopies, mass, c, e))
+            {
+                Some(m) => PhaseModel::Elastic(m),
+                None => PhaseModel::Rigid(Model::new(&case.body, &geo, air, &canopies, mass, c)),
             }
-            None => PhaseModel::Rigid(Model::new(&case.body, &geo, air, &canopies, mass, c)),
         })
         .collect();
     let mut rows = Vec::with_capacity(raw.len());

@@ -140,8 +140,9 @@ impl<'c> Sim<'c> {
 
     /// The current phase's equations of motion.
     pub(crate) fn phase_model(&self) -> PhaseModel<'_> {
-        match (self.cfg.elastic, self.canopy) {
-            (Some(e), Some(_)) => PhaseModel::Elastic(ElasticModel::new(
+        let elastic = self.cfg.elastic.filter(|_| self.canopy.is_some());
+        match elastic.and_then(|e| {
+            ElasticModel::new(
                 self.case,
                 &self.geo,
                 &self.air,
@@ -149,8 +150,10 @@ impl<'c> Sim<'c> {
                 self.mass,
                 &self.cfg,
                 e,
-            )),
-            _ => PhaseModel::Rigid(self.model()),
+            )
+        }) {
+            Some(m) => PhaseModel::Elastic(m),
+            None => PhaseModel::Rigid(self.model()),
         }
     }
 
@@ -548,15 +551,32 @@ impl<'c> Sim<'c> {
         }
     }
 
-    /// Fires the pending altitude disreefs the current state already meets: one whose
-    /// crossing coincided with another event, located first, would otherwise start the next
-    /// phase already below its altitude and never cross it.
-    pub(crate) fn disreefs_met(&mut self) -> Result<(), SimError> {
-        let altitude = self.model().altitude(&self.y);
-        while let Some(&(k, _)) = self.disreef_altitudes.iter().find(|(_, a)| altitude <= *a) {
-            self.disreef(k)?;
+    /// Fires the pending altitude conditions the current state already meets: the armed
+    /// stage's `AltitudeBelow` trigger and the `AltitudeBelow` disreefs. A crossing that
+    /// coincided with another event, located first, would otherwise start the next phase
+    /// already below its altitude and never cross it. (Mach, dynamic pressure and sensor
+    /// conditions are crossings, not states: they are left to their events.)
+    pub(crate) fn altitudes_met(&mut self) -> Result<(), SimError> {
+        loop {
+            let altitude = self.model().altitude(&self.y);
+            if let Some(&(k, _)) = self.disreef_altitudes.iter().find(|(_, a)| altitude <= *a) {
+                self.disreef(k)?;
+                continue;
+            }
+            let trigger_met = self
+                .conds
+                .iter()
+                .any(|c| matches!(c, Cond::Altitude(a) if altitude <= *a));
+            if !trigger_met {
+                return Ok(());
+            }
+            let armed = self
+                .rt
+                .iter()
+                .position(|r| r.trigger.is_none())
+                .unwrap_or(0);
+            self.fire(armed)?;
         }
-        Ok(())
     }
 
     /// Stage `k`'s reefing line is cut: the transition to its next drag area starts.
