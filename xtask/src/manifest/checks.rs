@@ -123,10 +123,11 @@ pub fn check_from_spec(
             label,
             overrides,
             unit,
+            value: reference_value,
         } => {
             let quantity = spec.quantity.as_deref().unwrap_or("value");
             match variant(overrides) {
-                Ok(r) => match eval(&spec.value, r) {
+                Ok(r) => match eval(reference_value.as_ref().unwrap_or(&spec.value), r) {
                     Ok(reference) => Check::value(
                         quantity,
                         unit,

@@ -7,6 +7,8 @@
 //! - Tanh drop: a vertical drop from rest in constant density and gravity, v(t) = v_t tanh(g t /
 //!   v_t), landing after t = v_t/g · arcosh(exp(h g / v_t²)).
 //! - Terminal speed: v_t = √(2 m g / (ρ C_D S)).
+//! - Two masses on an elastic line: the snatch ΔV·√(kμ) after (π/2)·√(μ/k), the logarithmic
+//!   decrement 2πζ/√(1 − ζ²) ([`super::two_mass`]).
 
 use std::f64::consts::PI;
 
@@ -15,6 +17,7 @@ use anyhow::{Result, bail};
 use super::expr::eval;
 use super::run::Run;
 use super::schema::{ClosedForm, DropOutput, KeplerOutput};
+use super::two_mass::{log_decrement, snatch_of};
 
 /// Kepler: from apoapsis (horizontal start) at r0 with speed v0, to r = R.
 fn kepler(h: f64, v0: f64, radius: f64, mu: f64, output: KeplerOutput) -> Result<f64> {
@@ -96,6 +99,12 @@ pub fn closed_at(c: &ClosedForm, run: &Run, t: f64) -> Result<f64> {
             let cds = eval(drag_area_m2, run)?;
             Ok((2.0 * m * g / (rho * cds)).sqrt())
         }
+        ClosedForm::Snatch {
+            relative_speed_m_s,
+            line,
+            output,
+        } => snatch_of(eval(relative_speed_m_s, run)?, line, run, *output),
+        ClosedForm::LogDecrement { damping_ratio } => log_decrement(eval(damping_ratio, run)?),
     }
 }
 

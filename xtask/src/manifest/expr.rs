@@ -6,6 +6,8 @@ use anyhow::{Context, Result, bail};
 use serde_json::Value;
 
 use super::closed_form::closed_at;
+use super::decrement::log_decrement;
+use super::energy::energy_deviation;
 use super::run::Run;
 use super::schema::ValueSource;
 use super::signal::dominant_frequency;
@@ -80,6 +82,14 @@ pub fn eval(src: &ValueSource, run: &Run) -> Result<f64> {
             to_s,
         } => dominant_frequency(run.time()?, run.column(column)?, *from_s, *to_s)
             .context("no oscillation in the window")?,
+        ValueSource::LogDecrement { column, from, to } => {
+            let (a, b) = (eval(from, run)?, eval(to, run)?);
+            log_decrement(run.time()?, run.column(column)?, a, b)
+                .with_context(|| format!("no oscillation of `{column}` in [{a}, {b}] s"))?
+        }
+        ValueSource::TwoMassEnergyDeviation { line, g_m_s2, from } => {
+            energy_deviation(line, eval(g_m_s2, run)?, eval(from, run)?, run)?
+        }
         ValueSource::Ratio(a, b) => eval(a, run)? / eval(b, run)?,
         ValueSource::Sum(a, b) => eval(a, run)? + eval(b, run)?,
         ValueSource::Difference(a, b) => eval(a, run)? - eval(b, run)?,

@@ -166,6 +166,12 @@ pub fn draw(
                 ),
             )
         }
+        PlotSpec::LineTension {
+            stage,
+            before_s,
+            after_s,
+            against,
+        } => line_tension(spec, run, root, *stage, *before_s, *after_s, against.as_deref()),
         PlotSpec::Attitude() => {
             let panel = |title: &str, unit: &str, cols: &[(&str, &str)]| -> Result<Panel> {
                 Ok(Panel {
@@ -244,4 +250,96 @@ pub fn draw(
             )
         }
     }
+}
+
+/// The (time, kN) samples of `column` in [t0 − before, t0 + after], shifted by `shift` \[s\].
+fn window(
+    run: &Run,
+    column: &str,
+    t0: f64,
+    before: f64,
+    after: f64,
+    shift: f64,
+) -> Result<Vec<(f64, f64)>> {
+    let ts = run.time()?;
+    let y = run.column(column)?;
+    Ok(ts
+        .iter()
+        .zip(y)
+        .filter(|(t, _)| **t >= t0 - before && **t <= t0 + after)
+        .map(|(t, y)| (*t + shift, y * 1e-3))
+        .collect())
+}
+
+/// The plot [`PlotSpec::LineTension`]: the line tension of `stage` around its line stretch, the
+/// snatch and inflation peaks marked, and the stage's load in the case file `against` with its
+/// own line stretch moved onto this run's.
+fn line_tension(
+    spec: &CaseSpec,
+    run: &Run,
+    root: &Path,
+    stage: usize,
+    before: f64,
+    after: f64,
+    against: Option<&str>,
+) -> Result<(Plot, String)> {
+    let at = |r: &Run, key: &str| {
+        r.summary_number(&format!("stages[{stage}].{key}"))
+            .with_context(|| format!("no stages[{stage}].{key}"))
+    };
+    let t_ls = at(run, "line_stretch.time_s")?;
+    let name = run
+        .summary_text(&format!("stages[{stage}].name"))
+        .unwrap_or("unnamed")
+        .to_string();
+    let mut series = vec![Series::line(
+        "line tension (elastic lines)",
+        window(run, "line_tension_N", t_ls, before, after, 0.0)?,
+    )];
+    for (key, label) in [
+        ("snatch_force", "snatch (line-stretch) peak"),
+        ("inflation_peak_force", "inflation peak"),
+    ] {
+        if let (Ok(t), Ok(f)) = (at(run, &format!("{key}.time_s")), at(run, &format!("{key}.force_N"))) {
+            series.push(Series::markers(
+                &format!("{label} ({} kN)", num(f * 1e-3)),
+                vec![(t, f * 1e-3)],
+            ));
+        }
+    }
+    let mut caption = format!(
+        "{}: line tension of stage {stage} ({name}) from {} s before to {} s after its line \
+         stretch (t = {} s)",
+        spec.title,
+        num(before),
+        num(after),
+        num(t_ls)
+    );
+    if let Some(path) = against {
+        let other = run_file(Engine::ParSim, &root.join(path), &[])?;
+        let t_other = at(&other, "line_stretch.time_s")?;
+        let column = format!("force_{name}_N");
+        series.push(Series::line(
+            &format!("stage load, instantaneous model ({path})"),
+            window(&other, &column, t_other, before, after, t_ls - t_other)?,
+        ));
+        caption.push_str(&format!(
+            "; the instantaneous model's load ({path}) drawn with its line stretch (t = {} s) on \
+             this run's",
+            num(t_other)
+        ));
+    }
+    let panel = Panel {
+        title: format!("{}: line tension at the opening of stage {stage}", spec.title),
+        x_label: "time [s]".into(),
+        y_label: "force [kN]".into(),
+        log_y: false,
+        series,
+    };
+    plot(
+        format!("{}_line_tension_stage{stage}.svg", spec.id),
+        &[panel],
+        420,
+        caption,
+    )
 }

@@ -16,8 +16,10 @@
 //!
 //! One concept per file: [`schema`] (the manifest's types and loading), [`run`] (a case run
 //! through edl-study, with overrides), [`expr`] (the small arithmetic language of the rows'
-//! values), [`closed_form`] (Kepler orbit, tanh drop, terminal speed), [`signal`] (dominant
-//! frequency), [`checks`] (rows into report checks, their categories, conditions) and
+//! values), [`closed_form`] (Kepler orbit, tanh drop, terminal speed), [`two_mass`] (the
+//! snatch and the damping of two masses on an elastic line), [`signal`] (dominant frequency),
+//! [`decrement`] (logarithmic decrement of a sampled oscillation), [`energy`] (the mechanical
+//! energy of two masses on an elastic line from the trajectory), [`checks`] (rows into report checks, their categories, conditions) and
 //! [`figures`] (the plots a case asks for).
 //!
 //! The manifest is the one place where a paper figure is gated: the test in `paper_gates`
@@ -26,6 +28,8 @@
 
 mod checks;
 mod closed_form;
+mod decrement;
+mod energy;
 mod expr;
 mod figures;
 #[cfg(test)]
@@ -33,6 +37,7 @@ mod paper_gates;
 mod run;
 mod schema;
 mod signal;
+mod two_mass;
 
 use std::path::Path;
 

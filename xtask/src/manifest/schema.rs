@@ -74,6 +74,27 @@ pub enum ValueSource {
         /// Window end \[s\].
         to_s: f64,
     },
+    /// Logarithmic decrement of a column's oscillation in [from, to]: its local extrema
+    /// (parabolic interpolation), the peak-to-trough amplitudes between successive extrema, and
+    /// the least-squares slope of their logarithm per full cycle ([`super::decrement`]).
+    LogDecrement {
+        /// Column name.
+        column: String,
+        /// Window start \[s\].
+        from: Box<ValueSource>,
+        /// Window end \[s\].
+        to: Box<ValueSource>,
+    },
+    /// The largest change of the mechanical energy of two masses on an elastic line over the
+    /// samples from `from` on, against its value at `from` \[J\] ([`super::energy`]).
+    TwoMassEnergyDeviation {
+        /// The two masses and the line.
+        line: Box<TwoMass>,
+        /// Gravity \[m/s²\] (uniform, for the potential energy).
+        g_m_s2: Box<ValueSource>,
+        /// Start of the window \[s\] (the reference value's time).
+        from: Box<ValueSource>,
+    },
     /// a / b.
     Ratio(Box<ValueSource>, Box<ValueSource>),
     /// a + b.
@@ -126,6 +147,46 @@ pub enum ClosedForm {
         /// Drag area C_D·S \[m²\].
         drag_area_m2: Box<ValueSource>,
     },
+    /// Two masses meeting line stretch at the relative speed ΔV on an undamped line, no drag,
+    /// no gravity ([`super::two_mass`]).
+    Snatch {
+        /// Relative speed at line stretch ΔV \[m/s\].
+        relative_speed_m_s: Box<ValueSource>,
+        /// The masses and the line.
+        line: Box<TwoMass>,
+        /// Which output.
+        output: SnatchOutput,
+    },
+    /// The logarithmic decrement δ = 2πζ/√(1 − ζ²) of a damped oscillator of damping ratio ζ
+    /// ([`super::two_mass`]).
+    LogDecrement {
+        /// Damping ratio ζ.
+        damping_ratio: Box<ValueSource>,
+    },
+}
+
+/// Two masses joined by a linear, tension-only line (the body end and the canopy end of a stage
+/// on elastic lines).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TwoMass {
+    /// Body-end mass m_b \[kg\].
+    pub body_mass_kg: ValueSource,
+    /// Canopy-end mass m_c \[kg\].
+    pub canopy_mass_kg: ValueSource,
+    /// Line stiffness k \[N/m\].
+    pub stiffness_n_m: ValueSource,
+    /// Unstretched length L \[m\].
+    pub length_m: ValueSource,
+}
+
+/// Outputs of the snatch closed form ([`super::two_mass`]).
+#[derive(Clone, Copy, Debug, Deserialize)]
+pub enum SnatchOutput {
+    /// Peak tension ΔV·√(k μ) \[N\].
+    PeakTension,
+    /// Time from line stretch to the peak, (π/2)·√(μ/k) \[s\].
+    TimeToPeak,
 }
 
 /// Outputs of the Kepler closed form.
@@ -169,6 +230,10 @@ pub enum Against {
         /// Unit of the value (after `scale`).
         #[serde(default)]
         unit: String,
+        /// The reference's value in the second run, when it is not the row's own value (e.g. a
+        /// stage's snatch load against the peak load of the instantaneous model).
+        #[serde(default)]
+        value: Option<ValueSource>,
     },
     /// A value computed here (closed form or constant), with a label for the table.
     Computed {
@@ -280,6 +345,18 @@ pub enum PlotSpec {
     /// TumSim attitude: Euler angles, body rates and total angle of attack over time (the
     /// paper's Figs. 19 and 20).
     Attitude(),
+    /// A stage's line tension around its line stretch (a stage on elastic lines), with the
+    /// stage's load in a second case file (the instantaneous model) on the same time axis.
+    LineTension {
+        /// Stage index.
+        stage: usize,
+        /// Seconds shown before line stretch.
+        before_s: f64,
+        /// Seconds shown after.
+        after_s: f64,
+        /// A case file whose stage load is drawn too (its own line stretch aligned).
+        against: Option<String>,
+    },
     /// Speed and altitude of this (ParSim) case against a TumSim case (Figs. 21 and 22).
     AgainstTumSim {
         /// The TumSim case file.
