@@ -23,6 +23,7 @@ mod nesc;
 mod plot;
 mod reference;
 mod report;
+mod rigid_limit;
 mod us76;
 mod util;
 
@@ -99,6 +100,7 @@ enum Task {
     Nesc(usize),
     Case(usize),
     ParSimAgainstTumSim,
+    RigidLimit,
 }
 
 fn run(args: &[String]) -> Result<ExitCode> {
@@ -115,6 +117,7 @@ fn run(args: &[String]) -> Result<ExitCode> {
     tasks.extend((0..edl_validation::nesc::CASES.len()).map(Task::Nesc));
     tasks.extend((0..manifest.cases.len()).map(Task::Case));
     tasks.push(Task::ParSimAgainstTumSim);
+    tasks.push(Task::RigidLimit);
 
     let results: Vec<CaseResult> = tasks
         .par_iter()
@@ -123,6 +126,7 @@ fn run(args: &[String]) -> Result<ExitCode> {
             Task::Nesc(n) => nesc::run(*n, &root, nesc_dir.as_deref()),
             Task::Case(i) => manifest::run_case(&manifest, *i, &root, &references),
             Task::ParSimAgainstTumSim => crosscheck::run(&root),
+            Task::RigidLimit => rigid_limit::run(&root),
         })
         .collect();
     let mut sections: Vec<Section> = Vec::new();

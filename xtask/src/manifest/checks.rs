@@ -240,8 +240,9 @@ mod tests {
 
     /// Every row declares the category its construction requires (case inputs, second runs
     /// and paper inputs are consistency checks), every `NotGated` reference row has a reason,
-    /// and the headline's reference rows exclude the 58 Table 5 input rows and the 9
-    /// default-vs-tight rows.
+    /// and the headline's reference rows exclude the 58 Table 5 input rows, the 9
+    /// default-vs-tight rows and the 24 rows of elastic lines against the instantaneous model
+    /// (15 of Stratos III, 9 of SuperMax).
     #[test]
     fn manifest_rows_are_categorised() {
         let root = workspace_root();
@@ -264,7 +265,7 @@ mod tests {
                 }
             }
         }
-        assert_eq!((table5, variants), (58, 9));
+        assert_eq!((table5, variants), (58, 9 + 15 + 9));
         // The α = 90 case no longer repeats the α = 0 landing-speed row.
         let a90 = manifest.cases.iter().find(|c| c.id == "stratos3_alpha90");
         assert!(a90.is_some_and(|c| c.checks.iter().all(|k| !matches!(

@@ -52,7 +52,7 @@ pub fn extrema(ts: &[f64], ys: &[f64], a: f64, b: f64) -> Vec<(f64, f64)> {
 pub fn log_decrement(ts: &[f64], ys: &[f64], a: f64, b: f64) -> Option<f64> {
     let ext = extrema(ts, ys, a, b);
     let amplitudes: Vec<f64> = ext.windows(2).map(|w| (w[1].1 - w[0].1).abs()).collect();
-    if amplitudes.len() < 3 || amplitudes.iter().any(|p| !(*p > 0.0)) {
+    if amplitudes.len() < 3 || amplitudes.iter().any(|p| p.is_nan() || *p <= 0.0) {
         return None;
     }
     let n = amplitudes.len() as f64;

@@ -31,9 +31,7 @@ pub fn energy_deviation(line: &TwoMass, g: f64, t0: f64, run: &Run) -> Result<f6
         run.column("canopy_altitude_m")?,
     ];
     let energy = |i: usize| {
-        let (vb, vc, strain, hb, hc) = (
-            cols[0][i], cols[1][i], cols[2][i], cols[3][i], cols[4][i],
-        );
+        let (vb, vc, strain, hb, hc) = (cols[0][i], cols[1][i], cols[2][i], cols[3][i], cols[4][i]);
         let x = strain.max(0.0) * l;
         0.5 * m_b * vb * vb + 0.5 * m_c * vc * vc + 0.5 * k * x * x + g * (m_b * hb + m_c * hc)
     };

@@ -1,5 +1,16 @@
 //! The plots a case asks for ([`PlotSpec`]): trajectory (altitude, speed, forces), the load
-//! around a deployment, attitude, and ParSim against TumSim; drawn with [`crate::plot`].
+//! around a deployment, the line tension at an opening on elastic lines, attitude, and ParSim
+//! against TumSim; drawn with [`crate::plot`].
+//!
+//! The line tension's oscillation (tens of hertz) is finer than a case's output grid. With
+//! `fine_output_s` the plot reruns the case over its opening only: from the trajectory sample
+//! `before_s` before line stretch (its time, altitude, range, speed and flight-path angle as the
+//! initial state, which fixes the motion of a 2-D run over a non-rotating sphere without wind:
+//! the motion is the same, the reported latitude and longitude are not), with the same
+//! integration tolerances, output every `fine_output_s`, the surface moved up to the altitude
+//! the first run had `after_s` after line stretch (`ground_altitude_m`: the rerun ends there)
+//! and no mass contingency runs. The rerun's line stretch is within the integration tolerance of
+//! the first run's; the caption gives both.
 
 use std::path::Path;
 
@@ -10,6 +21,7 @@ use super::schema::{CaseSpec, Engine, PlotSpec};
 use crate::model::{Plot, num};
 use crate::plot::{Panel, Series, render, thin};
 use crate::reference::References;
+use edl_core::interpolation::{Extrapolation, interpolate};
 
 fn pairs(run: &Run, column: &str, scale: f64) -> Result<Vec<(f64, f64)>> {
     let t = run.time()?;
@@ -171,7 +183,15 @@ pub fn draw(
             before_s,
             after_s,
             against,
-        } => line_tension(spec, run, root, *stage, *before_s, *after_s, against.as_deref()),
+            fine_output_s,
+        } => line_tension(
+            spec,
+            run,
+            root,
+            (*stage, *before_s, *after_s),
+            against.as_deref(),
+            *fine_output_s,
+        ),
         PlotSpec::Attitude() => {
             let panel = |title: &str, unit: &str, cols: &[(&str, &str)]| -> Result<Panel> {
                 Ok(Panel {
@@ -276,17 +296,23 @@ fn window(
 /// own line stretch moved onto this run's.
 fn line_tension(
     spec: &CaseSpec,
-    run: &Run,
+    coarse: &Run,
     root: &Path,
-    stage: usize,
-    before: f64,
-    after: f64,
+    (stage, before, after): (usize, f64, f64),
     against: Option<&str>,
+    fine: Option<f64>,
 ) -> Result<(Plot, String)> {
     let at = |r: &Run, key: &str| {
         r.summary_number(&format!("stages[{stage}].{key}"))
             .with_context(|| format!("no stages[{stage}].{key}"))
     };
+    let zoom = |path: &str, r: &Run| -> Result<Option<Run>> {
+        let Some(step) = fine else { return Ok(None) };
+        let t_ls = at(r, "line_stretch.time_s")?;
+        zoomed(&root.join(path), r, t_ls - before, t_ls + after, step).map(Some)
+    };
+    let fine_run = zoom(&spec.path, coarse)?;
+    let run = fine_run.as_ref().unwrap_or(coarse);
     let t_ls = at(run, "line_stretch.time_s")?;
     let name = run
         .summary_text(&format!("stages[{stage}].name"))
@@ -300,7 +326,10 @@ fn line_tension(
         ("snatch_force", "snatch (line-stretch) peak"),
         ("inflation_peak_force", "inflation peak"),
     ] {
-        if let (Ok(t), Ok(f)) = (at(run, &format!("{key}.time_s")), at(run, &format!("{key}.force_N"))) {
+        if let (Ok(t), Ok(f)) = (
+            at(run, &format!("{key}.time_s")),
+            at(run, &format!("{key}.force_N")),
+        ) {
             series.push(Series::markers(
                 &format!("{label} ({} kN)", num(f * 1e-3)),
                 vec![(t, f * 1e-3)],
@@ -315,8 +344,19 @@ fn line_tension(
         num(after),
         num(t_ls)
     );
+    if let Some(t) = fine_run
+        .as_ref()
+        .and_then(|_| at(coarse, "line_stretch.time_s").ok())
+    {
+        caption.push_str(&format!(
+            "; rerun over the opening with output every {} s (the full run's line stretch: t = {} s)",
+            num(fine.unwrap_or(0.0)),
+            num(t)
+        ));
+    }
     if let Some(path) = against {
-        let other = run_file(Engine::ParSim, &root.join(path), &[])?;
+        let first = run_file(Engine::ParSim, &root.join(path), &[])?;
+        let other = zoom(path, &first)?.unwrap_or(first);
         let t_other = at(&other, "line_stretch.time_s")?;
         let column = format!("force_{name}_N");
         series.push(Series::line(
@@ -330,7 +370,10 @@ fn line_tension(
         ));
     }
     let panel = Panel {
-        title: format!("{}: line tension at the opening of stage {stage}", spec.title),
+        title: format!(
+            "{}: line tension at the opening of stage {stage}",
+            spec.title
+        ),
         x_label: "time [s]".into(),
         y_label: "force [kN]".into(),
         log_y: false,
@@ -342,4 +385,45 @@ fn line_tension(
         420,
         caption,
     )
+}
+
+/// The case `path` rerun over [t_from, t_to] of its run `run` with output every `step` (module
+/// documentation).
+fn zoomed(path: &Path, run: &Run, t_from: f64, t_to: f64, step: f64) -> Result<Run> {
+    let ts = run.time()?;
+    let i = ts.partition_point(|t| *t <= t_from).saturating_sub(1);
+    let sample = |c: &str| -> Result<f64> {
+        run.column(c)?
+            .get(i)
+            .copied()
+            .with_context(|| format!("no sample {i} of `{c}`"))
+    };
+    let t0 = ts.get(i).copied().context("empty trajectory")?;
+    let h_end = interpolate(ts, run.column("altitude_m")?, t_to, Extrapolation::Clamp)
+        .context("interpolation")?;
+    let number = |v: f64| format!("{v:?}");
+    let overrides = vec![
+        ("initial.time_s".to_string(), number(t0)),
+        (
+            "initial.altitude_m".to_string(),
+            number(sample("altitude_m")?),
+        ),
+        ("initial.range_m".to_string(), number(sample("range_m")?)),
+        (
+            "initial.speed_m_s".to_string(),
+            number(sample("speed_m_s")?),
+        ),
+        (
+            "initial.flight_path_angle_deg".to_string(),
+            number(sample("flight_path_angle_deg")?),
+        ),
+        ("ground_altitude_m".to_string(), number(h_end)),
+        ("integration.output_step_s".to_string(), number(step)),
+        (
+            "integration.max_time_s".to_string(),
+            number(4.0 * (t_to - t0) + 10.0),
+        ),
+        ("mass_margin".to_string(), "null".to_string()),
+    ];
+    run_file(Engine::ParSim, path, &overrides)
 }

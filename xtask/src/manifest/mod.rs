@@ -46,7 +46,7 @@ use crate::reference::References;
 
 use checks::{Variant, check_from_spec, condition};
 use figures::draw;
-pub use run::run_file;
+pub use run::{Run, run_file};
 pub use schema::{Against, Condition, Engine, Manifest};
 
 /// Runs manifest entry `index`.

@@ -356,6 +356,12 @@ pub enum PlotSpec {
         after_s: f64,
         /// A case file whose stage load is drawn too (its own line stretch aligned).
         against: Option<String>,
+        /// Output interval of the zoomed reruns \[s\] (the case's own output is too coarse for
+        /// the line's oscillation): each case is rerun from its state `before_s` before line
+        /// stretch, at its own integration tolerances, with output every `fine_output_s`, until
+        /// it passes the altitude it had `after_s` after line stretch ([`super::figures`]).
+        #[serde(default)]
+        fine_output_s: Option<f64>,
     },
     /// Speed and altitude of this (ParSim) case against a TumSim case (Figs. 21 and 22).
     AgainstTumSim {

@@ -29,7 +29,7 @@ fn reduced_mass_and_stiffness(line: &TwoMass, run: &Run) -> Result<(f64, f64)> {
     let m_b = eval(&line.body_mass_kg, run)?;
     let m_c = eval(&line.canopy_mass_kg, run)?;
     let k = eval(&line.stiffness_n_m, run)?;
-    if !(m_b > 0.0 && m_c > 0.0 && k > 0.0) {
+    if [m_b, m_c, k].iter().any(|v| v.is_nan() || *v <= 0.0) {
         bail!("two masses on a line need m_b, m_c, k > 0 (got {m_b}, {m_c}, {k})");
     }
     Ok((m_c * m_b / (m_c + m_b), k))
@@ -65,7 +65,7 @@ mod tests {
     #[test]
     fn snatch_of_the_validation_case() {
         let t = snatch(20.0, 0.9, 1e4, SnatchOutput::PeakTension);
-        assert!((t - 1897.366_596_101_027_5).abs() < 1e-9, "{t}");
+        assert!((t - 1_897.366_596_101_027_5).abs() < 1e-9, "{t}");
         let tp = snatch(20.0, 0.9, 1e4, SnatchOutput::TimeToPeak);
         assert!((tp - 0.014_901_882_398_694_15).abs() < 1e-15, "{tp}");
     }
