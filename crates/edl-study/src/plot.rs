@@ -4,7 +4,8 @@
 //!
 //! - [`line`](mod@line): time histories (one or more series against a common x), with vertical event
 //!   markers (deployment, line stretch, full opening, landing ...) and horizontal limit lines
-//!   (a stage's force limit), optionally zoomed to an x window (one opening).
+//!   (a stage's force limit), located points (a peak between the samples), optionally zoomed
+//!   to an x window (one opening).
 //! - [`histogram`](mod@histogram): the distribution of a metric, ⌈2 n^(1/3)⌉ bins (Rice's rule, at most 60),
 //!   with labelled vertical markers (limit, percentiles).
 //! - [`scatter`]: panels of one metric against each input, in a grid.
@@ -39,7 +40,7 @@ pub mod scatter;
 pub use ground::{GroundMark, equal_scale, ground_plot};
 pub use heat_map::{HeatMap, heat_map};
 pub use histogram::histogram;
-pub use line::{Lines, line_plot};
+pub use line::{Lines, Located, line_plot};
 pub use scatter::scatter_panels;
 
 use std::fmt::Write as _;

@@ -5,7 +5,8 @@
 //! - `summary.json`: the simulator's summary plus a `provenance` object (edl version, git
 //!   revision, FNV-1a hash of the case file),
 //! - SVG plots ([`crate::run_plots`]): ParSim: `altitude.svg`, `speed.svg`, `forces.svg`,
-//!   `opening_<stage>.svg` per deployed stage and `ground_track.svg` for a 3-D run; TumSim:
+//!   `opening_<stage>.svg` per deployed stage, `line_stretch_<stage>.svg` per stage that reached
+//!   line stretch and `ground_track.svg` for a 3-D run; TumSim:
 //!   `altitude.svg`, `speed.svg`, `attitude.svg`, `euler_angles.svg`, `body_rates.svg`;
 //! - `report.html` ([`crate::report_html`]; [`run_case_with`] can leave it out),
 //! - `trajectory.geojson` (RFC 7946) and `trajectory.kml` (KML 2.2, the track with

@@ -1,13 +1,22 @@
 //! Time histories: one or more series against a common x (time), with the run's events as
 //! labelled vertical dashed lines (deployment, line stretch, full opening, disreef, hand-off,
-//! landing) and limits as red horizontal lines in the legend (a stage's force limit). A
-//! `total…` series goes underneath, wider and pale, so that its parts stay visible. With an
-//! x window only the samples inside it set the y range (a zoom on one opening).
+//! landing; events at the same time share one label), limits as red horizontal lines in the legend (a stage's force limit) and located
+//! points as filled circles with a black rim, each in the legend (a peak found between the
+//! samples, which a line through the samples would cut off). A `total…` series goes
+//! underneath, wider and pale, so that its parts stay visible. With an x window only the
+//! samples, limits and points inside it set the y range (a zoom on one opening); events and
+//! points outside it are not drawn.
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{LIMIT, Marker, TAB10, TITLE_SIZE, draw_legend, range_of, render_svg};
+
+/// A located point of a line plot: (legend label, x, y).
+pub type Located = (String, f64, f64);
+
+/// Radius of a located point's circle [px].
+const POINT_RADIUS: i32 = 5;
 
 /// What a line plot shows.
 #[derive(Debug, Clone, Copy)]
@@ -26,6 +35,8 @@ pub struct Lines<'a> {
     pub events: &'a [Marker],
     /// Limits: (legend label, y) drawn as horizontal red lines.
     pub limits: &'a [Marker],
+    /// Located points: (legend label, x, y) drawn as filled circles.
+    pub points: &'a [Located],
     /// The x window to show (None: all of x).
     pub window: Option<(f64, f64)>,
 }
@@ -47,6 +58,7 @@ impl<'a> Lines<'a> {
             series,
             events: &[],
             limits: &[],
+            points: &[],
             window: None,
         }
     }
@@ -66,7 +78,16 @@ pub fn line_plot(p: &Lines<'_>) -> Result<String, String> {
                 .filter(|&(_, &t)| inside(t))
                 .map(|(y, _)| y)
         });
-        let (y0, y1) = range_of(visible.chain(p.limits.iter().map(|(_, y)| y)))?;
+        let points: Vec<&Located> = p
+            .points
+            .iter()
+            .filter(|(_, x, y)| x.is_finite() && y.is_finite() && *x >= x0 && *x <= x1)
+            .collect();
+        let (y0, y1) = range_of(
+            visible
+                .chain(p.limits.iter().map(|(_, y)| y))
+                .chain(points.iter().map(|(_, _, y)| y)),
+        )?;
         let mut chart = ChartBuilder::on(root)
             .caption(p.title, ("sans-serif", TITLE_SIZE))
             .margin(12)
@@ -113,17 +134,44 @@ pub fn line_plot(p: &Lines<'_>) -> Result<String, String> {
                     PathElement::new(vec![(px, py), (px + 20, py)], LIMIT.stroke_width(2))
                 });
         }
+        for (k, (label, x, y)) in points.into_iter().enumerate() {
+            let color = TAB10[(p.series.len() + k) % TAB10.len()];
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((*x, *y))
+                        + Circle::new((0, 0), POINT_RADIUS, color.filled())
+                        + Circle::new((0, 0), POINT_RADIUS, BLACK.stroke_width(1)),
+                ))?
+                .label(label.clone())
+                .legend(move |(px, py)| {
+                    EmptyElement::at((px + 10, py))
+                        + Circle::new((0, 0), POINT_RADIUS, color.filled())
+                        + Circle::new((0, 0), POINT_RADIUS, BLACK.stroke_width(1))
+                });
+        }
         let grey = RGBColor(90, 90, 90);
         let font = ("sans-serif", 12)
             .into_font()
             .transform(FontTransform::Rotate270)
             .color(&grey)
             .pos(Pos::new(HPos::Right, VPos::Bottom));
+        // events at the same time share one line and one label (a trigger and its line
+        // stretch without delay), so that their labels are not drawn over each other
+        let mut shown: Vec<(String, f64)> = Vec::new();
         for (label, t) in p
             .events
             .iter()
             .filter(|(_, t)| t.is_finite() && *t >= x0 && *t <= x1)
         {
+            match shown.iter_mut().find(|(_, s)| s == t) {
+                Some((l, _)) => {
+                    l.push_str(", ");
+                    l.push_str(label);
+                }
+                None => shown.push((label.clone(), *t)),
+            }
+        }
+        for (label, t) in &shown {
             chart.draw_series(DashedLineSeries::new(
                 [(*t, y0), (*t, y1)],
                 4,
@@ -136,7 +184,7 @@ pub fn line_plot(p: &Lines<'_>) -> Result<String, String> {
                 font.clone(),
             )))?;
         }
-        if p.series.len() < 2 && p.limits.is_empty() {
+        if p.series.len() < 2 && p.limits.is_empty() && p.points.is_empty() {
             return Ok(());
         }
         draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
@@ -169,6 +217,26 @@ mod tests {
         assert!(svg.contains("drogue deploys") && svg.contains("limit 30 N"));
         // The event outside the window is not drawn.
         assert!(!svg.contains("outside"));
+        // Located points inside the window: a filled circle with a black rim and a legend
+        // entry each, and they set the y range (the peak at 80 is above every sample); one
+        // outside is not drawn. Events at the same time share one label.
+        let points = vec![
+            ("peak 80 N".to_string(), 50.5, 80.0),
+            ("late peak".to_string(), 70.0, 90.0),
+        ];
+        let events = vec![("a".to_string(), 40.0), ("b".to_string(), 40.0)];
+        let svg = line_plot(&Lines {
+            events: &events,
+            points: &points,
+            window: Some((30.0, 60.0)),
+            ..Lines::new("Zoom", "time [s]", "force [N]", &x, &series)
+        })
+        .unwrap_or_default();
+        assert!(svg.contains("peak 80 N") && !svg.contains("late peak"));
+        assert!(svg.contains(">\na, b\n</text>"), "{svg}");
+        // two circles at the point (fill, rim) and two in the legend
+        assert_eq!(svg.matches("<circle").count(), 4);
+        assert!(svg.contains(">\n80.0\n</text>"), "{svg}");
         // An infinite range is refused, not drawn (plotters would loop).
         let bad = vec![("y".to_string(), vec![0.0, 1e308])];
         let x2 = [0.0, 1.0];
