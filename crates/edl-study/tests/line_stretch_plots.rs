@@ -7,8 +7,9 @@
 //! - the line stretch is marked where it happened,
 //! - each located peak (snatch and inflation peak on elastic lines, the peak otherwise) is a
 //!   circle at its summary.json force and time, and the line through the rows never rises
-//!   above the highest of them;
-//! and a stage that never deployed, or never reached line stretch, has no such plot.
+//!   above the highest of them.
+//!
+//! A stage that never deployed, or never reached line stretch, has no such plot.
 
 use std::path::{Path, PathBuf};
 
