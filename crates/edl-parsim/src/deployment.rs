@@ -231,11 +231,7 @@ impl Deployment {
                 "is required with a deployment on elastic lines (the unstretched length L)",
             ));
         }
-        within(
-            &format!("{q}.canopy_mass_kg"),
-            self.canopy_mass_kg,
-            PACK_MASS,
-        )?;
+        within(&format!("{q}.canopy_mass_kg"), self.canopy_mass_kg, PACK_MASS)?;
         within(&format!("{q}.line_mass_kg"), self.line_mass_kg, PACK_MASS)?;
         let m_c = self.canopy_mass_kg + 0.5 * self.line_mass_kg;
         if !(m_c > 0.0) {
@@ -258,11 +254,7 @@ impl Deployment {
             ));
         }
         if let Some(e) = &self.ejection {
-            within(
-                &format!("{q}.ejection.speed_m_s"),
-                e.speed_m_s,
-                EJECTION_SPEED,
-            )?;
+            within(&format!("{q}.ejection.speed_m_s"), e.speed_m_s, EJECTION_SPEED)?;
             within(
                 &format!("{q}.ejection.pack_drag_area_m2"),
                 e.pack_drag_area_m2,
@@ -272,11 +264,7 @@ impl Deployment {
         let s = format!("{q}.lines.stiffness");
         match &self.lines.stiffness {
             Stiffness::Axial { ea_over_l_n_m } => {
-                within(
-                    &format!("{s}.ea_over_l_N_m"),
-                    *ea_over_l_n_m,
-                    AXIAL_STIFFNESS,
-                )?;
+                within(&format!("{s}.ea_over_l_N_m"), *ea_over_l_n_m, AXIAL_STIFFNESS)?;
             }
             Stiffness::FromLines {
                 count,
@@ -312,11 +300,7 @@ impl Deployment {
         if let Some(k_a) = self.added_mass_coefficient {
             within(&format!("{q}.added_mass_coefficient"), k_a, ADDED_MASS)?;
         }
-        within(
-            &format!("{q}.rigid_after_s"),
-            self.rigid_after_s,
-            RIGID_AFTER,
-        )
+        within(&format!("{q}.rigid_after_s"), self.rigid_after_s, RIGID_AFTER)
     }
 }
 
@@ -387,8 +371,7 @@ mod tests {
         d.canopy_mass_kg = 9.5;
         let e = d.validate("stages[0]", Some(5.0), 10.0).unwrap_err();
         assert!(
-            e.to_string()
-                .contains("stages[0].deployment.canopy_mass_kg"),
+            e.to_string().contains("stages[0].deployment.canopy_mass_kg"),
             "{e}"
         );
     }

@@ -103,13 +103,7 @@ pub(crate) fn split(y: &TwoMassState) -> (State, State) {
 /// The two-mass state of a body and a canopy (absolute states).
 #[inline]
 pub(crate) fn join(body: &State, canopy: &State) -> TwoMassState {
-    TwoMassState::from_fn(|i, _| {
-        if i < 6 {
-            body[i]
-        } else {
-            canopy[i - 6] - body[i - 6]
-        }
-    })
+    TwoMassState::from_fn(|i, _| if i < 6 { body[i] } else { canopy[i - 6] - body[i - 6] })
 }
 
 impl<'a> ElasticModel<'a> {
@@ -130,7 +124,11 @@ impl<'a> ElasticModel<'a> {
             .deployment
             .as_ref()
             .expect("a stage on elastic lines has a deployment (validated)");
-        let riser = Riser::of(deployment, stage.line_length_m.unwrap_or(1.0), mass);
+        let riser = Riser::of(
+            deployment,
+            stage.line_length_m.unwrap_or(1.0),
+            mass,
+        );
         let s0 = stage.nominal_area_m2();
         ElasticModel {
             body: Model::new(&case.body, geo, air, canopies, riser.body_mass_kg, cfg),

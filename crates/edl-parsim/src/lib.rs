@@ -464,9 +464,9 @@
 use std::path::Path;
 
 mod case;
+mod error;
 pub mod deployment;
 mod elastic;
-mod error;
 mod events;
 mod floor;
 mod geometry;

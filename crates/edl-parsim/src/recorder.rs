@@ -23,8 +23,8 @@ use nalgebra::{SVector, Vector3};
 
 use crate::geometry::Geometry;
 use crate::model::{
-    NO_CANOPY, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow, State,
-    position,
+    NO_CANOPY, Q_BODY, Q_DECEL, Q_DYNP, Q_HEAT, Q_MACH, Q_SPEED, Q_STAGE0, Q_TOTAL, RawRow,
+    State, position,
 };
 use crate::output::MAX_TRAJECTORY_SAMPLES;
 use crate::phase_system::PhaseSystem;
@@ -218,12 +218,7 @@ impl Recorder {
     }
 
     #[inline]
-    fn push_row<const N: usize, M: PhaseSystem<N>>(
-        &mut self,
-        model: &M,
-        t: f64,
-        y: &SVector<f64, N>,
-    ) {
+    fn push_row<const N: usize, M: PhaseSystem<N>>(&mut self, model: &M, t: f64, y: &SVector<f64, N>) {
         if self.keep_rows {
             if self.rows.len() >= MAX_TRAJECTORY_SAMPLES {
                 self.overflow = true;

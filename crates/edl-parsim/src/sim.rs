@@ -29,7 +29,7 @@ use crate::output::{
     At, EnvelopeResult, Event, InitialSummary, Landing, LimitCheck, MaxSpeed, OpeningPeak,
     PeakForce, RangeCheck, Row, RunStats, StageSummary, Summary,
 };
-use crate::phase::{PhaseContext, StepLimits, Stop, integrate_phase};
+use crate::phase::{PhaseContext, Stop, StepLimits, integrate_phase};
 use crate::recorder::{Best, Recorder};
 use crate::stages::{PhaseModel, Sim, StageRt};
 use crate::warnings::{RunFacts, run_warnings};

@@ -9,11 +9,11 @@
 use std::cell::RefCell;
 
 use crate::case::{BaroSensor, ParSimCase, Trigger};
-use crate::deployment::Riser;
-use crate::elastic::{ElasticModel, join, joined_velocity};
 use crate::error::{SimError, StateReached};
 use crate::events::Cond;
 use crate::geometry::Geometry;
+use crate::deployment::Riser;
+use crate::elastic::{ElasticModel, join, joined_velocity};
 use crate::model::{Air, CanopyAero, Diag, ElasticPhase, Model, PhaseConfig, State, position};
 use crate::opening::AreaLaw;
 use crate::output::{Event, StateAt};
@@ -439,8 +439,7 @@ impl<'c> Sim<'c> {
     fn schedule_rigid(&mut self, k: usize) {
         if self.cfg.elastic.is_some_and(|e| e.stage == k) {
             if let Some(d) = &self.case.stages[k].deployment {
-                self.timers
-                    .push((self.t + d.rigid_after_s, Timer::Rigid(k)));
+                self.timers.push((self.t + d.rigid_after_s, Timer::Rigid(k)));
             }
         }
     }
