@@ -16,8 +16,9 @@
 //! stretch and at full open (the area's growth starts and stops), by about Ḋ/(ω·k)·k = Ḋ/ω
 //! (Ḋ = D/t_inflation), so the tension's peak differs from T* by O(Ḋ/ω), damped by ζ = 0.1;
 //! the trajectories differ by the canopy's denser air during the elastic phase (the 2 s
-//! `rigid_after_s` after full open), which changes the landing by far less than the
-//! integration's own floor at the case's tolerances (rtol 5e-5, the paper's).
+//! `rigid_after_s` after full open). Every run is integrated at rtol = atol = 1e-10, so that the
+//! integration's own error (a few 1e-4 of the loads on elastic lines at the paper's rtol 5e-5)
+//! stays far below what is compared.
 //!
 //! The rows at the stiffest line (1e7 N/m) are consistency rows (edl's two line models against
 //! each other, the expectation computed from the instantaneous run); the table of every k is
@@ -39,6 +40,10 @@ const PATH: &str = "examples/stratos3_elastic.ron";
 /// The stiffnesses of the table \[N/m\].
 const STIFFNESSES: [f64; 5] = [1e3, 1e4, 1e5, 1e6, 1e7];
 
+/// The tolerances of every run (rtol and atol): the integration's own error, at the paper's
+/// rtol 5e-5 a few 1e-4 of the loads on elastic lines, far below what is compared.
+const RTOL: f64 = 1e-10;
+
 /// Gate on the peak tension at the stiffest line against T*, relative.
 const PEAK_REL: f64 = 1e-3;
 /// Gate on the time of the peak at the stiffest line against the instantaneous model's \[s\].
@@ -51,7 +56,10 @@ const LANDING_RANGE_M: f64 = 0.05;
 /// The overrides of both stages: taut lines, C_k = 1, and the stiffness `k` (`None`: no
 /// deployment, the instantaneous model).
 fn overrides(k: Option<f64>) -> Vec<(String, String)> {
-    let mut o = Vec::new();
+    let mut o = vec![
+        ("integration.rtol".to_string(), format!("{RTOL:?}")),
+        ("integration.atol".to_string(), format!("{RTOL:?}")),
+    ];
     for s in 0..2 {
         o.push((
             format!("stages[{s}].inflation"),
@@ -222,10 +230,11 @@ fn table(root: &Path, section: &mut Section) -> Result<()> {
          rigid-line expectation above, t_inst the instantaneous model's peak time.\n\n{md}\n\
          The peak converges to T*, not to D, as 1/ω (the tension's lag and overshoot of the \
          linearly growing drag, of order Ḋ/ω with Ḋ = D/0.2 s: 0.2 N for the drogue at \
-         k = 1e7 N/m, 5e-4 of T*), its time as 1/ω. The floor left at the stiffest line is \
-         the integration's: the landing time within a millisecond and the range within \
-         4 mm of the instantaneous model at every k (the canopy's denser air over the \
-         elastic phases and the different step sequences at the case's rtol 5e-5); the \
+         k = 1e7 N/m, 5e-4 of T*), its time as 1/ω. What is left at the stiffest line is \
+         the model's, not the integration's (rtol 1e-10): the landing time within 1.2 ms and \
+         the range within 3.5 mm of the instantaneous model at every k from 1e4 N/m (the \
+         canopy's denser air over the elastic phases, and the join keeping the body's \
+         position, m_c·L/m behind the centre of mass); the \
          difference T* − D itself (−1.05 % drogue, −3.6 % main) is physics, not a floor: \
          the instantaneous model reports the canopy's whole drag as the stage load, the \
          lines carry it less the deceleration of the canopy's own mass."
