@@ -167,7 +167,10 @@ pub fn scan(name: &str, text: &str) -> DataScan {
             }
             for (k, l) in lines.iter().enumerate() {
                 let t = body(*l);
-                for (s, e) in numbers_in(t, l.0) {
+                // The title (`... Observations at 12Z 15 Jan 2026`) is text the reader keeps
+                // as such: its digits are no input numbers.
+                let title = t.contains("Observations at");
+                for (s, e) in numbers_in(t, l.0).into_iter().filter(|_| !title) {
                     let column = if in_table[k] {
                         let last = e - 1 - l.0;
                         spans
@@ -265,9 +268,11 @@ pub fn without(text: &str, cut: &[(usize, usize)]) -> String {
 mod tests {
     use super::*;
 
-    const UWYO: &str = "<PRE>\n-----\n   PRES   HGHT   DRCT   SKNT\n    hPa      m    deg   knot\n-----\n 1014.0     46    300     10\n 1000.0    166           12\n</PRE><H3>Station information</H3><PRE>\n   Station latitude: 38.70\n</PRE>\n";
+    const UWYO: &str = "<H2>08495 LXGB Gibraltar Observations at 12Z 01 Jun 2020</H2>\n<PRE>\n-----\n   PRES   HGHT   DRCT   SKNT\n    hPa      m    deg   knot\n-----\n 1014.0     46    300     10\n 1000.0    166           12\n</PRE><H3>Station information</H3><PRE>\n   Station latitude: 38.70\n</PRE>\n";
 
     #[test]
+    /// The table's numbers by column and the station information's; the title's digits
+    /// (station number, date) are text.
     fn uwyo_numbers_belong_to_their_columns() {
         let s = scan("s.txt", UWYO);
         assert_eq!(s.layout, Layout::Uwyo);
