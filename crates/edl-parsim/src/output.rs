@@ -226,7 +226,9 @@ pub struct StageSummary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub snatch_force: Option<PeakForce>,
     /// A stage on elastic lines: its largest later tension maximum while the lines are
-    /// elastic, the inflation peak (absent without one).
+    /// elastic, the inflation peak (absent without one). After a snatch the canopy may
+    /// rebound and the lines go slack; the catch that follows, while the canopy inflates, is
+    /// such a later maximum and may be the largest (SuperMax on aramid lines).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub inflation_peak_force: Option<PeakForce>,
     /// A stage on elastic lines: when it returned to the rigid model \[s\].

@@ -370,3 +370,47 @@ fn bad_line_data_is_rejected_with_field_value_and_range() {
         }
     }
 }
+
+/// The added mass joins the canopy's inertia, not its weight: a canopy of S0 = 1 m² held open
+/// (`Instant`) with k_a = 1 in air of 1.2 kg/m³ carries m_a = k_a·ρ·(4/3)·π·(S0/π)^{3/2}
+/// = 0.9027 kg, so the snatch at ΔV = 10 m/s peaks at ΔV·√(k·μ'), μ' the reduced mass of
+/// m_c + m_a and m_b (1253.3 N against 948.7 N without it; measured +7.3e-4, the canopy's drag). The body has no drag (C_D = 0),
+/// the canopy's C_D·S0 is 1e-3 m² (0.1 % of its drag over the snatch), gravity 0.01 m/s².
+/// Bar: 0.5 %.
+#[test]
+fn the_added_mass_slows_the_canopy_end_of_the_snatch() {
+    let text = r#"ParSimCase(
+        earth: (model: Flat, flat_g_m_s2: 0.01),
+        atmosphere: Constant(density_kg_m3: 1.2, speed_of_sound_m_s: 340.0),
+        initial: (altitude_m: 200.0, speed_m_s: 50.0, flight_path_angle_deg: -90.0),
+        body: (mass_kg: 10.0, diameter_m: 0.1, nose_radius_m: 0.05, drag: Constant(cd: 0.0),
+               drag_under_canopy: false),
+        stages: [(
+            name: "main", area_m2: 1.0, cd0: 0.001,
+            trigger: TimeAfterRelease(time_s: 0.0),
+            inflation: Instant,
+            line_length_m: 5.0,
+            deployment: Some((
+                canopy_mass_kg: 1.0,
+                ejection: Some((speed_m_s: 10.0)),
+                lines: (stiffness: Axial(ea_over_l_N_m: 10000.0)),
+                added_mass_coefficient: Some(1.0),
+                rigid_after_s: 1000.0,
+            )),
+        )],
+        integration: (rtol: 1e-10, atol: 1e-10, output_step_s: 0.01, max_time_s: 10.0,
+                      max_step_free_fall_s: 0.01),
+    )"#;
+    let case = ParSimCase::from_ron_str(text, "added_mass.ron").expect("case");
+    let out = run_ok(&case);
+    let m_a = 1.2 * 4.0 / 3.0 * PI * (1.0 / PI).powf(1.5);
+    let mu = (M_C + m_a) * M_B / (M_C + m_a + M_B);
+    let expected = 10.0 * (1e4 * mu).sqrt();
+    let snatch = out.summary().stages[0].snatch_force.expect("a snatch");
+    let err = snatch.force_n / expected - 1.0;
+    println!(
+        "added mass {m_a:.4} kg: snatch {:.3} N against ΔV·√(kμ') = {expected:.3} N ({err:.2e})",
+        snatch.force_n
+    );
+    assert!(err.abs() < 5e-3, "{err}");
+}
