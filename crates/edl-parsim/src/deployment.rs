@@ -1,6 +1,6 @@
 //! Deployment on elastic lines: the case-file description of a stage's pack ejection, line
 //! extraction and elastic riser, its validation, and the riser's parameters derived from it.
-//! The two-mass equations of motion it feeds are in [`crate::elastic`].
+//! The two-mass equations of motion it feeds are in the crate's `elastic.rs`.
 //!
 //! A stage with `deployment: Some(..)` is flown as two point masses from its deployment to a
 //! time after it is fully open: the canopy pack (canopy, and half the lines: mass m_c) and the
@@ -50,7 +50,7 @@
 //!
 //! Closed form (no drag, no gravity, ζ = 0): two masses meeting line stretch at the relative
 //! speed ΔV reach the peak tension T_max = ΔV·√(k·μ) after a quarter period π/2·√(μ/k), and
-//! part again at ΔV when the line goes slack (the tests in [`crate::elastic`]).
+//! part again at ΔV when the line goes slack (tests/elastic_lines.rs).
 //!
 //! ## Rigid limit
 //! With ever stiffer lines and no ejection phase the opening tends to the rigid model, in

@@ -419,7 +419,8 @@
 //! | reefed steps 0.2, 0.5 and full of C_D S0 held 60 s: √(2mg/(ρ f C_D S0)) (tests/reefing.rs) | 2.2e-16, 0, 2.9e-5 | closed form | 0.1 % |
 //! | event times, tight (1e-11) vs default tolerance, all six examples | worst 6.0e-4 s | | 0.01 s |
 //! | snatch on elastic lines, ΔV = 10 m/s, k = 1e4 N/m, μ = 0.9 kg: ΔV·√(kμ) (tests/elastic_lines.rs) | −4.4e-10; time of the peak π/2·√(μ/k): 2.0e-7 | closed form | 0.1 % |
-//! | undamped snatch: rebound at −ΔV; energy over the flight | 4.4e-12 m/s; 1.3e-11 | closed form, conservation | 1e-6, 1e-7 |
+//! | undamped snatch: rebound at −ΔV; energy over the flight | 1.4e-9 m/s; 1.3e-11 | closed form, conservation | 1e-5 m/s, 1e-7 |
+//! | snatch with the added mass (k_a = 1, m_a = 0.903 kg): ΔV·√(kμ') | +7.3e-4 (the canopy's small drag) | closed form | 0.5 % |
 //! | damped taut line ζ = 0.05: logarithmic decrement 2πζ/√(1 − ζ²) | +1.6e-3 … +1.8e-3 (air's damping 0.2 %) | closed form | 1 % |
 //! | mortar ejection: body recoil m_c/m·ΔV | < 1e-15 m/s | momentum | 1e-12 |
 //! | stiff lines k = 1e5 … 1e7 N/m against the rigid model (C_k = 1): main peak, its time, landing | ≤ 3.7e-4, ≤ 0.4 ms, ≤ 7e-4 s | rigid limit (D·m_b − F·m_c)/m | 1e-3, 1 ms, 1e-3 s |
