@@ -9,7 +9,10 @@
 
 use std::f64::consts::PI;
 
-use edl_parsim::{CaseError, ParSimCase, RunOutput, run};
+mod common;
+use common::{event_time, run_ok, series};
+
+use edl_parsim::{CaseError, ParSimCase};
 
 /// Body 10 kg, canopy end m_c = 1 kg (so m_b = 9 kg, μ = 0.9 kg), lines L = 5 m of stiffness
 /// `k` and damping ratio `zeta`, `ejection` (RON) at release; `rho` the uniform density and
@@ -52,30 +55,6 @@ fn two_mass_case(
         Ok(c) => c,
         Err(e) => panic!("{e}"),
     }
-}
-
-fn run_ok(case: &ParSimCase) -> RunOutput {
-    match run(case) {
-        Ok(out) => out,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn series(out: &RunOutput, column: &str) -> Vec<f64> {
-    out.series(column)
-        .unwrap_or_else(|| panic!("no column {column}"))
-}
-
-fn event_time(out: &RunOutput, kind: &str, n: usize) -> f64 {
-    let times: Vec<f64> = out
-        .events()
-        .iter()
-        .filter(|e| e.kind == kind)
-        .map(|e| e.time_s)
-        .collect();
-    *times
-        .get(n)
-        .unwrap_or_else(|| panic!("no {kind} event {n}: {times:?}"))
 }
 
 const M_B: f64 = 9.0;

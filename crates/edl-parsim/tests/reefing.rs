@@ -2,9 +2,9 @@
 //! (`edl_parsim::reefing`). Measured figures are printed with `--nocapture`.
 
 mod common;
-use common::example;
+use common::{event_time, example, run_ok, series};
 
-use edl_parsim::{ParSimCase, RunOutput, Summary, run};
+use edl_parsim::{ParSimCase, Summary};
 
 /// 4 kg dropped from 6 km over a flat Earth (g = 9.80665 m/s²) in uniform air (ρ = 1.1
 /// kg/m³): a canopy of C_D·S0 = 0.8 × 3 m² (body drag off under it), open from release by
@@ -37,31 +37,6 @@ fn two_step_case(opening: &str, disreef: &str) -> ParSimCase {
         Ok(c) => c,
         Err(e) => panic!("{e}"),
     }
-}
-
-fn run_ok(case: &ParSimCase) -> RunOutput {
-    match run(case) {
-        Ok(out) => out,
-        Err(e) => panic!("{e}"),
-    }
-}
-
-fn series(out: &RunOutput, column: &str) -> Vec<f64> {
-    out.series(column)
-        .unwrap_or_else(|| panic!("no column {column}"))
-}
-
-/// The time of the `n`-th event of `kind`.
-fn event_time(out: &RunOutput, kind: &str, n: usize) -> f64 {
-    let times: Vec<f64> = out
-        .events()
-        .iter()
-        .filter(|e| e.kind == kind)
-        .map(|e| e.time_s)
-        .collect();
-    *times
-        .get(n)
-        .unwrap_or_else(|| panic!("no {kind} event {n}: {times:?}"))
 }
 
 /// The last row at or before `t`.
