@@ -156,6 +156,51 @@ impl Schema {
             failure,
         }
     }
+
+    /// Run `index` with `inputs` reduced to the schema's columns from its summary value and
+    /// warning count (or its failure): the [`Schema::compact`] of the record
+    /// [`crate::study::Study`] makes of it (its metrics, [`crate::metrics::flatten`]), without
+    /// a `String` per metric (the summary is walked once, [`crate::metrics::visit`]).
+    pub fn compact_summary(
+        &self,
+        index: usize,
+        inputs: Vec<f64>,
+        result: Result<(serde_json::Value, usize), RunFailure>,
+    ) -> CompactRun {
+        let mut values = vec![ABSENT; self.names.len()];
+        let mut extras = Vec::new();
+        let (warnings, failure) = match result {
+            Ok((summary, warnings)) => {
+                let mut position = 0;
+                crate::metrics::visit(&summary, &mut |name, value, is_check| {
+                    // As in `compact`: the nominal's order first, then by name.
+                    let c = match self.names.get(position) {
+                        Some(n) if n == name => Some(position),
+                        _ => self.column.get(name).copied(),
+                    };
+                    match c {
+                        Some(c) => values[c] = value,
+                        None => extras.push(Metric {
+                            name: name.to_string(),
+                            value,
+                            is_check,
+                        }),
+                    }
+                    position += 1;
+                });
+                (warnings, None)
+            }
+            Err(f) => (0, Some(f)),
+        };
+        CompactRun {
+            index,
+            inputs,
+            values,
+            extras,
+            warnings,
+            failure,
+        }
+    }
 }
 
 /// The runs of a table: the storage described in the module docs.

@@ -493,7 +493,7 @@ pub fn run_study_until(
 
 /// The indexed runs `range` of a study on `threads` workers ([`with_threads`]) as a table with
 /// its nominal run: each run is reduced to the nominal run's metric columns on the worker that
-/// ran it ([`Schema::compact`]) and appended in index order ([`TableBuilder`], room reserved
+/// ran it ([`Study::execute_compact`]) and appended in index order ([`TableBuilder`], room reserved
 /// for the whole range), so a run's metric names never outlive it. `cancel`, when given, is
 /// checked between chunks of runs ([`Study::execute_chunks`]): once set, the result is
 /// [`StudyError::Interrupted`]. Parameter names and the strings of string parameters come
@@ -518,9 +518,8 @@ pub fn execute_table(
         .collect();
     let schema = Schema::of(nominal);
     let mut builder = TableBuilder::new(parameters, &schema, nominal, range.len());
-    let reduce = |r: RunRecord| schema.compact(&r);
     let done = with_threads(threads, || {
-        study.execute_chunks(range, progress, cancel, &reduce, &mut |chunk| {
+        study.execute_compact(range, progress, cancel, &schema, &mut |chunk| {
             for run in &chunk {
                 builder.push(run);
             }

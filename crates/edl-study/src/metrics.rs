@@ -31,26 +31,31 @@ pub struct Metric {
 /// Flattens a summary value into its metrics, in document order.
 pub fn flatten(summary: &Value) -> Vec<Metric> {
     let mut out = Vec::new();
-    walk(summary, &mut String::new(), &mut out);
+    visit(summary, &mut |name, value, is_check| {
+        out.push(Metric {
+            name: name.to_string(),
+            value,
+            is_check,
+        });
+    });
     out
 }
 
-fn walk(v: &Value, name: &mut String, out: &mut Vec<Metric>) {
+/// Calls `f(name, value, is_check)` for each metric of a summary value, in document order:
+/// the metrics of [`flatten`] without a `String` per metric (the name is lent for the call;
+/// a study reduces each run to its table's columns this way, [`crate::columns::Schema`]).
+pub fn visit(summary: &Value, f: &mut dyn FnMut(&str, f64, bool)) {
+    walk(summary, &mut String::new(), f);
+}
+
+fn walk(v: &Value, name: &mut String, f: &mut dyn FnMut(&str, f64, bool)) {
     match v {
         Value::Number(n) => {
             if let Some(x) = n.as_f64().filter(|x| x.is_finite()) {
-                out.push(Metric {
-                    name: name.clone(),
-                    value: x,
-                    is_check: false,
-                });
+                f(name, x, false);
             }
         }
-        Value::Bool(b) => out.push(Metric {
-            name: name.clone(),
-            value: f64::from(u8::from(*b)),
-            is_check: true,
-        }),
+        Value::Bool(b) => f(name, f64::from(u8::from(*b)), true),
         Value::Object(map) => {
             for (k, child) in map {
                 let len = name.len();
@@ -58,7 +63,7 @@ fn walk(v: &Value, name: &mut String, out: &mut Vec<Metric>) {
                     name.push('.');
                 }
                 name.push_str(k);
-                walk(child, name, out);
+                walk(child, name, f);
                 name.truncate(len);
             }
         }
@@ -77,7 +82,7 @@ fn walk(v: &Value, name: &mut String, out: &mut Vec<Metric>) {
                         name.push(']');
                     }
                 }
-                walk(child, name, out);
+                walk(child, name, f);
                 name.truncate(len);
             }
         }

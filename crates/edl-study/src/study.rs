@@ -26,6 +26,7 @@ use serde_json::Value;
 use crate::dist::{
     Distribution, MAX_MAGNITUDE, Mode, cholesky_correlation, normal_cdf, normal_quantile, unit_open,
 };
+use crate::columns::{CompactRun, Schema};
 use crate::error::StudyError;
 use crate::hash::splitmix64;
 use crate::metrics::{Metric, flatten};
@@ -524,21 +525,25 @@ impl Study {
     /// between runs: every parameter is rewritten each time).
     /// Returns the outcome and the number of warnings in the summary.
     fn evaluate_in(&self, case: &mut Value, inputs: &[f64]) -> (Outcome, usize) {
-        for (p, &x) in self.params.iter().zip(inputs) {
-            if let Err(e) = p.apply(case, x) {
-                return (Outcome::Failed(RunFailure::Invalid(e.to_string())), 0);
-            }
-        }
-        match self.sim.run(case) {
-            Ok(summary) => {
-                let warnings = summary
-                    .get("warnings")
-                    .and_then(Value::as_array)
-                    .map_or(0, Vec::len);
-                (Outcome::Ok(flatten(&summary)), warnings)
-            }
+        match self.summary_in(case, inputs) {
+            Ok((summary, warnings)) => (Outcome::Ok(flatten(&summary)), warnings),
             Err(f) => (Outcome::Failed(f), 0),
         }
+    }
+
+    /// [`Study::evaluate_in`] before the flattening: the run's summary value and its number of
+    /// warnings, or why it has none.
+    fn summary_in(&self, case: &mut Value, inputs: &[f64]) -> Result<(Value, usize), RunFailure> {
+        for (p, &x) in self.params.iter().zip(inputs) {
+            p.apply(case, x)
+                .map_err(|e| RunFailure::Invalid(e.to_string()))?;
+        }
+        let summary = self.sim.run(case)?;
+        let warnings = summary
+            .get("warnings")
+            .and_then(Value::as_array)
+            .map_or(0, Vec::len);
+        Ok((summary, warnings))
     }
 
     /// The nominal run.
@@ -564,22 +569,37 @@ impl Study {
         progress: Option<&(dyn Fn() + Sync)>,
         reduce: &(dyn Fn(RunRecord) -> T + Sync),
     ) -> Vec<T> {
+        self.execute_map(range, progress, &|case, i| {
+            let inputs = self.inputs(i);
+            let (outcome, warnings) = self.evaluate_in(case, &inputs);
+            reduce(RunRecord {
+                index: i,
+                inputs,
+                outcome,
+                warnings,
+            })
+        })
+    }
+
+    /// `run(case, i)` for each run `i` of `range` in parallel on the current rayon pool
+    /// (`case`: a working copy of the base case per worker task), calling `progress` after
+    /// each run; the results in index order.
+    fn execute_map<T: Send>(
+        &self,
+        range: Range<usize>,
+        progress: Option<&(dyn Fn() + Sync)>,
+        run: &(dyn Fn(&mut Value, usize) -> T + Sync),
+    ) -> Vec<T> {
         range
             .into_par_iter()
             .map_init(
                 || self.base.clone(),
                 |case, i| {
-                    let inputs = self.inputs(i);
-                    let (outcome, warnings) = self.evaluate_in(case, &inputs);
+                    let out = run(case, i);
                     if let Some(p) = progress {
                         p();
                     }
-                    reduce(RunRecord {
-                        index: i,
-                        inputs,
-                        outcome,
-                        warnings,
-                    })
+                    out
                 },
             )
             .collect()
@@ -616,14 +636,48 @@ impl Study {
         reduce: &(dyn Fn(RunRecord) -> T + Sync),
         sink: &mut dyn FnMut(Vec<T>),
     ) -> bool {
-        let chunk = CANCEL_CHUNK_PER_THREAD * rayon::current_num_threads().max(1);
+        self.in_chunks(range, cancel, &mut |chunk| {
+            sink(self.execute_reduced(chunk, progress, reduce));
+        })
+    }
+
+    /// [`Study::execute_chunks`] with each run reduced to `schema`'s columns on its worker
+    /// ([`Schema::compact_summary`]: the [`Schema::compact`] of its record, without the
+    /// record's metric names).
+    pub fn execute_compact(
+        &self,
+        range: Range<usize>,
+        progress: Option<&(dyn Fn() + Sync)>,
+        cancel: Option<&std::sync::atomic::AtomicBool>,
+        schema: &Schema,
+        sink: &mut dyn FnMut(Vec<CompactRun>),
+    ) -> bool {
+        let run = |case: &mut Value, i: usize| {
+            let inputs = self.inputs(i);
+            let result = self.summary_in(case, &inputs);
+            schema.compact_summary(i, inputs, result)
+        };
+        self.in_chunks(range, cancel, &mut |chunk| {
+            sink(self.execute_map(chunk, progress, &run));
+        })
+    }
+
+    /// Calls `chunk` on the consecutive sub-ranges of `range` of [`CANCEL_CHUNK_PER_THREAD`]
+    /// runs per worker thread, checking `cancel` before each; false if it was set.
+    fn in_chunks(
+        &self,
+        range: Range<usize>,
+        cancel: Option<&std::sync::atomic::AtomicBool>,
+        chunk: &mut dyn FnMut(Range<usize>),
+    ) -> bool {
+        let size = CANCEL_CHUNK_PER_THREAD * rayon::current_num_threads().max(1);
         let mut start = range.start;
         while start < range.end {
             if cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed)) {
                 return false;
             }
-            let end = range.end.min(start.saturating_add(chunk));
-            sink(self.execute_reduced(start..end, progress, reduce));
+            let end = range.end.min(start.saturating_add(size));
+            chunk(start..end);
             start = end;
         }
         true
