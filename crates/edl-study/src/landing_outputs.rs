@@ -80,32 +80,43 @@ pub fn write(
         } else {
             format!("{}: landing dispersion", ctx.spec.name)
         };
-        // The exports and the map are independent: built in parallel. The GeoJSON is streamed
-        // into its file feature by feature; the KML (Google Earth is slow beyond some 10 000
-        // placemarks: the first MAX_KML_POINTS landing points, then the other features) is
-        // built in memory.
+        // The two exports and the map are independent: built in parallel (three tasks, so
+        // that neither export waits for the other; each writes its file). The GeoJSON is streamed into its file
+        // feature by feature; the KML (Google Earth is slow beyond some 10 000 placemarks: the
+        // first MAX_KML_POINTS landing points, then the other features) is built in memory.
         let geojson_path = dir.join("landing.geojson");
-        let (exports, map) = rayon::join(
+        let kml_path = dir.join("landing.kml");
+        let (geojson, (kml, map)) = rayon::join(
             || {
-                let geojson = write_atomic_with(&geojson_path, &mut |w| {
+                write_atomic_with(&geojson_path, &mut |w| {
                     let features = study_features(table, landing, geo, &violates, shown);
                     crate::geojson::write_geojson(w, features, &line)
                         .map_err(|e| e.at(&geojson_path))
-                });
-                let kml_features: Vec<MapFeature> =
-                    study_features(table, landing, geo, &violates, MAX_KML_POINTS.min(shown))
-                        .collect();
-                let refs: Vec<&MapFeature> = kml_features.iter().collect();
-                (geojson, crate::kml::to_kml(&refs, &title, &line))
+                })
             },
-            || map_input(ctx, table, a, geo).and_then(|m| landing_map(&m)),
+            || {
+                rayon::join(
+                    || {
+                        let kml_features: Vec<MapFeature> = study_features(
+                            table,
+                            landing,
+                            geo,
+                            &violates,
+                            MAX_KML_POINTS.min(shown),
+                        )
+                        .collect();
+                        let refs: Vec<&MapFeature> = kml_features.iter().collect();
+                        let kml = crate::kml::to_kml(&refs, &title, &line).map_err(|e| {
+                            StudyError::non_finite(Some(kml_path.clone()), None, e)
+                        })?;
+                        write_atomic(&kml_path, kml.as_bytes())
+                    },
+                    || map_input(ctx, table, a, geo).and_then(|m| landing_map(&m)),
+                )
+            },
         );
-        exports.0?;
-        let path = dir.join("landing.kml");
-        let kml = exports
-            .1
-            .map_err(|e| StudyError::non_finite(Some(path.clone()), None, e))?;
-        write_atomic(&path, kml.as_bytes())?;
+        geojson?;
+        kml?;
         return finish(dir, &line, map, notes);
     }
     let map = map_input(ctx, table, a, geo).and_then(|m| landing_map(&m));
