@@ -106,9 +106,8 @@ pub fn write(
                         )
                         .collect();
                         let refs: Vec<&MapFeature> = kml_features.iter().collect();
-                        let kml = crate::kml::to_kml(&refs, &title, &line).map_err(|e| {
-                            StudyError::non_finite(Some(kml_path.clone()), None, e)
-                        })?;
+                        let kml = crate::kml::to_kml(&refs, &title, &line)
+                            .map_err(|e| StudyError::non_finite(Some(kml_path.clone()), None, e))?;
                         write_atomic(&kml_path, kml.as_bytes())
                     },
                     || map_input(ctx, table, a, geo).and_then(|m| landing_map(&m)),

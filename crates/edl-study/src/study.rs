@@ -23,10 +23,10 @@ use rand_pcg::Pcg64;
 use rayon::prelude::*;
 use serde_json::Value;
 
+use crate::columns::{CompactRun, Schema};
 use crate::dist::{
     Distribution, MAX_MAGNITUDE, Mode, cholesky_correlation, normal_cdf, normal_quantile, unit_open,
 };
-use crate::columns::{CompactRun, Schema};
 use crate::error::StudyError;
 use crate::hash::splitmix64;
 use crate::metrics::{Metric, flatten};
