@@ -265,3 +265,47 @@ fn the_table_keeps_a_bounded_number_of_bytes_per_run() {
     );
     assert!(bytes >= runs * cells, "{bytes}");
 }
+
+/// A study's table reduces each run straight from its summary value
+/// ([`Study::execute_compact`]): the same compact runs as reducing each run's record
+/// ([`edl_study::columns::Schema::compact`]), with failed runs, warnings and extra metrics.
+#[test]
+fn runs_compacted_from_their_summaries_equal_those_compacted_from_their_records() {
+    // The extra-metric study with a landing-speed limit that about half the runs exceed (a
+    // warning each).
+    let spec = parse_study_text(STUDY, "extra.ron").unwrap();
+    let base = serde_json::to_value(ToyCase {
+        max_speed_m_s: 6.3,
+        ..ToyCase::nominal()
+    })
+    .unwrap();
+    let sim = TypedSim::new("toy", |c: &ToyCase| Ok(c.validate()?), run_with_extras);
+    let study = Study::new(spec, STUDY.into(), "extra.ron".into(), Arc::new(sim), base).unwrap();
+    let schema = edl_study::columns::Schema::of(&study.run_nominal());
+    let (mut from_records, mut from_summaries) = (Vec::new(), Vec::new());
+    let reduce = |r: RunRecord| schema.compact(&r);
+    assert!(
+        study.execute_chunks(0..study.len(), None, None, &reduce, &mut |c| {
+            from_records.extend(c)
+        })
+    );
+    assert!(
+        study.execute_compact(0..study.len(), None, None, &schema, &mut |c| {
+            from_summaries.extend(c)
+        })
+    );
+    assert!(from_records.iter().any(|r| r.failure.is_some()));
+    assert!(from_records.iter().any(|r| !r.extras.is_empty()));
+    assert!(from_records.iter().any(|r| r.warnings > 0));
+    // Compared bit for bit (an absent cell is a NaN, which `==` never matches).
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    assert_eq!(from_records.len(), from_summaries.len());
+    for (a, b) in from_records.iter().zip(&from_summaries) {
+        assert_eq!(bits(&a.values), bits(&b.values), "run {}", a.index);
+        assert_eq!(bits(&a.inputs), bits(&b.inputs), "run {}", a.index);
+        assert_eq!(
+            (a.index, &a.extras, a.warnings, &a.failure),
+            (b.index, &b.extras, b.warnings, &b.failure)
+        );
+    }
+}
