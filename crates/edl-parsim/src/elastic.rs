@@ -214,13 +214,13 @@ impl<'a> ElasticModel<'a> {
         d
     }
 
-    /// The canopy's drag-area fraction a(t) and its rate (0 before line stretch).
+    /// The canopy's drag-area fraction a(t) (0 before line stretch).
     #[inline]
-    fn area(&self, t: f64) -> (f64, f64) {
+    fn area(&self, t: f64) -> f64 {
         if self.stretched {
-            (self.law.factor(t), self.law.rate(t))
+            self.law.factor(t)
         } else {
-            (0.0, 0.0)
+            0.0
         }
     }
 }
@@ -235,16 +235,18 @@ impl edl_ode::OdeSystem<12> for ElasticModel<'_> {
         let (rho, sound) = self.body.air_at(h);
         let speed = va.norm();
         let mach = if sound > 0.0 { speed / sound } else { 0.0 };
-        let (area, area_rate) = self.area(t);
+        let area = self.area(t);
         let cda = if self.stretched {
             self.canopy.cds(mach) * area
         } else {
             self.pack_drag_area
         };
+        // the area's rate only with an added mass (its growth's momentum term)
         let (m_a, m_a_rate) = match self.added_mass_volume {
             Some(vol) if area > 0.0 => {
                 let root = area.sqrt();
-                (vol * rho * area * root, 1.5 * vol * rho * root * area_rate)
+                let rate = self.law.rate(t);
+                (vol * rho * area * root, 1.5 * vol * rho * root * rate)
             }
             _ => (0.0, 0.0),
         };

@@ -35,10 +35,16 @@ pub(crate) struct Events<'m, M> {
     pub(crate) sensors: &'m RefCell<Vec<SensorRun>>,
 }
 
+/// The index of the line-stretch event (when the system awaits one) after the ground, `conds`
+/// conditions and `disreefs` pending altitude disreefs.
+pub(crate) fn line_stretch_index(conds: usize, disreefs: usize) -> usize {
+    1 + conds + disreefs
+}
+
 impl<M> Events<'_, M> {
-    /// The index of the line-stretch event (when the system awaits one).
-    pub(crate) fn line_stretch_index(&self) -> usize {
-        1 + self.conds.len() + self.disreef_altitudes.len()
+    /// The index of this set's line-stretch event.
+    fn line_stretch_index(&self) -> usize {
+        line_stretch_index(self.conds.len(), self.disreef_altitudes.len())
     }
 }
 

@@ -208,7 +208,8 @@ pub struct StageSummary {
     pub line_stretch: Option<StateAt>,
     /// State at full open (end of inflation / fill).
     pub full_open: Option<StateAt>,
-    /// Suspension line length from the case \[m\] (not used by the dynamics).
+    /// Suspension line length from the case \[m\] (the unstretched length of elastic lines
+    /// with a `deployment`; else not used by the dynamics).
     pub line_length_m: Option<f64>,
     /// Inflation or fill time of the opening from line stretch \[s\] (a reefed stage's
     /// later transitions: `peaks[].inflation_time_s`).

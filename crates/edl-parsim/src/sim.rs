@@ -302,7 +302,8 @@ pub(crate) fn run_from(
                     landing_state = sim.y;
                     break;
                 }
-                let line_stretch = 1 + conds.len() + disreef_altitudes.len();
+                let line_stretch =
+                    crate::events::line_stretch_index(conds.len(), disreef_altitudes.len());
                 let disreef =
                     (index.checked_sub(1 + conds.len())).and_then(|i| disreef_altitudes.get(i));
                 if index == line_stretch {
