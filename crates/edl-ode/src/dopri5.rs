@@ -114,21 +114,70 @@ impl<const N: usize> core::fmt::Debug for Dopri5Dense<'_, N> {
     }
 }
 
+/// r1..r5 of CONTD5 from the step `h`, its start and end states and k1, k3, k4, k5, k6, k7.
+fn contd5_coefficients<const N: usize>(
+    h: f64,
+    y: &SVector<f64, N>,
+    y1: &SVector<f64, N>,
+    [k1, k3, k4, k5, k6, k7]: [&SVector<f64, N>; 6],
+) -> [SVector<f64, N>; 5] {
+    let ydiff = y1 - y;
+    let bspl = k1 * h - ydiff;
+    [
+        *y,
+        ydiff,
+        bspl,
+        ydiff - k7 * h - bspl,
+        (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
+    ]
+}
+
 impl<const N: usize> Dopri5Dense<'_, N> {
     /// r1..r5 of CONTD5.
     pub(crate) fn coefficients(&self) -> &[SVector<f64, N>; 5] {
+        self.cont
+            .get_or_init(|| contd5_coefficients(self.h, self.y, self.y1, self.k))
+    }
+
+    /// The same stages, owned.
+    pub(crate) fn to_owned(&self) -> Dopri5Stages<N> {
+        Dopri5Stages {
+            h: self.h,
+            y: *self.y,
+            y1: *self.y1,
+            k: self.k.map(|k| *k),
+            cont: OnceCell::new(),
+        }
+    }
+}
+
+/// [`Dopri5Dense`] owned: a step kept past the observer's call ([`crate::StoredStep`]).
+#[derive(Clone, Debug)]
+pub(crate) struct Dopri5Stages<const N: usize> {
+    pub(crate) h: f64,
+    y: SVector<f64, N>,
+    y1: SVector<f64, N>,
+    k: [SVector<f64, N>; 6],
+    cont: OnceCell<[SVector<f64, N>; 5]>,
+}
+
+impl<const N: usize> Dopri5Stages<N> {
+    /// Takes the stages of `dense` in place of these (no temporary copy of the whole set).
+    pub(crate) fn assign(&mut self, dense: &Dopri5Dense<'_, N>) {
+        self.h = dense.h;
+        self.y = *dense.y;
+        self.y1 = *dense.y1;
+        for (kept, k) in self.k.iter_mut().zip(dense.k) {
+            *kept = *k;
+        }
+        self.cont.take();
+    }
+
+    /// r1..r5 of CONTD5.
+    pub(crate) fn coefficients(&self) -> &[SVector<f64, N>; 5] {
         self.cont.get_or_init(|| {
-            let [k1, k3, k4, k5, k6, k7] = self.k;
-            let h = self.h;
-            let ydiff = self.y1 - self.y;
-            let bspl = k1 * h - ydiff;
-            [
-                *self.y,
-                ydiff,
-                bspl,
-                ydiff - k7 * h - bspl,
-                (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
-            ]
+            let [k1, k3, k4, k5, k6, k7] = &self.k;
+            contd5_coefficients(self.h, &self.y, &self.y1, [k1, k3, k4, k5, k6, k7])
         })
     }
 }

@@ -104,7 +104,7 @@ mod stats;
 use nalgebra::SVector;
 
 pub use bdf::Bdf;
-pub use dense::DenseStep;
+pub use dense::{DenseStep, StoredStep};
 pub use dop853::Dop853;
 pub use dopri5::Dopri5;
 pub use error::OdeError;

@@ -102,3 +102,78 @@ fn rk4_global_order_and_last_step() {
         assert!((3.8..4.2).contains(&q), "{q}");
     }
 }
+
+/// Every accepted step of `solver` on the oscillator over [0, 6]: the stored copy
+/// (`DenseStep::store`) gives the live step's span and the same interpolated values, bit for
+/// bit, at 11 points of the step, and keeps giving them after the next step replaced the
+/// solver's work arrays.
+fn stored_steps_equal_live_ones<S: Solver<2>>(mut solver: S) -> usize {
+    let mut previous: Option<(edl_ode::StoredStep<2>, Vec<Vector2<f64>>)> = None;
+    let mut checked = 0;
+    let points = |t0: f64, t1: f64| (0..=10).map(move |i| t0 + 0.1 * f64::from(i) * (t1 - t0));
+    solver
+        .integrate(&Harmonic, 0.0, exact(0.0), 6.0, &NoEvents, |s| {
+            if let Some((stored, values)) = &previous {
+                let again: Vec<_> = points(stored.t_start(), stored.t_end())
+                    .map(|t| stored.interpolate(t))
+                    .collect();
+                assert_eq!(&again, values, "a stored step changed after the next step");
+                checked += 1;
+            }
+            let stored = s.store();
+            assert_eq!((stored.t_start(), stored.t_end()), (s.t_start(), s.t_end()));
+            let live: Vec<_> = points(s.t_start(), s.t_end())
+                .map(|t| s.interpolate(t))
+                .collect();
+            let kept: Vec<_> = points(s.t_start(), s.t_end())
+                .map(|t| stored.interpolate(t))
+                .collect();
+            assert_eq!(live, kept);
+            previous = Some((stored, live));
+        })
+        .unwrap();
+    checked
+}
+
+#[test]
+fn stored_steps_interpolate_as_the_live_steps() {
+    let opts = || Options::new(1e-8, 1e-10);
+    let counts = [
+        stored_steps_equal_live_ones(Dopri5::new(opts())),
+        stored_steps_equal_live_ones(Dop853::new(opts())),
+        stored_steps_equal_live_ones(Rk4::new(0.05)),
+        stored_steps_equal_live_ones(edl_ode::Bdf::new(opts())),
+    ];
+    println!("steps checked after their successor: {counts:?}");
+    assert!(counts.iter().all(|&n| n >= 10), "{counts:?}");
+}
+
+/// `store_into` keeps, in place, the same step as `store`.
+#[test]
+fn a_step_stored_in_place_equals_a_stored_copy() {
+    for solver in 0..2 {
+        let mut slot = None;
+        let mut steps = 0;
+        let mut check = |s: &edl_ode::DenseStep<'_, 2>| {
+            s.store_into(&mut slot);
+            let (kept, copy) = (slot.as_ref().unwrap(), s.store());
+            for i in 0..=4 {
+                let t = s.t_start() + 0.25 * f64::from(i) * (s.t_end() - s.t_start());
+                assert_eq!(kept.interpolate(t), copy.interpolate(t));
+            }
+            assert_eq!(
+                (kept.t_start(), kept.t_end()),
+                (copy.t_start(), copy.t_end())
+            );
+            steps += 1;
+        };
+        let opts = Options::new(1e-8, 1e-10);
+        if solver == 0 {
+            Dopri5::new(opts).integrate(&Harmonic, 0.0, exact(0.0), 3.0, &NoEvents, &mut check)
+        } else {
+            Dop853::new(opts).integrate(&Harmonic, 0.0, exact(0.0), 3.0, &NoEvents, &mut check)
+        }
+        .unwrap();
+        assert!(steps > 5, "{steps}");
+    }
+}

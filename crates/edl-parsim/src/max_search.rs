@@ -10,6 +10,9 @@
 //! superlinearly (order ≈ 1.32), so the search ends after about 8 evaluations where the golden
 //! section alone needs 34 for the same bracket; the golden steps keep the worst case linear.
 //!
+//! Started from three samples already known around the maximum (two steps' ends and the end
+//! between them, the middle one the highest), the first step is their parabola's vertex.
+//!
 //! It ends when the bracket is below `1e-7·(b − a)` (plus a few ulps of t), as the
 //! golden-section search ParSim used before, or after [`MAX_SEARCH_ITERATIONS`]. Written here
 //! rather than taken from a crate: the function returns a second value (the altitude) that
@@ -25,16 +28,25 @@ pub(crate) const MAX_SEARCH_ITERATIONS: u32 = 100;
 const GOLDEN: f64 = 0.381_966_011_250_105_1;
 
 /// A point of the search: abscissa, value, and the value's companion (the altitude).
-#[derive(Clone, Copy)]
-struct Point {
-    t: f64,
-    value: f64,
-    companion: f64,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Point {
+    pub(crate) t: f64,
+    pub(crate) value: f64,
+    pub(crate) companion: f64,
 }
 
 /// The maximum of `f` on `[a, b]`; `f(t)` gives (value, companion). Returns (t, value,
 /// companion) of the best point evaluated.
-pub(crate) fn brent_max(mut f: impl FnMut(f64) -> (f64, f64), a: f64, b: f64) -> (f64, f64, f64) {
+///
+/// `known`: three points already evaluated, the bracket's ends and one inside above both (two
+/// steps' samples around a sampled maximum). The search then starts from them, its first step
+/// the vertex of their parabola, instead of from one golden-section point.
+pub(crate) fn brent_max(
+    mut f: impl FnMut(f64) -> (f64, f64),
+    a: f64,
+    b: f64,
+    known: Option<[Point; 3]>,
+) -> (f64, f64, f64) {
     let eval = |f: &mut dyn FnMut(f64) -> (f64, f64), t: f64| {
         let (value, companion) = f(t);
         Point {
@@ -45,10 +57,30 @@ pub(crate) fn brent_max(mut f: impl FnMut(f64) -> (f64, f64), a: f64, b: f64) ->
     };
     let (mut lo, mut hi) = (a, b);
     let tol_abs = 0.25e-7 * (b - a);
-    let mut x = eval(&mut f, lo + GOLDEN * (hi - lo));
-    let (mut w, mut v) = (x, x);
     // the last step and the one before it
     let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    let (mut x, mut w, mut v) = match known {
+        Some([left, inner, right])
+            if left.t == a
+                && right.t == b
+                && a < inner.t
+                && inner.t < b
+                && inner.value >= left.value
+                && inner.value >= right.value =>
+        {
+            // a parabolic first step is allowed: the step "before last" is the bracket
+            e = b - a;
+            if left.value >= right.value {
+                (inner, left, right)
+            } else {
+                (inner, right, left)
+            }
+        }
+        _ => {
+            let x = eval(&mut f, lo + GOLDEN * (hi - lo));
+            (x, x, x)
+        }
+    };
     for _ in 0..MAX_SEARCH_ITERATIONS {
         let m = 0.5 * (lo + hi);
         let tol1 = 2.0 * f64::EPSILON * x.t.abs() + tol_abs;
@@ -126,12 +158,12 @@ mod tests {
     fn the_search_ends_on_degenerate_brackets() {
         let a = 1.0_f64;
         let b = a.next_up();
-        let (t, v, _) = brent_max(|t| (-(t - a).powi(2), 0.0), a, b);
+        let (t, v, _) = brent_max(|t| (-(t - a).powi(2), 0.0), a, b, None);
         assert!(t == a || t == b);
         assert!(v <= 0.0);
-        assert_eq!(brent_max(|_| (1.0, 0.0), 5.0, 5.0).1, 1.0);
-        let _ = brent_max(|t| (t, 0.0), 0.0, f64::INFINITY);
-        let _ = brent_max(|_| (f64::NAN, 0.0), 0.0, 1.0);
+        assert_eq!(brent_max(|_| (1.0, 0.0), 5.0, 5.0, None).1, 1.0);
+        let _ = brent_max(|t| (t, 0.0), 0.0, f64::INFINITY, None);
+        let _ = brent_max(|_| (f64::NAN, 0.0), 0.0, 1.0, None);
     }
 
     /// A parabola is found exactly by the parabolic step; the companion comes from the best
@@ -146,6 +178,7 @@ mod tests {
             },
             0.0,
             1.0,
+            None,
         );
         assert!((t - 0.3).abs() < 1e-7, "t = {t}");
         assert!((v - 1.0).abs() < 1e-14);
@@ -176,6 +209,7 @@ mod tests {
                 },
                 a,
                 b,
+                None,
             );
             assert!((t - t_max).abs() < 1e-7 * (b - a), "t = {t}, {t_max}");
             assert!((v - v_max).abs() < 1e-14, "v = {v}, {v_max}");
@@ -187,7 +221,75 @@ mod tests {
     /// tolerance.
     #[test]
     fn an_end_maximum_is_approached() {
-        let (t, v, _) = brent_max(|t| (t, 0.0), 0.0, 1.0);
+        let (t, v, _) = brent_max(|t| (t, 0.0), 0.0, 1.0, None);
         assert!(1.0 - t < 1e-6 && v == t, "t = {t}");
+    }
+
+    /// Started from three known samples around the maximum (the two steps' ends and the
+    /// sample between them), the search finds the same maxima to the same tolerance in fewer
+    /// evaluations, and a known inner point that stays the best is returned with its companion.
+    #[test]
+    fn known_samples_start_the_search_closer() {
+        let point = |f: fn(f64) -> f64, t: f64| Point {
+            t,
+            value: f(t),
+            companion: -t,
+        };
+        for (f, a, m, b, t_max) in [
+            (
+                (|t: f64| t.sin()) as fn(f64) -> f64,
+                1.0,
+                1.4,
+                2.3,
+                std::f64::consts::FRAC_PI_2,
+            ),
+            (|t: f64| t * (-t).exp(), 0.5, 1.1, 1.8, 1.0),
+        ] {
+            let count = |known| {
+                let mut calls = 0;
+                let (t, v, h) = brent_max(
+                    |t| {
+                        calls += 1;
+                        (f(t), -t)
+                    },
+                    a,
+                    b,
+                    known,
+                );
+                assert!((t - t_max).abs() < 1e-7 * (b - a), "t = {t}, {t_max}");
+                assert!((v - f(t_max)).abs() < 1e-14, "v = {v}");
+                assert_eq!(h, -t);
+                calls
+            };
+            let cold = count(None);
+            let warm = count(Some([point(f, a), point(f, m), point(f, b)]));
+            println!("{cold} evaluations from a golden point, {warm} from the samples");
+            assert!(warm < cold, "{warm} vs {cold}");
+        }
+        // a flat top: the known inner point is the answer, with its own companion
+        let (t, v, h) = brent_max(
+            |t| (1.0, 10.0 * t),
+            0.0,
+            1.0,
+            Some([
+                Point {
+                    t: 0.0,
+                    value: 1.0,
+                    companion: 0.0,
+                },
+                Point {
+                    t: 0.5,
+                    value: 1.0,
+                    companion: 5.0,
+                },
+                Point {
+                    t: 1.0,
+                    value: 1.0,
+                    companion: 10.0,
+                },
+            ]),
+        );
+        assert_eq!(v, 1.0);
+        assert_eq!(h, 10.0 * t);
     }
 }

@@ -310,6 +310,10 @@ pub(crate) struct Model<'a> {
     /// [`Planet::height`]: edl_core::planet::Planet::height
     /// [`Planet::local`]: edl_core::planet::Planet::local
     height_memo: Cell<([u64; 3], f64)>,
+    /// In wind, the last position's height and wind (inertial axes), its bits as the key: the
+    /// right-hand side's last evaluation is at the step's end, where the recorder evaluates
+    /// next (the local frame and the wind table are not evaluated twice there).
+    wind_memo: Cell<([u64; 3], f64, Vector3<f64>)>,
     /// First atmosphere failure seen by the right-hand side (altitude, the model's error).
     pub air_error: std::cell::RefCell<Option<(f64, edl_atmos::AtmosError)>>,
 }
@@ -371,6 +375,7 @@ impl<'a> Model<'a> {
             wind_hint: Cell::new(0),
             air_memo: Cell::new((u64::MAX, f64::NAN, f64::NAN)),
             height_memo: Cell::new(([u64::MAX; 3], f64::NAN)),
+            wind_memo: Cell::new(([u64::MAX; 3], f64::NAN, Vector3::zeros())),
             air_error: Default::default(),
         }
     }
@@ -479,13 +484,19 @@ impl<'a> Model<'a> {
         if self.air.wind.is_calm() {
             (h, v_rel, v_rel)
         } else {
+            let key = [r.x.to_bits(), r.y.to_bits(), r.z.to_bits()];
+            let (k, h, w_eci) = self.wind_memo.get();
+            if k == key {
+                return (h, v_rel, v_rel - w_eci);
+            }
             let l = self.geo.planet.local(&r);
             if self.sphere.is_none() {
-                self.height_memo
-                    .set(([r.x.to_bits(), r.y.to_bits(), r.z.to_bits()], l.height_m));
+                self.height_memo.set((key, l.height_m));
             }
             let w = self.air.wind.wind_ned_near(l.height_m, &self.wind_hint);
-            (l.height_m, v_rel, v_rel - l.horizontal(w.x, w.y))
+            let w_eci = l.horizontal(w.x, w.y);
+            self.wind_memo.set((key, l.height_m, w_eci));
+            (l.height_m, v_rel, v_rel - w_eci)
         }
     }
 

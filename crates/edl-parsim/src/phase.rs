@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use edl_ode::{OdeError, Options, Solver, Stats, StopReason};
+use edl_ode::{OdeError, Options, Solver, Stats, StopReason, StoredStep};
 use nalgebra::SVector;
 
 use crate::case::ParSimCase;
@@ -218,10 +218,15 @@ pub(crate) fn integrate_phase<const N: usize, M: PhaseSystem<N>, S: Solver<N>>(
     };
     let t_end = ctx.t_end;
     let mut last_h = 0.0;
+    let mut previous: Option<StoredStep<N>> = None;
     let result = solver.integrate(model, sim.t, y0, t_end, &events, |s| {
         last_h = s.t_end() - s.t_start();
-        rec.step(model, s, t_end);
+        rec.step(model, s, previous.as_ref(), t_end);
+        s.store_into(&mut previous);
     });
+    if let (Ok(_), Some(last)) = (&result, &previous) {
+        rec.finish_phase(model, last);
+    }
     let air_error = model.take_air_error();
     if let Some((t, k, value)) = rec.bad {
         return Err(PhaseFailure::Quantity(t, k, value));

@@ -1,11 +1,23 @@
 //! The recorder of a run: output rows on the `output_step_s` grid, the maxima found on every
 //! accepted step's dense output, and the heat load.
 //!
-//! Maxima: every step's end value is a candidate; where the one-sided finite-difference slopes
-//! at the two ends of a step change sign from + to −, a search on the step's interpolant
-//! ([`crate::max_search`], Brent's method) locates the interior maximum (to 1e-7 of the step). Heat load: the end-corrected trapezoidal rule
-//! h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') per step. The recorder never stores more than
-//! [`MAX_TRAJECTORY_SAMPLES`] rows; the first non-finite quantity is remembered for the error.
+//! Maxima: every step's end value is a candidate. Where the step-end samples of a quantity
+//! rise and then fall (v₍ₙ₋₁₎ < vₙ > v₍ₙ₊₁₎), a search on the interpolants of the two steps
+//! between t₍ₙ₋₁₎ and t₍ₙ₊₁₎ ([`crate::max_search`], Brent's method) locates the interior
+//! maximum (to 1e-7 of the bracket). At a phase's ends, where the samples stop, the one-sided
+//! finite differences over 1e-6 of the step give the direction instead: a quantity rising at
+//! the phase's start counts as risen into it, and one that rose into the phase's end but is
+//! falling there has its maximum searched on the last step. No quantity is evaluated between
+//! samples except at the phases' ends and in the searches.
+//!
+//! Heat load: the end-corrected trapezoidal rule h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') per
+//! step (Euler–Maclaurin: the integral of the cubic Hermite interpolant), the slopes q̇' at
+//! the steps' ends inside a phase those of the cubic through the four samples around each end
+//! (two before it, one after; the parabola through three after a phase's first step), at the
+//! phase's ends the one-sided differences (test `heat_load_converges`: within 1e-4 of a
+//! tight-tolerance run). The recorder never
+//! stores more than [`MAX_TRAJECTORY_SAMPLES`] rows; the first non-finite quantity is
+//! remembered for the error.
 //!
 //! Downrange: the unwrapped angle needs a reference within half a turn. It is computed at every
 //! phase start and at the step ends where the planet-fixed position may have moved by a tenth
@@ -15,9 +27,9 @@
 //! run reads it ([`Recorder::theta_reference`]): the same unwrapped angles as a computation at
 //! every step end, for one atan2 per tenth of ρ travelled instead of one per step.
 
-use edl_ode::DenseStep;
+use edl_ode::{DenseStep, StoredStep};
 
-use crate::max_search::brent_max;
+use crate::max_search::{Point, brent_max};
 
 use nalgebra::{SVector, Vector3};
 
@@ -84,8 +96,14 @@ pub(crate) struct Recorder {
     pub(crate) stage_peaks: Vec<Vec<Best>>,
     /// Each stage's transition in progress: its index in `stage_peaks`.
     transition_of_stage: Vec<usize>,
+    /// The quantities at the last sample (phase start or step end), and its altitude.
     pub(crate) prev_vals: Vec<f64>,
-    pub(crate) heat_at: Option<(f64, f64)>,
+    prev_altitude: f64,
+    /// The quantities at the sample before that in the same phase, and its altitude.
+    older_vals: Vec<f64>,
+    older_altitude: f64,
+    /// The last step's heat load correction, waiting for its end slope.
+    heat_pending: Option<HeatPending>,
     pub(crate) heat_load: f64,
     /// The unwrapped downrange angle at `theta_anchor` (read through
     /// [`Recorder::theta_reference`]).
@@ -115,8 +133,8 @@ pub(crate) struct Recorder {
     pub(crate) vb: Vec<f64>,
     pub(crate) vc: Vec<f64>,
     pub(crate) vg: Vec<f64>,
-    /// d(heat flux)/dt at the end of the last step (at the start of the next).
-    pub(crate) heat_slope: Option<f64>,
+    /// d(heat flux)/dt at the phase's start (its forward difference).
+    heat_slope: f64,
     pub(crate) rising: Vec<bool>,
     pub(crate) slope_known: bool,
     /// The last accepted state (time, state) before any non-finite value: the "last good
@@ -150,7 +168,10 @@ impl Recorder {
             stage_peaks: transitions.iter().map(|&n| vec![none; n]).collect(),
             transition_of_stage: vec![0; n_stages],
             prev_vals: vec![0.0; nq],
-            heat_at: None,
+            prev_altitude: 0.0,
+            older_vals: vec![0.0; nq],
+            older_altitude: 0.0,
+            heat_pending: None,
             heat_load: 0.0,
             theta_ref: theta0,
             theta_anchor: (grid_t0, Vector3::repeat(f64::NAN), f64::NAN),
@@ -170,7 +191,7 @@ impl Recorder {
             vb: vec![0.0; nq],
             vc: vec![0.0; nq],
             vg: vec![0.0; nq],
-            heat_slope: None,
+            heat_slope: 0.0,
             rising: vec![false; nq],
             slope_known: false,
             last: (grid_t0, State::zeros()),
@@ -255,12 +276,13 @@ impl Recorder {
         if self.bad.is_none() {
             self.last = (t, body);
         }
-        self.heat_at = Some((t, vals[Q_HEAT]));
+        self.heat_pending = None;
         self.theta_reference(model.geo());
         self.set_theta(model.geo(), t, &position(&body));
         self.push_row(model, t, y);
         self.tmp_loads = loads;
         self.prev_vals = vals;
+        self.prev_altitude = altitude;
         self.slope_known = false;
     }
 
@@ -311,23 +333,23 @@ impl Recorder {
         }
     }
 
-    /// The maximum of quantity `k` on [a, b] of the step's interpolant ([`brent_max`]).
+    /// The maximum of quantity `k` on [a, b] of the interpolant `state_at` ([`brent_max`]).
     fn search_max<const N: usize, M: PhaseSystem<N>>(
         &mut self,
         model: &M,
-        step: &DenseStep<'_, N>,
+        state_at: impl Fn(f64) -> SVector<f64, N>,
         k: usize,
         a: f64,
         b: f64,
+        known: Option<[Point; 3]>,
     ) {
         let mut loads = std::mem::take(&mut self.tmp_loads);
         let mut vals = std::mem::take(&mut self.vg);
         let f = |t: f64| -> (f64, f64) {
-            let y = step.interpolate(t);
-            let h = model.quantities(t, &y, &mut loads, &mut vals);
+            let h = model.quantities(t, &state_at(t), &mut loads, &mut vals);
             (vals[k], h)
         };
-        let (t, v, h) = brent_max(f, a, b);
+        let (t, v, h) = brent_max(f, a, b, known);
         self.tmp_loads = loads;
         self.vg = vals;
         self.candidate(k, v, t, h);
@@ -341,14 +363,48 @@ impl Recorder {
         );
     }
 
-    /// One accepted step: maxima (endpoint values, and a search for the maximum where the
-    /// one-sided finite-difference slopes at the two ends change sign from + to −), output
-    /// samples, heat load. The slope at a step's start is the previous step's end slope (the
-    /// solution is smooth inside a phase); only a phase's first step differences forward.
+    /// The heat load of a step from `ts` to `te` ending at heat flux `q_end`: its trapezoid
+    /// now, the end correction of the step before it (whose end slope the three samples
+    /// around that end give); this step's correction waits for the next sample or the
+    /// phase's end ([`Recorder::finish_phase`]).
+    fn heat_step(&mut self, ts: f64, te: f64, q_end: f64) {
+        let (before, s_start, q_start) = match self.heat_pending.take() {
+            Some(p) => {
+                // the cubic through the sample before the step (if any), its ends and this end
+                let s1 = match p.before {
+                    Some((t, q)) => lagrange_slope([t, p.t0, p.t1, te], [q, p.q0, p.q1, q_end], 2),
+                    None => lagrange_slope([p.t0, p.t1, te], [p.q0, p.q1, q_end], 1),
+                };
+                self.heat_load += heat_correction(p.t1 - p.t0, p.s0, s1);
+                (Some((p.t0, p.q0)), s1, p.q1)
+            }
+            None => (None, self.heat_slope, self.prev_vals[Q_HEAT]),
+        };
+        self.heat_load += 0.5 * (te - ts) * (q_start + q_end);
+        self.heat_pending = Some(HeatPending {
+            before,
+            t0: ts,
+            q0: q_start,
+            s0: s_start,
+            t1: te,
+            q1: q_end,
+        });
+    }
+
+    /// One accepted step (`previous`: the phase's step before it, if any): maxima, output
+    /// samples, heat load.
+    ///
+    /// Maxima: every step end's value is a candidate. A quantity that rose into the step's
+    /// start (its value there above the sample before, or at a phase's start its forward
+    /// difference positive) and ends the step lower has a maximum between the start of the
+    /// step before and this step's end: a search over the two steps' interpolants locates it.
+    /// A phase's last step is checked by [`Recorder::finish_phase`] with the one-sided
+    /// difference at its end.
     pub(crate) fn step<const N: usize, M: PhaseSystem<N>>(
         &mut self,
         model: &M,
         step: &DenseStep<'_, N>,
+        previous: Option<&StoredStep<N>>,
         phase_end: f64,
     ) {
         let ts = step.t_start();
@@ -357,34 +413,26 @@ impl Recorder {
         if h <= 0.0 {
             return;
         }
-        let delta = 1e-6 * h;
         let mut loads = std::mem::take(&mut self.tmp_loads);
-        let mut va = std::mem::take(&mut self.va);
-        let mut vb = std::mem::take(&mut self.vb);
         let mut vc = std::mem::take(&mut self.vc);
         // the step's end first: the right-hand side has just been evaluated there (the
         // model's memos serve it)
         let alt_e = model.quantities(te, step.y_end(), &mut loads, &mut vc);
         if !self.slope_known {
+            // a phase's first step: the slopes at its start by forward differences
+            let delta = SLOPE_STEP * h;
+            let mut va = std::mem::take(&mut self.va);
             let ya = step.interpolate(ts + delta);
             model.quantities(ts + delta, &ya, &mut loads, &mut va);
             for ((r, a), p) in self.rising.iter_mut().zip(&va).zip(&self.prev_vals) {
                 *r = a > p;
             }
-            self.heat_slope = Some((va[Q_HEAT] - self.prev_vals[Q_HEAT]) / delta);
+            self.heat_slope = (va[Q_HEAT] - self.prev_vals[Q_HEAT]) / delta;
+            self.va = va;
             self.slope_known = true;
         }
-        let yb = step.interpolate(te - delta);
-        model.quantities(te - delta, &yb, &mut loads, &mut vb);
         self.tmp_loads = loads;
-        // heat load: the corrected trapezoidal rule (Euler–Maclaurin with the end slopes,
-        // fourth order like Simpson's): h/2·(f0 + f1) + h²/12·(f0' − f1')
-        let q_start = self.heat_at.map_or(self.prev_vals[Q_HEAT], |(_, q)| q);
-        let slope_e = (vc[Q_HEAT] - vb[Q_HEAT]) / delta;
-        let slope_s = self.heat_slope.unwrap_or(slope_e);
-        self.heat_load += 0.5 * h * (q_start + vc[Q_HEAT]) + h * h / 12.0 * (slope_s - slope_e);
-        self.heat_slope = Some(slope_e);
-        self.heat_at = Some((te, vc[Q_HEAT]));
+        self.heat_step(ts, te, vc[Q_HEAT]);
         let body_end = model.body_state(step.y_end());
         self.follow_downrange(model.geo(), te, &position(&body_end));
         self.check_finite(te, &vc);
@@ -392,18 +440,47 @@ impl Recorder {
             self.last = (te, body_end);
         }
         // The searches first (each changes only its own quantity's maximum), then every
-        // quantity's end value as a candidate and its new slope sign: the same maxima as one
+        // quantity's end value as a candidate and its new direction: the same maxima as one
         // pass per quantity, without the bounds checks of indexing four arrays.
+        let from_t = previous.map_or(ts, StoredStep::t_start);
         let mut from = 0;
-        while let Some(k) = (from..self.nq).find(|&k| self.rising[k] && vc[k] < vb[k]) {
-            self.search_max(model, step, k, ts, te);
+        while let Some(k) = (from..self.nq).find(|&k| self.rising[k] && vc[k] < self.prev_vals[k]) {
+            let state_at = |t: f64| match previous {
+                Some(p) if t < ts => p.interpolate(t),
+                _ => step.interpolate(t),
+            };
+            // the three samples: the bracket's ends and the highest between them
+            let known = previous.map(|_| {
+                [
+                    Point {
+                        t: from_t,
+                        value: self.older_vals[k],
+                        companion: self.older_altitude,
+                    },
+                    Point {
+                        t: ts,
+                        value: self.prev_vals[k],
+                        companion: self.prev_altitude,
+                    },
+                    Point {
+                        t: te,
+                        value: vc[k],
+                        companion: alt_e,
+                    },
+                ]
+            });
+            self.search_max(model, state_at, k, from_t, te, known);
             from = k + 1;
         }
-        for (((best, rising), &c), &b) in
-            self.best.iter_mut().zip(&mut self.rising).zip(&vc).zip(&vb)
+        for (((best, rising), &c), &p) in self
+            .best
+            .iter_mut()
+            .zip(&mut self.rising)
+            .zip(&vc)
+            .zip(&self.prev_vals)
         {
             best.offer(c, te, alt_e);
-            *rising = c > b;
+            *rising = c > p;
         }
         for ((peaks, &j), &c) in self
             .stage_peaks
@@ -448,9 +525,123 @@ impl Recorder {
                 i = i.saturating_add(1);
             }
         }
+        std::mem::swap(&mut self.older_vals, &mut self.prev_vals);
         self.prev_vals.copy_from_slice(&vc);
-        self.va = va;
-        self.vb = vb;
+        self.older_altitude = self.prev_altitude;
+        self.prev_altitude = alt_e;
         self.vc = vc;
+    }
+
+    /// A phase's end after its `last` step: the one-sided differences at the step's end give
+    /// the heat flux's end slope (the last step's heat correction) and each quantity that
+    /// rose into the end but was falling there a search on the last step.
+    pub(crate) fn finish_phase<const N: usize, M: PhaseSystem<N>>(
+        &mut self,
+        model: &M,
+        last: &StoredStep<N>,
+    ) {
+        let (ts, te) = (last.t_start(), last.t_end());
+        let Some(pending) = self.heat_pending.take() else {
+            return;
+        };
+        if te - ts <= 0.0 {
+            return;
+        }
+        let delta = SLOPE_STEP * (te - ts);
+        let mut loads = std::mem::take(&mut self.tmp_loads);
+        let mut vb = std::mem::take(&mut self.vb);
+        let yb = last.interpolate(te - delta);
+        model.quantities(te - delta, &yb, &mut loads, &mut vb);
+        self.tmp_loads = loads;
+        let slope_end = (self.prev_vals[Q_HEAT] - vb[Q_HEAT]) / delta;
+        self.heat_load += heat_correction(pending.t1 - pending.t0, pending.s0, slope_end);
+        let mut from = 0;
+        while let Some(k) = (from..self.nq).find(|&k| self.rising[k] && self.prev_vals[k] < vb[k]) {
+            self.search_max(model, |t| last.interpolate(t), k, ts, te, None);
+            from = k + 1;
+        }
+        self.vb = vb;
+    }
+}
+
+/// The one-sided difference step of the slopes at a phase's ends, relative to the step.
+const SLOPE_STEP: f64 = 1e-6;
+
+/// A step's heat load waiting for the heat flux's slope at its end: from (t0, q0) with slope
+/// s0 to (t1, q1), the phase's sample before it (if any) in `before`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct HeatPending {
+    before: Option<(f64, f64)>,
+    t0: f64,
+    q0: f64,
+    s0: f64,
+    t1: f64,
+    q1: f64,
+}
+
+/// The end correction h²/12·(f0' − f1') of the trapezoidal rule over a step of size `h` with
+/// end slopes `s0`, `s1` (Euler–Maclaurin: the integral of the cubic Hermite interpolant).
+#[inline]
+fn heat_correction(h: f64, s0: f64, s1: f64) -> f64 {
+    h * h / 12.0 * (s0 - s1)
+}
+
+/// The slope at `t[j]` of the polynomial through the samples (t, q) (Lagrange's form:
+/// L_j'(t_j) = Σ_{m≠j} 1/(t_j − t_m), L_i'(t_j) = Π_{m≠i,j} (t_j − t_m) / Π_{m≠i} (t_i − t_m)),
+/// of order n − 1 for n samples.
+#[inline]
+fn lagrange_slope<const K: usize>(t: [f64; K], q: [f64; K], j: usize) -> f64 {
+    let mut slope = 0.0;
+    for i in 0..K {
+        let weight = if i == j {
+            (0..K)
+                .filter(|&m| m != j)
+                .map(|m| 1.0 / (t[j] - t[m]))
+                .sum()
+        } else {
+            let num: f64 = (0..K)
+                .filter(|&m| m != i && m != j)
+                .map(|m| t[j] - t[m])
+                .product();
+            let den: f64 = (0..K).filter(|&m| m != i).map(|m| t[i] - t[m]).product();
+            num / den
+        };
+        slope += weight * q[i];
+    }
+    slope
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The slopes of polynomials up to the stencil's order are exact (to rounding) on uneven
+    /// samples: a quadratic from three samples, a cubic from four, at every node.
+    #[test]
+    fn lagrange_slopes_are_exact_for_polynomials_of_their_order() {
+        let t = [0.3, 0.7, 1.6, 2.0];
+        let cubic = |x: f64| 2.0 - 3.0 * x + 0.5 * x * x - 1.25 * x * x * x;
+        let cubic_slope = |x: f64| -3.0 + x - 3.75 * x * x;
+        for j in 0..4 {
+            let s = lagrange_slope(t, t.map(cubic), j);
+            assert!((s - cubic_slope(t[j])).abs() < 1e-12, "{j}: {s}");
+        }
+        let quad = |x: f64| 1.0 + 4.0 * x - 2.5 * x * x;
+        let t3 = [0.3, 0.7, 1.6];
+        for j in 0..3 {
+            let s = lagrange_slope(t3, t3.map(quad), j);
+            assert!((s - (4.0 - 5.0 * t3[j])).abs() < 1e-12, "{j}: {s}");
+        }
+    }
+
+    /// The corrected trapezoidal rule with exact end slopes integrates a cubic exactly.
+    #[test]
+    fn the_corrected_trapezoid_integrates_a_cubic() {
+        let (a, b) = (0.4_f64, 1.9_f64);
+        let f = |x: f64| x * x * x - 2.0 * x;
+        let df = |x: f64| 3.0 * x * x - 2.0;
+        let integral = |x: f64| x.powi(4) / 4.0 - x * x;
+        let rule = 0.5 * (b - a) * (f(a) + f(b)) + heat_correction(b - a, df(a), df(b));
+        assert!((rule - (integral(b) - integral(a))).abs() < 1e-13, "{rule}");
     }
 }
