@@ -167,30 +167,53 @@ impl Schema {
         inputs: Vec<f64>,
         result: Result<(serde_json::Value, usize), RunFailure>,
     ) -> CompactRun {
+        self.compact_metrics(index, inputs, |_, f| {
+            result.map(|(summary, warnings)| {
+                crate::metrics::visit(&summary, f);
+                warnings
+            })
+        })
+    }
+
+    /// Run `index` with `inputs` reduced to the schema's columns from the metrics `run` (given
+    /// the inputs) hands to its visitor (in any order) and the warning count it returns, or its
+    /// failure:
+    /// [`Schema::compact_summary`] without a summary value ([`crate::sim::Simulator::run_metrics`]).
+    pub fn compact_metrics(
+        &self,
+        index: usize,
+        inputs: Vec<f64>,
+        run: impl FnOnce(&[f64], &mut dyn FnMut(&str, f64, bool)) -> Result<usize, RunFailure>,
+    ) -> CompactRun {
         let mut values = vec![ABSENT; self.names.len()];
         let mut extras = Vec::new();
-        let (warnings, failure) = match result {
-            Ok((summary, warnings)) => {
-                let mut position = 0;
-                crate::metrics::visit(&summary, &mut |name, value, is_check| {
-                    // As in `compact`: the nominal's order first, then by name.
-                    let c = match self.names.get(position) {
-                        Some(n) if n == name => Some(position),
-                        _ => self.column.get(name).copied(),
-                    };
-                    match c {
-                        Some(c) => values[c] = value,
-                        None => extras.push(Metric {
-                            name: name.to_string(),
-                            value,
-                            is_check,
-                        }),
-                    }
-                    position += 1;
-                });
-                (warnings, None)
+        let mut position = 0;
+        let result = run(&inputs, &mut |name, value, is_check| {
+            // As in `compact`: the nominal's order first, then by name.
+            let c = match self.names.get(position) {
+                Some(n) if n == name => Some(position),
+                _ => self.column.get(name).copied(),
+            };
+            match c {
+                Some(c) => {
+                    values[c] = value;
+                    position = c + 1;
+                }
+                None => extras.push(Metric {
+                    name: name.to_string(),
+                    value,
+                    is_check,
+                }),
             }
-            Err(f) => (0, Some(f)),
+        });
+        let (warnings, failure) = match result {
+            Ok(warnings) => (warnings, None),
+            Err(f) => {
+                // a failed run has no metrics (a visitor may have been called before the failure)
+                values.fill(ABSENT);
+                extras.clear();
+                (0, Some(f))
+            }
         };
         CompactRun {
             index,

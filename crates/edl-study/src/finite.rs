@@ -25,7 +25,8 @@ impl fmt::Display for NonFinite {
 
 impl std::error::Error for NonFinite {}
 
-fn check<T: Serialize + ?Sized>(value: &T) -> Result<(), NonFinite> {
+/// An error naming the path of the first non-finite number of `value`, if it holds one.
+pub fn check<T: Serialize + ?Sized>(value: &T) -> Result<(), NonFinite> {
     match first_non_finite(value) {
         None => Ok(()),
         Some((path, v)) => {

@@ -82,6 +82,7 @@ pub mod landing_outputs;
 pub mod load;
 pub mod map_features;
 pub mod merge_error;
+pub mod metric_walk;
 pub mod metrics;
 pub mod output;
 pub mod override_value;

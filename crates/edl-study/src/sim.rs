@@ -78,6 +78,28 @@ pub trait Simulator: Send + Sync + fmt::Debug {
     fn check_files(&self, case: &Value) -> Result<(), RunFailure> {
         self.check(case)
     }
+    /// Deserialises, validates and runs a case; calls `f(name, value, is_check)` for each
+    /// metric of its summary (those of [`crate::metrics::visit`] on [`Simulator::run`]'s
+    /// value, in any order) and returns the summary's number of warnings. The default goes
+    /// through that value; a simulator with a typed summary walks it directly
+    /// ([`TypedSim::with_metrics`]).
+    fn run_metrics(
+        &self,
+        case: &Value,
+        f: &mut dyn FnMut(&str, f64, bool),
+    ) -> Result<usize, RunFailure> {
+        let summary = self.run(case)?;
+        crate::metrics::visit(&summary, f);
+        Ok(warning_count(&summary))
+    }
+}
+
+/// The number of warnings of a summary value (its top-level `warnings` array).
+pub fn warning_count(summary: &Value) -> usize {
+    summary
+        .get("warnings")
+        .and_then(Value::as_array)
+        .map_or(0, Vec::len)
 }
 
 /// How a [`TypedSim`] runs a typed case.
@@ -97,6 +119,15 @@ impl<C> Clone for RunFn<C> {
 
 impl<C> Copy for RunFn<C> {}
 
+/// A run whose summary's metrics go to a visitor ([`Simulator::run_metrics`]): the case, the
+/// folder, the sounding cache and the visitor; returns the summary's number of warnings.
+type MetricsFn<C> = fn(
+    &C,
+    Option<&Path>,
+    &SoundingCache,
+    &mut dyn FnMut(&str, f64, bool),
+) -> Result<usize, SimFailure>;
+
 /// A case's validation with its files read, relative paths against a folder.
 type ValidateIn<C> = fn(&C, Option<&Path>) -> Result<(), SimFailure>;
 
@@ -110,6 +141,8 @@ pub struct TypedSim<C> {
     /// The validation with files read, against the base folder (None: `validate`).
     validate_in: Option<ValidateIn<C>>,
     run: RunFn<C>,
+    /// The run with its metrics walked from the typed summary (None: through `run`'s value).
+    metrics: Option<MetricsFn<C>>,
     base_dir: Option<PathBuf>,
     /// The sounding files of all runs through this simulator, parsed once.
     soundings: SoundingCache,
@@ -137,6 +170,7 @@ impl<C> TypedSim<C> {
             validate,
             validate_in: None,
             run: RunFn::Plain(run),
+            metrics: None,
             base_dir: None,
             soundings: SoundingCache::new(),
             _case: PhantomData,
@@ -158,6 +192,7 @@ impl<C> TypedSim<C> {
             validate,
             validate_in: None,
             run: RunFn::InDir(run),
+            metrics: None,
             base_dir: None,
             soundings: SoundingCache::new(),
             _case: PhantomData,
@@ -169,6 +204,14 @@ impl<C> TypedSim<C> {
     /// [`Simulator::check_files`].
     pub fn with_file_check(mut self, validate_in: ValidateIn<C>) -> Self {
         self.validate_in = Some(validate_in);
+        self
+    }
+
+    /// The same simulator running a study's cases with `metrics` (the run with its summary's
+    /// metrics walked from the typed summary, [`crate::metric_walk`]), for
+    /// [`Simulator::run_metrics`]: the same metrics as `run`'s value, without building it.
+    pub fn with_metrics(mut self, metrics: MetricsFn<C>) -> Self {
+        self.metrics = Some(metrics);
         self
     }
 
@@ -222,6 +265,21 @@ impl<C: DeserializeOwned> Simulator for TypedSim<C> {
         }
         .map_err(|e| RunFailure::failed(&*e))
     }
+
+    fn run_metrics(
+        &self,
+        case: &Value,
+        f: &mut dyn FnMut(&str, f64, bool),
+    ) -> Result<usize, RunFailure> {
+        let Some(metrics) = self.metrics else {
+            let summary = self.run(case)?;
+            crate::metrics::visit(&summary, f);
+            return Ok(warning_count(&summary));
+        };
+        let typed = self.typed(case)?;
+        metrics(&typed, self.base_dir.as_deref(), &self.soundings, f)
+            .map_err(|e| RunFailure::failed(&*e))
+    }
 }
 
 /// The ParSim simulator (relative paths against the working directory; see
@@ -237,6 +295,10 @@ pub fn parsim() -> TypedSim<edl_parsim::ParSimCase> {
             summary_value(&summary)
         },
     )
+    .with_metrics(|c, dir, soundings, f| {
+        let summary = edl_parsim::run_summary_shared(c, dir, soundings)?;
+        summary_metrics(&summary, f)
+    })
     .with_file_check(|c, dir| Ok(c.validate_in(dir)?))
 }
 
@@ -251,6 +313,10 @@ pub fn tumsim() -> TypedSim<edl_tumsim::TumSimCase> {
             summary_value(out.summary())
         },
     )
+    .with_metrics(|c, dir, soundings, f| {
+        let out = edl_tumsim::run_shared(c, dir, soundings)?;
+        summary_metrics(out.summary(), f)
+    })
     .with_file_check(|c, dir| Ok(c.validate_in(dir)?))
 }
 
@@ -266,12 +332,26 @@ pub fn flight() -> TypedSim<edl_flight::FlightCase> {
             summary_value(out.summary())
         },
     )
+    .with_metrics(|c, dir, soundings, f| {
+        let out = edl_flight::run_shared(c, dir, soundings)?;
+        summary_metrics(out.summary(), f)
+    })
     .with_file_check(|c, dir| Ok(c.validate_in(dir)?))
 }
 
 /// A run's summary as a JSON value, refused if it holds a non-finite number.
 fn summary_value<S: serde::Serialize>(summary: &S) -> Result<Value, SimFailure> {
     crate::finite::to_value(summary).map_err(|e| format!("the summary: {e}").into())
+}
+
+/// A run's summary's metrics to `f` and its number of warnings ([`crate::metric_walk`]),
+/// refused as [`summary_value`] refuses it.
+fn summary_metrics<S: serde::Serialize>(
+    summary: &S,
+    f: &mut dyn FnMut(&str, f64, bool),
+) -> Result<usize, SimFailure> {
+    crate::finite::check(summary).map_err(|e| format!("the summary: {e}"))?;
+    crate::metric_walk::visit_serialize(summary, f).map_err(|e| format!("the summary: {e}").into())
 }
 
 pub mod toy {

@@ -534,16 +534,31 @@ impl Study {
     /// [`Study::evaluate_in`] before the flattening: the run's summary value and its number of
     /// warnings, or why it has none.
     fn summary_in(&self, case: &mut Value, inputs: &[f64]) -> Result<(Value, usize), RunFailure> {
+        self.apply(case, inputs)?;
+        let summary = self.sim.run(case)?;
+        let warnings = crate::sim::warning_count(&summary);
+        Ok((summary, warnings))
+    }
+
+    /// Writes the parameters into `case` (as [`Study::summary_in`]) and runs it, its metrics
+    /// to `f` ([`Simulator::run_metrics`]); returns the summary's number of warnings.
+    fn metrics_in(
+        &self,
+        case: &mut Value,
+        inputs: &[f64],
+        f: &mut dyn FnMut(&str, f64, bool),
+    ) -> Result<usize, RunFailure> {
+        self.apply(case, inputs)?;
+        self.sim.run_metrics(case, f)
+    }
+
+    /// Writes the run's parameter values into `case`.
+    fn apply(&self, case: &mut Value, inputs: &[f64]) -> Result<(), RunFailure> {
         for (p, &x) in self.params.iter().zip(inputs) {
             p.apply(case, x)
                 .map_err(|e| RunFailure::Invalid(e.to_string()))?;
         }
-        let summary = self.sim.run(case)?;
-        let warnings = summary
-            .get("warnings")
-            .and_then(Value::as_array)
-            .map_or(0, Vec::len);
-        Ok((summary, warnings))
+        Ok(())
     }
 
     /// The nominal run.
@@ -642,8 +657,8 @@ impl Study {
     }
 
     /// [`Study::execute_chunks`] with each run reduced to `schema`'s columns on its worker
-    /// ([`Schema::compact_summary`]: the [`Schema::compact`] of its record, without the
-    /// record's metric names).
+    /// ([`Schema::compact_metrics`]: the [`Schema::compact`] of its record, without the
+    /// record's metric names, nor a summary value: [`Simulator::run_metrics`]).
     pub fn execute_compact(
         &self,
         range: Range<usize>,
@@ -654,8 +669,7 @@ impl Study {
     ) -> bool {
         let run = |case: &mut Value, i: usize| {
             let inputs = self.inputs(i);
-            let result = self.summary_in(case, &inputs);
-            schema.compact_summary(i, inputs, result)
+            schema.compact_metrics(i, inputs, |inputs, f| self.metrics_in(case, inputs, f))
         };
         self.in_chunks(range, cancel, &mut |chunk| {
             sink(self.execute_map(chunk, progress, &run));
