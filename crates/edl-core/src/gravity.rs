@@ -190,9 +190,11 @@ pub fn j2_acceleration(mu_m3_s2: f64, j2: f64, radius_m: f64, r: &Vector3<f64>) 
         return Vector3::zeros();
     }
     let rn = r2.sqrt();
+    // the point mass's factor exactly (J2 = 0 gives its bits), 1/|r|² once for the rest
     let k = -mu_m3_s2 / (r2 * rn);
-    let c = 1.5 * j2 * radius_m * radius_m / r2;
-    let z2 = 5.0 * r.z * r.z / r2;
+    let inv_r2 = 1.0 / r2;
+    let c = 1.5 * j2 * radius_m * radius_m * inv_r2;
+    let z2 = 5.0 * r.z * r.z * inv_r2;
     let fxy = 1.0 - c * (z2 - 1.0);
     let fz = 1.0 - c * (z2 - 3.0);
     Vector3::new(k * r.x * fxy, k * r.y * fxy, k * r.z * fz)

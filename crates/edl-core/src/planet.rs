@@ -197,8 +197,11 @@ pub fn fast_geodetic(e: &Ellipsoid, r: &Vector3<f64>) -> FastGeodetic {
     let a = e.semi_major_axis_m;
     let f = e.flattening;
     let p = (r.x * r.x + r.y * r.y).sqrt();
+    // each normalisation by one division and two products (the hot path of the right-hand
+    // side: a division costs several products)
     let (sin_lon, cos_lon) = if p > 0.0 {
-        (r.y / p, r.x / p)
+        let inv_p = 1.0 / p;
+        (r.y * inv_p, r.x * inv_p)
     } else {
         (0.0, 1.0)
     };
@@ -227,12 +230,12 @@ pub fn fast_geodetic(e: &Ellipsoid, r: &Vector3<f64>) -> FastGeodetic {
     let ep2 = e2 / (1.0 - e2);
     // Parametric latitude β from tan β = z / ((1 − f) p), then one Bowring update.
     let (cb, sb) = ((1.0 - f) * p, r.z);
-    let n = (cb * cb + sb * sb).sqrt();
-    let (cb, sb) = (cb / n, sb / n);
+    let inv_n = 1.0 / (cb * cb + sb * sb).sqrt();
+    let (cb, sb) = (cb * inv_n, sb * inv_n);
     let num = r.z + ep2 * b * sb * sb * sb;
     let den = p - e2 * a * cb * cb * cb;
-    let m = (num * num + den * den).sqrt();
-    let (sin_lat, cos_lat) = (num / m, den / m);
+    let inv_m = 1.0 / (num * num + den * den).sqrt();
+    let (sin_lat, cos_lat) = (num * inv_m, den * inv_m);
     let height_m = p * cos_lat + r.z * sin_lat - a * (1.0 - e2 * sin_lat * sin_lat).sqrt();
     FastGeodetic {
         height_m,

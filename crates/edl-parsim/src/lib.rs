@@ -156,11 +156,14 @@
 //! ### Maxima on the dense output
 //! Speed, Mach, q, heat flux, deceleration, body drag, total force and every stage's load are
 //! maximised over the continuous solution, not over the samples: every step's end value is a
-//! candidate, and where the one-sided slopes at the two ends of a step change sign from + to −
-//! a search on the step's interpolant (Brent's method: parabolic steps with golden-section
-//! safeguards) locates the interior maximum (to 1e-7 of the step). The heat load is integrated step by step with the end-corrected trapezoidal rule
-//! h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') (Euler–Maclaurin, fourth order, the slopes from the
-//! same one-sided differences).
+//! candidate, and where a quantity's step-end samples rise and then fall (vₙ₋₁ < vₙ > vₙ₊₁)
+//! a search on the two steps' interpolants between tₙ₋₁ and tₙ₊₁ (Brent's method: parabolic
+//! steps from the three samples, golden-section safeguards) locates the interior maximum (to
+//! 1e-7 of the bracket); at a phase's start and end the one-sided differences over 1e-6 of the
+//! step give the direction the samples cannot. The heat load is integrated step by step with
+//! the end-corrected trapezoidal rule h/2·(q̇₀ + q̇₁) + h²/12·(q̇₀' − q̇₁') (Euler–Maclaurin:
+//! the integral of the cubic Hermite interpolant), the end slopes from the cubic through four
+//! step-end samples (the one-sided differences at a phase's ends).
 //!
 //! ## Case file
 //!

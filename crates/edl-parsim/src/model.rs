@@ -290,6 +290,8 @@ pub(crate) struct Model<'a> {
     /// as [`edl_core::planet::Planet::height`] and `gravity`, one square root fewer).
     sphere: Option<(f64, f64)>,
     pub mass: f64,
+    /// 1 / `mass` (the right-hand side multiplies).
+    inv_mass: f64,
     pub body_area: f64,
     pub body_on: bool,
     pub body_cd: BodyCd<'a>,
@@ -365,6 +367,7 @@ impl<'a> Model<'a> {
                 _ => None,
             },
             mass,
+            inv_mass: 1.0 / mass,
             body_area: body.area_m2(),
             body_on: cfg.body_on,
             body_cd: BodyCd::resolve(&body.drag, cfg.body_alpha),
@@ -648,7 +651,7 @@ impl edl_ode::OdeSystem<6> for Model<'_> {
         let (rho, a) = self.air_at(h);
         let speed = va.norm();
         let mach = if a > 0.0 { speed / a } else { 0.0 };
-        let k = 0.5 * rho * speed * self.drag_area(t, mach) / self.mass;
+        let k = 0.5 * rho * speed * self.drag_area(t, mach) * self.inv_mass;
         State::new(
             y[3],
             y[4],
