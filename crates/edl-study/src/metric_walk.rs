@@ -13,7 +13,10 @@
 //! the JSON path on every simulator's summary).
 //!
 //! Written by hand: serde_json has no visitor over a value's serialization, and the naming
-//! (an element named by one of its own fields, seen before its other fields) is edl's.
+//! (an element named by one of its own fields, seen before its other fields) is edl's. It is
+//! a serializer like [`edl_core::finite::first_non_finite`]'s walker, which it does not reuse:
+//! that one names elements by index and stops at the first non-finite number, this one names
+//! them by label, reports booleans and must mirror serde_json's value for every serde form.
 
 use std::fmt;
 
@@ -117,7 +120,7 @@ impl<'w, 'f> Compound<'w, 'f> {
     /// An array element: named `[label]` by its string field `name`, else `[index]`.
     fn element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
         let len = self.walker.name.len();
-        match value.serialize(NameProbe) {
+        match value.serialize(Probe::Element) {
             Ok(Some(label)) => {
                 self.walker.name.push('[');
                 self.walker.name.push_str(&label);
@@ -269,49 +272,46 @@ impl<'w, 'f> ser::Serializer for &'w mut Walker<'f> {
     }
 }
 
-impl ser::SerializeSeq for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
+/// The walk's array-like compounds: each element named by [`Compound::element`].
+macro_rules! elements {
+    ($($tr:ident: $method:ident),*) => {
+        $(impl ser::$tr for Compound<'_, '_> {
+            type Ok = ();
+            type Error = Failed;
+            fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
+                self.element(value)
+            }
+            fn end(self) -> Result<(), Failed> {
+                Compound::end(self)
+            }
+        })*
+    };
 }
 
-impl ser::SerializeTuple for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
+elements!(SerializeSeq: serialize_element, SerializeTuple: serialize_element,
+    SerializeTupleStruct: serialize_field, SerializeTupleVariant: serialize_field);
+
+/// The walk's object-like compounds: each field under its key.
+macro_rules! fields {
+    ($($tr:ident),*) => {
+        $(impl ser::$tr for Compound<'_, '_> {
+            type Ok = ();
+            type Error = Failed;
+            fn serialize_field<T: Serialize + ?Sized>(
+                &mut self,
+                key: &'static str,
+                value: &T,
+            ) -> Result<(), Failed> {
+                self.walker.keyed(key, value)
+            }
+            fn end(self) -> Result<(), Failed> {
+                Compound::end(self)
+            }
+        })*
+    };
 }
 
-impl ser::SerializeTupleStruct for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
-
-impl ser::SerializeTupleVariant for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
+fields!(SerializeStruct, SerializeStructVariant);
 
 impl ser::SerializeMap for Compound<'_, '_> {
     type Ok = ();
@@ -323,36 +323,6 @@ impl ser::SerializeMap for Compound<'_, '_> {
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
         let key = self.key.take().unwrap_or_default();
         self.walker.keyed(&key, value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
-
-impl ser::SerializeStruct for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), Failed> {
-        self.walker.keyed(key, value)
-    }
-    fn end(self) -> Result<(), Failed> {
-        Compound::end(self)
-    }
-}
-
-impl ser::SerializeStructVariant for Compound<'_, '_> {
-    type Ok = ();
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), Failed> {
-        self.walker.keyed(key, value)
     }
     fn end(self) -> Result<(), Failed> {
         Compound::end(self)
@@ -472,104 +442,35 @@ impl ser::Serializer for KeyText {
     }
 }
 
-/// An array element's label: its string field `name` when it is an object (a struct or a
-/// map) that has one, the only fields looked at; `None` otherwise (the element is then
-/// named by its index, and serialized only by the walk).
-struct NameProbe;
-
-/// The label itself: a string (through `Option` and newtypes), `None` for any other value.
-struct LabelText;
+/// An array element's label, looked for at two levels: [`Probe::Element`], the element, whose
+/// string field `name` is the label when it is an object (a struct or a map) that has one;
+/// [`Probe::Name`], that field's value, the label when it is a string (through `Option` and
+/// newtypes). Anything else has no label (the element is then named by its index); only the
+/// element's fields are looked at, not serialized.
+#[derive(Clone, Copy, PartialEq)]
+enum Probe {
+    Element,
+    Name,
+}
 
 macro_rules! no_label {
-    ($ok:ty; $($name:ident($($arg:ty),*)),*) => {
-        $(fn $name(self, $(_: $arg),*) -> Result<$ok, Failed> { Ok(None) })*
+    ($($name:ident($($arg:ty),*)),*) => {
+        $(fn $name(self, $(_: $arg),*) -> Result<Option<String>, Failed> { Ok(None) })*
     };
 }
 
 /// Only the label is kept: every other part of the probed value is skipped.
 struct Skip<T>(T);
 
-impl ser::Serializer for LabelText {
-    type Ok = Option<String>;
-    type Error = Failed;
-    type SerializeSeq = Skip<()>;
-    type SerializeTuple = Skip<()>;
-    type SerializeTupleStruct = Skip<()>;
-    type SerializeTupleVariant = Skip<()>;
-    type SerializeMap = Skip<()>;
-    type SerializeStruct = Skip<()>;
-    type SerializeStructVariant = Skip<()>;
-
-    no_label!(Option<String>; serialize_bool(bool), serialize_i8(i8), serialize_i16(i16),
-        serialize_i32(i32), serialize_i64(i64), serialize_u8(u8), serialize_u16(u16),
-        serialize_u32(u32), serialize_u64(u64), serialize_f32(f32), serialize_f64(f64),
-        serialize_char(char), serialize_bytes(&[u8]), serialize_none(), serialize_unit(),
-        serialize_unit_struct(&'static str), serialize_unit_variant(&'static str, u32, &'static str));
-
-    fn serialize_str(self, v: &str) -> Result<Option<String>, Failed> {
-        Ok(Some(v.to_string()))
-    }
-    fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<Option<String>, Failed> {
-        value.serialize(self)
-    }
-    fn serialize_newtype_struct<T: Serialize + ?Sized>(
-        self,
-        _n: &'static str,
-        value: &T,
-    ) -> Result<Option<String>, Failed> {
-        value.serialize(self)
-    }
-    fn serialize_newtype_variant<T: Serialize + ?Sized>(
-        self,
-        _n: &'static str,
-        _i: u32,
-        _v: &'static str,
-        _value: &T,
-    ) -> Result<Option<String>, Failed> {
-        Ok(None)
-    }
-    fn serialize_seq(self, _len: Option<usize>) -> Result<Skip<()>, Failed> {
-        Ok(Skip(()))
-    }
-    fn serialize_tuple(self, _len: usize) -> Result<Skip<()>, Failed> {
-        Ok(Skip(()))
-    }
-    fn serialize_tuple_struct(self, _n: &'static str, _len: usize) -> Result<Skip<()>, Failed> {
-        Ok(Skip(()))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _n: &'static str,
-        _i: u32,
-        _v: &'static str,
-        _len: usize,
-    ) -> Result<Skip<()>, Failed> {
-        Ok(Skip(()))
-    }
-    fn serialize_map(self, _len: Option<usize>) -> Result<Skip<()>, Failed> {
-        Ok(Skip(()))
-    }
-    fn serialize_struct(self, _n: &'static str, _len: usize) -> Result<Skip<()>, Failed> {
-        Ok(Skip(()))
-    }
-    fn serialize_struct_variant(
-        self,
-        _n: &'static str,
-        _i: u32,
-        _v: &'static str,
-        _len: usize,
-    ) -> Result<Skip<()>, Failed> {
-        Ok(Skip(()))
-    }
-}
-
-/// The probe's object: the label found so far, and whether the map key just seen is `name`.
+/// The probed object: the label found so far, whether the map key just seen is `name`, and
+/// whether this level looks for it ([`Probe::Element`]).
 struct Fields {
     label: Option<String>,
     key_is_name: bool,
+    looking: bool,
 }
 
-impl ser::Serializer for NameProbe {
+impl ser::Serializer for Probe {
     type Ok = Option<String>;
     type Error = Failed;
     type SerializeSeq = Skip<()>;
@@ -580,13 +481,29 @@ impl ser::Serializer for NameProbe {
     type SerializeStruct = Skip<Fields>;
     type SerializeStructVariant = Skip<()>;
 
-    no_label!(Option<String>; serialize_bool(bool), serialize_i8(i8), serialize_i16(i16),
-        serialize_i32(i32), serialize_i64(i64), serialize_u8(u8), serialize_u16(u16),
-        serialize_u32(u32), serialize_u64(u64), serialize_f32(f32), serialize_f64(f64),
-        serialize_char(char), serialize_str(&str), serialize_bytes(&[u8]), serialize_none(),
-        serialize_unit(), serialize_unit_struct(&'static str),
-        serialize_unit_variant(&'static str, u32, &'static str));
+    no_label!(
+        serialize_bool(bool),
+        serialize_i8(i8),
+        serialize_i16(i16),
+        serialize_i32(i32),
+        serialize_i64(i64),
+        serialize_u8(u8),
+        serialize_u16(u16),
+        serialize_u32(u32),
+        serialize_u64(u64),
+        serialize_f32(f32),
+        serialize_f64(f64),
+        serialize_char(char),
+        serialize_bytes(&[u8]),
+        serialize_none(),
+        serialize_unit(),
+        serialize_unit_struct(&'static str),
+        serialize_unit_variant(&'static str, u32, &'static str)
+    );
 
+    fn serialize_str(self, v: &str) -> Result<Option<String>, Failed> {
+        Ok((self == Probe::Name).then(|| v.to_string()))
+    }
     fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<Option<String>, Failed> {
         value.serialize(self)
     }
@@ -629,6 +546,7 @@ impl ser::Serializer for NameProbe {
         Ok(Skip(Fields {
             label: None,
             key_is_name: false,
+            looking: self == Probe::Element,
         }))
     }
     fn serialize_struct(self, _n: &'static str, _len: usize) -> Result<Skip<Fields>, Failed> {
@@ -678,47 +596,39 @@ impl ser::SerializeMap for Skip<()> {
     }
 }
 
-impl ser::SerializeStruct for Skip<()> {
-    type Ok = Option<String>;
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        _key: &'static str,
-        _value: &T,
-    ) -> Result<(), Failed> {
-        Ok(())
-    }
-    fn end(self) -> Result<Option<String>, Failed> {
-        Ok(None)
-    }
+/// The probe's objects that carry no label (a struct variant's fields are one level down).
+macro_rules! skip_fields {
+    ($($tr:ident),*) => {
+        $(impl ser::$tr for Skip<()> {
+            type Ok = Option<String>;
+            type Error = Failed;
+            fn serialize_field<T: Serialize + ?Sized>(
+                &mut self,
+                _key: &'static str,
+                _value: &T,
+            ) -> Result<(), Failed> {
+                Ok(())
+            }
+            fn end(self) -> Result<Option<String>, Failed> {
+                Ok(None)
+            }
+        })*
+    };
 }
 
-impl ser::SerializeStructVariant for Skip<()> {
-    type Ok = Option<String>;
-    type Error = Failed;
-    fn serialize_field<T: Serialize + ?Sized>(
-        &mut self,
-        _key: &'static str,
-        _value: &T,
-    ) -> Result<(), Failed> {
-        Ok(())
-    }
-    fn end(self) -> Result<Option<String>, Failed> {
-        Ok(None)
-    }
-}
+skip_fields!(SerializeStruct, SerializeStructVariant);
 
 impl ser::SerializeMap for Skip<Fields> {
     type Ok = Option<String>;
     type Error = Failed;
     fn serialize_key<T: Serialize + ?Sized>(&mut self, key: &T) -> Result<(), Failed> {
-        self.0.key_is_name = key.serialize(KeyText).is_ok_and(|k| k == "name");
+        self.0.key_is_name = self.0.looking && key.serialize(KeyText).is_ok_and(|k| k == "name");
         Ok(())
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Failed> {
         if self.0.key_is_name {
             // a later `name` replaces an earlier one, as in a JSON object
-            self.0.label = value.serialize(LabelText)?;
+            self.0.label = value.serialize(Probe::Name)?;
         }
         Ok(())
     }
@@ -735,8 +645,8 @@ impl ser::SerializeStruct for Skip<Fields> {
         key: &'static str,
         value: &T,
     ) -> Result<(), Failed> {
-        if key == "name" {
-            self.0.label = value.serialize(LabelText)?;
+        if self.0.looking && key == "name" {
+            self.0.label = value.serialize(Probe::Name)?;
         }
         Ok(())
     }
