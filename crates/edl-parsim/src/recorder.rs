@@ -15,9 +15,10 @@
 //! the steps' ends inside a phase those of the cubic through the four samples around each end
 //! (two before it, one after; the parabola through three after a phase's first step), at the
 //! phase's ends the one-sided differences (test `heat_load_converges`: within 1e-4 of a
-//! tight-tolerance run). The recorder never
-//! stores more than [`MAX_TRAJECTORY_SAMPLES`] rows; the first non-finite quantity is
-//! remembered for the error.
+//! tight-tolerance run).
+//!
+//! The recorder never stores more than [`MAX_TRAJECTORY_SAMPLES`] rows; the first non-finite
+//! quantity is remembered for the error.
 //!
 //! Downrange: the unwrapped angle needs a reference within half a turn. It is computed at every
 //! phase start and at the step ends where the planet-fixed position may have moved by a tenth
@@ -364,9 +365,9 @@ impl Recorder {
     }
 
     /// The heat load of a step from `ts` to `te` ending at heat flux `q_end`: its trapezoid
-    /// now, the end correction of the step before it (whose end slope the three samples
-    /// around that end give); this step's correction waits for the next sample or the
-    /// phase's end ([`Recorder::finish_phase`]).
+    /// now, and the end correction of the step before it, whose end slope the samples around
+    /// that end now give (module docs); this step's correction waits for the next sample or
+    /// the phase's end ([`Recorder::finish_phase`]).
     fn heat_step(&mut self, ts: f64, te: f64, q_end: f64) {
         let (before, s_start, q_start) = match self.heat_pending.take() {
             Some(p) => {
