@@ -157,28 +157,11 @@ impl Schema {
         }
     }
 
-    /// Run `index` with `inputs` reduced to the schema's columns from its summary value and
-    /// warning count (or its failure): the [`Schema::compact`] of the record
-    /// [`crate::study::Study`] makes of it (its metrics, [`crate::metrics::flatten`]), without
-    /// a `String` per metric (the summary is walked once, [`crate::metrics::visit`]).
-    pub fn compact_summary(
-        &self,
-        index: usize,
-        inputs: Vec<f64>,
-        result: Result<(serde_json::Value, usize), RunFailure>,
-    ) -> CompactRun {
-        self.compact_metrics(index, inputs, |_, f| {
-            result.map(|(summary, warnings)| {
-                crate::metrics::visit(&summary, f);
-                warnings
-            })
-        })
-    }
-
     /// Run `index` with `inputs` reduced to the schema's columns from the metrics `run` (given
     /// the inputs) hands to its visitor (in any order) and the warning count it returns, or its
-    /// failure:
-    /// [`Schema::compact_summary`] without a summary value ([`crate::sim::Simulator::run_metrics`]).
+    /// failure: the [`Schema::compact`] of the record [`crate::study::Study`] makes of the run,
+    /// without a `String` per metric nor a summary value
+    /// ([`crate::sim::Simulator::run_metrics`]).
     pub fn compact_metrics(
         &self,
         index: usize,
